@@ -1,0 +1,25 @@
+"""exudyn-ancf-tri: ANCF triangular plate/shell elements (FNMC, TN1, TN2) for Exudyn.
+
+Pure-numpy core (no exudyn import here): element declarations, quadrature,
+materials, meshes and vectorized mesh kernels. The Exudyn bridge lives in
+:mod:`exudyn_ancf_tri.exudyn_bridge`, the only module that imports exudyn.
+
+Quick start::
+
+    from exudyn_ancf_tri import plate, SaintVenantKirchhoff, MeshKernels
+    mesh = plate("FNMC", length=1.0, width=1.0, thickness=0.1, nm=4)
+    kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e6, 0.27, 7860))
+    M = kern.mass_matrix(); fg = kern.body_force([0, 0, -9.81])
+"""
+from .elements import ELEMENTS, ANCF_TRIANGLES, element
+from .kernels import ElementInversionError, MeshKernels
+from .material import SaintVenantKirchhoff
+from .mesh import (Mesh, cylindrical_panel, plate, quad_grid, rectangle_triangulation,
+                   spherical_cap, twisted_plate)
+from .quadrature import table2
+
+__version__ = "0.1.0"
+
+__all__ = ["ELEMENTS", "ANCF_TRIANGLES", "element", "MeshKernels", "ElementInversionError",
+           "SaintVenantKirchhoff", "Mesh", "plate", "quad_grid", "rectangle_triangulation",
+           "cylindrical_panel", "twisted_plate", "spherical_cap", "table2"]

@@ -1,0 +1,27 @@
+"""Element registry: ``ELEMENTS['FNMC']`` etc.; :func:`element` looks one up by name."""
+from .base import ELEMENTS, ElementType
+from .fnmc import FNMC
+from .tn1 import TN1
+from .tn2 import TN2
+from .tnl import TNL
+from .snq import SNQ
+from .rectangle import ANCFRectangle
+
+#: the paper's ANCF triangles
+ANCF_TRIANGLES = ("FNMC", "TN1", "TN2")
+
+
+def element(name: str | type[ElementType]) -> type[ElementType]:
+    """The element class registered as ``name`` (case-insensitive)."""
+    if isinstance(name, type) and issubclass(name, ElementType):
+        return name
+    key = str(name).upper()
+    aliases = {"RECTANGLE": "RECT", "ANCF_RECTANGLE": "RECT", "ANCF3443": "RECT"}
+    key = aliases.get(key, key)
+    if key not in ELEMENTS:
+        raise KeyError(f"unknown element {name!r}; known: {sorted(ELEMENTS)}")
+    return ELEMENTS[key]
+
+
+__all__ = ["ELEMENTS", "ElementType", "element", "ANCF_TRIANGLES",
+           "FNMC", "TN1", "TN2", "TNL", "SNQ", "ANCFRectangle"]

@@ -1,0 +1,287 @@
+"""Mesh-level kernels: one vectorized code path for every element type.
+
+Tabulated once per mesh (letters: E element, Q quadrature point, A/B element
+shape function = nodal 3-vector, i/k Cartesian component, I/J material axis):
+
+    N    (E, Q, A)     shape functions acting on the Cartesian coordinates p,
+                       N = s^T T (Sec. 7.1: r = S T p, with T = kron(T_scalar, I3))
+    G    (E, Q, A, 3)  dN/dX, gradients w.r.t. the stress-free reference position
+                       X = r0: G = J0^-T dN/dx (Sec. 7: J = Je J0^-1)
+    dV   (E, Q)        w_q * V_e * |J0|: reference volume per point [m^3]
+
+Per call: x (E, A, 3) -> F = sum_a x_a G_a^T (E, Q, 3, 3) -> Green-Lagrange
+E = (F^T F - I)/2 -> S from the material law -> forces and tangent. No Python
+loop over elements or points runs per call; sparse patterns are fixed at setup.
+
+Sign conventions: ``elastic_force`` is Q_s = -dU/dq (Eq. 45); the tangent
+``K = -dQ_s/dq = d2U/dq2`` is symmetric. Units: SI (m, kg, s, N, Pa, J).
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .elements import ElementType
+from .material import SaintVenantKirchhoff, VOIGT, to_voigt
+from .mesh import Mesh
+from .quadrature import Rule
+
+
+class ElementInversionError(FloatingPointError):
+    """det F <= 0 (or a non-finite state) at a quadrature point; names where."""
+
+    def __init__(self, message, element=None, point=None, det=None):
+        super().__init__(message)
+        self.element, self.point, self.det = element, point, det
+
+
+def _shape_gradients(etype: type[ElementType], points, D, T):
+    """N (E, P, A) and dN/dx (E, P, A, 3) at parametric ``points`` (P, nvars).
+
+    D (E, nvars, 3) = d(parametric)/dx; T (E, A, A) scalar e = T p.
+    """
+    vals, ders = etype.tabulate(points)                     # (P, A), (nvars, P, A)
+    dx = np.einsum("vpb,evj->epbj", ders, D)                # (E, P, A_e, 3) d s / dx, Eq. (10)
+    N = np.einsum("pb,eba->epa", vals, T)                   # (E, P, A)
+    G = np.einsum("epbj,eba->epaj", dx, T)                  # (E, P, A, 3)
+    return N, G
+
+
+def _reference_metric(x0, Gx):
+    """J0 = dr0/dx (E, P, 3, 3), its determinant and J0^-T dN/dx (E, P, A, 3)."""
+    J0 = np.einsum("eai,epaj->epij", x0, Gx)
+    det0 = np.linalg.det(J0)
+    G = np.einsum("epji,epaj->epai", np.linalg.inv(J0), Gx)   # J0^-T dN/dx
+    return J0, det0, G
+
+
+class MeshKernels:
+    """Mass, body force, elastic force, strain energy, tangent and strain of a mesh.
+
+    mesh:     :class:`~exudyn_ancf_tri.mesh.Mesh`
+    material: a law with ``stress``, ``energy_density``, ``tangent_voigt`` and ``density``
+    rule:     quadrature :class:`~exudyn_ancf_tri.quadrature.Rule`; default: the element's
+
+    Example::
+
+        mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=1, pattern="asymmetric")
+        kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860))
+        M = kern.mass_matrix()                      # scipy csr, (n, n) [kg]
+        f = kern.body_force([0, 0, -9.81])          # (n,) [N]
+        Qs = kern.elastic_force(mesh.q0 + dq)       # (n,) [N]
+    """
+
+    def __init__(self, mesh: Mesh, material: SaintVenantKirchhoff, rule: Rule | None = None):
+        self.mesh = mesh
+        self.material = material
+        self.element = etype = mesh.element
+        self.rule = rule or etype.default_rule()
+        if self.rule.cell != etype.cell:
+            raise ValueError(f"rule {self.rule.name!r} is for {self.rule.cell}s, {etype.name} needs {etype.cell}s")
+        self.D, self.volume, self.T, self.director = etype.element_geometry(
+            mesh.corner_vertices(), mesh.thickness)
+        self.dofs = mesh.element_dofs                               # (E, 3A)
+        self.nE, self.nA = mesh.n_elements, etype.n_shape()
+        self.n = mesh.n_coordinates
+        N, Gx = _shape_gradients(etype, self.rule.points, self.D, self.T)
+        x0 = self._element_vectors(mesh.q0)
+        self.J0, det0, self.G = _reference_metric(x0, Gx)
+        bad = np.argwhere(det0 <= 0)
+        if bad.size:
+            e, p = bad[0]
+            raise ValueError(f"reference configuration is inverted: det J0 = {det0[e, p]:.3g} "
+                             f"in element {e} at quadrature point {p}")
+        self.N = N
+        self.dV = self.rule.weights[None] * self.volume[:, None] * det0     # (E, Q)
+        self._C = material.tangent_voigt()
+        self._pattern()
+
+    # ------------------------------------------------------------ helpers
+    def _element_vectors(self, q) -> np.ndarray:
+        """Global q (n,) -> element nodal vectors (E, A, 3)."""
+        return np.asarray(q, float)[self.dofs].reshape(self.nE, self.nA, 3)
+
+    def _scatter(self, fe: np.ndarray) -> np.ndarray:
+        """Element vectors (E, A, 3) -> assembled global vector (n,)."""
+        return np.bincount(self.dofs.ravel(), fe.reshape(-1), minlength=self.n)
+
+    def _pattern(self):
+        """Fixed CSR pattern of all (3A x 3A) element blocks and the scatter map into it."""
+        rows = np.repeat(self.dofs, 3 * self.nA, axis=1).ravel()
+        cols = np.tile(self.dofs, (1, 3 * self.nA)).ravel()
+        key = rows.astype(np.int64) * self.n + cols
+        uniq, self._csr_map = np.unique(key, return_inverse=True)
+        r, c = np.divmod(uniq, self.n)
+        self._indptr = np.r_[0, np.cumsum(np.bincount(r, minlength=self.n))]
+        self._indices = c.astype(np.int32)
+        self.nnz = len(uniq)
+
+    def _assemble(self, Ke: np.ndarray) -> sp.csr_matrix:
+        """Element matrices (E, 3A, 3A) -> global csr (n, n), same pattern every call."""
+        data = np.bincount(self._csr_map, Ke.reshape(-1), minlength=self.nnz)
+        return sp.csr_matrix((data, self._indices, self._indptr), shape=(self.n, self.n))
+
+    def _expand(self, Ms: np.ndarray) -> np.ndarray:
+        """Scalar element matrices (E, A, A) -> (E, 3A, 3A) = kron(Ms, I3)."""
+        return np.einsum("eab,ik->eaibk", Ms, np.eye(3)).reshape(self.nE, 3 * self.nA, 3 * self.nA)
+
+    # ------------------------------------------------------------ constant
+    def mass_matrix(self) -> sp.csr_matrix:
+        """M = sum_e T^T (int rho S^T S |J0| dV) T (Eq. 43), csr (n, n) [kg]."""
+        Ms = np.einsum("eq,eqa,eqb->eab", self.material.density * self.dV, self.N, self.N)
+        return self._assemble(self._expand(Ms))
+
+    def body_force(self, acceleration) -> np.ndarray:
+        """Q_e = sum_e T^T int S^T rho g |J0| dV (Eq. 44) for a uniform field g (3,) [m/s^2]."""
+        g = np.asarray(acceleration, float)
+        if g.shape != (3,):
+            raise ValueError(f"acceleration must have shape (3,), got {g.shape}")
+        Na = np.einsum("eq,eqa->ea", self.material.density * self.dV, self.N)   # (E, A)
+        return self._scatter(Na[:, :, None] * g)
+
+    def mass_properties(self) -> dict:
+        """Mass [kg], centre of mass (3,) [m] and inertia tensor about it (3, 3) [kg m^2]
+        of the reference configuration, all from the mass matrix."""
+        M = self.mass_matrix()
+        X = self.mesh.q0.reshape(-1, 3)                     # (slots, 3)
+        Ms = M[0::3, 0::3]                                  # scalar mass matrix (M = Ms x I3)
+        trans = np.zeros(len(X))
+        trans[self.mesh.offsets[:-1]] = 1.0                 # unit translation: positions only
+        m = trans @ Ms @ trans
+        first = trans @ Ms @ X                              # int rho r dV
+        second = X.T @ Ms @ X                               # int rho r r^T dV
+        com = first / m
+        S = second - m * np.outer(com, com)
+        return {"mass": float(m), "centre_of_mass": com,
+                "inertia": np.trace(S) * np.eye(3) - S}
+
+    # ------------------------------------------------------------ state
+    def deformation_gradient(self, q, check: bool = True) -> np.ndarray:
+        """F = Je J0^-1 at every quadrature point (E, Q, 3, 3)."""
+        F = np.einsum("eai,eqaj->eqij", self._element_vectors(q), self.G)
+        if check:
+            self._check(F)
+        return F
+
+    def _check(self, F):
+        det = np.linalg.det(F)
+        bad = ~(det > 0)                                     # catches NaN too
+        if bad.any():
+            e, p = np.argwhere(bad)[0]
+            what = "non-finite state" if not np.isfinite(det[e, p]) else f"det F = {det[e, p]:.3g}"
+            raise ElementInversionError(
+                f"{self.element.name} element {e} inverted ({what}) at quadrature point {p} "
+                f"(parametric {np.round(self.rule.points[p], 4).tolist()}); "
+                f"{int(bad.sum())} point(s) in {len(np.unique(np.argwhere(bad)[:, 0]))} element(s)",
+                element=int(e), point=int(p), det=float(det[e, p]))
+
+    def strain_energy(self, q) -> float:
+        """U(q) = int psi(E) |J0| dV [J]."""
+        F = self.deformation_gradient(q)
+        E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
+        return float(np.sum(self.dV * self.material.energy_density(E)))
+
+    def elastic_force(self, q) -> np.ndarray:
+        """Q_s(q) = -dU/dq (Eq. 45), (n,) [N]."""
+        F = self.deformation_gradient(q)
+        E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
+        P = np.einsum("eqik,eqkj->eqij", F, self.material.stress(E)) * self.dV[..., None, None]
+        return -self._scatter(np.einsum("eqij,eqaj->eai", P, self.G))
+
+    def force_and_tangent(self, q) -> tuple[np.ndarray, sp.csr_matrix]:
+        """(Q_s (n,) [N], K = -dQ_s/dq csr (n, n) [N/m]) sharing one pass."""
+        F = self.deformation_gradient(q)                                   # (E, Q, 3, 3)
+        E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
+        S = self.material.stress(E)                                         # (E, Q, 3, 3)
+        G, dV = self.G, self.dV
+        # dE/dx_(a,i) in Voigt form (engineering shears): (E, Q, A, 3, 6)
+        FG = np.einsum("eqiI,eqaJ->eqaiIJ", F, G)
+        B = np.stack([FG[..., I, J] + FG[..., J, I] if I != J else FG[..., I, I]
+                      for I, J in VOIGT], axis=-1)
+        nE, nQ, m = self.nE, dV.shape[1], 3 * self.nA
+        Bt = B.reshape(nE, nQ, m, 6)
+        force = -np.einsum("eqmv,eqv->em", Bt, to_voigt(S) * dV[..., None]).reshape(nE, self.nA, 3)
+        CB = (Bt @ self._C) * dV[..., None, None]                          # (E, Q, 3A, 6)
+        Bt = Bt.transpose(0, 2, 1, 3).reshape(nE, m, nQ * 6)
+        CB = CB.transpose(0, 2, 1, 3).reshape(nE, m, nQ * 6)
+        Kmat = Bt @ CB.transpose(0, 2, 1)                                  # (E, 3A, 3A)
+        SG = np.einsum("eqIJ,eqbJ->eqbI", S * dV[..., None, None], G)      # (E, Q, A, 3)
+        Kgeo = np.einsum("eqaI,eqbI->eab", G, SG)                          # (E, A, A)
+        K = Kmat + self._expand(Kgeo)
+        return self._scatter(force), self._assemble(K)
+
+    def tangent_stiffness(self, q) -> sp.csr_matrix:
+        """K(q) = -dQ_s/dq, symmetric csr (n, n) with a fixed pattern [N/m]."""
+        return self.force_and_tangent(q)[1]
+
+    # ------------------------------------------------ strain and stress output
+    def point_gradients(self, elements, points):
+        """N (P, A) and reference gradients G (P, A, 3) at material points.
+
+        elements (P,) element indices; points (P, nvars) parametric (volume)
+        coordinates, e.g. (xi, eta, zeta, chi) for triangles.
+        """
+        el = np.atleast_1d(np.asarray(elements, int))
+        pts = np.atleast_2d(np.asarray(points, float))
+        if pts.shape != (len(el), self.element.nvars()):
+            raise ValueError(f"points must have shape ({len(el)}, {self.element.nvars()}), got {pts.shape}")
+        if np.any((el < 0) | (el >= self.nE)):
+            raise ValueError(f"element index out of range 0..{self.nE - 1}: {el.tolist()}")
+        vals, ders = self.element.tabulate(pts)                            # (P, A), (v, P, A)
+        dx = np.einsum("vpb,pvj->pbj", ders, self.D[el])
+        N = np.einsum("pb,pba->pa", vals, self.T[el])
+        Gx = np.einsum("pbj,pba->paj", dx, self.T[el])
+        x0 = self._element_vectors(self.mesh.q0)[el]
+        J0 = np.einsum("pai,paj->pij", x0, Gx)
+        G = np.einsum("pji,paj->pai", np.linalg.inv(J0), Gx)
+        return N, G
+
+    def position_at(self, q, elements, points) -> np.ndarray:
+        """Positions r = S T p of material points (P, 3) [m]."""
+        N, _ = self.point_gradients(elements, points)
+        x = self._element_vectors(q)[np.atleast_1d(elements)]
+        return np.einsum("pa,pai->pi", N, x)
+
+    def strain_at(self, q, elements, points) -> np.ndarray:
+        """Green-Lagrange strain (P, 3, 3) at material points (see :meth:`point_gradients`)."""
+        _, G = self.point_gradients(elements, points)
+        x = self._element_vectors(q)[np.atleast_1d(elements)]
+        F = np.einsum("pai,paj->pij", x, G)
+        return 0.5 * (np.einsum("pki,pkj->pij", F, F) - np.eye(3))
+
+    def stress_at(self, q, elements, points) -> np.ndarray:
+        """Second Piola-Kirchhoff stress (P, 3, 3) [Pa] at material points."""
+        return self.material.stress(self.strain_at(q, elements, points))
+
+    def nodal_strain(self, q, chi: float = 0.0) -> np.ndarray:
+        """Strain (E, n_nodes_per_element, 3, 3) at each element's nodes, layer ``chi``.
+
+        ANCF elements give the same value at a shared node from every element;
+        conventional elements need not.
+        """
+        pts = self.element.node_points().copy()
+        pts[:, -1] = chi
+        nn = len(pts)
+        el = np.repeat(np.arange(self.nE), nn)
+        return self.strain_at(q, el, np.tile(pts, (self.nE, 1))).reshape(self.nE, nn, 3, 3)
+
+    def locate(self, point, chi: float = 0.0) -> list[tuple[int, np.ndarray]]:
+        """Elements of the straight mesh containing ``point`` (x, y, z) [m] and its
+        parametric coordinates in each (all elements when it lies on a shared edge or node)."""
+        p = np.asarray(point, float)
+        verts = self.mesh.corner_vertices()
+        out = []
+        if self.element.cell == "triangle":
+            from .geometry import volume_coordinates
+            vc = volume_coordinates(np.broadcast_to(p, (self.nE, 3)), verts, self.mesh.thickness)
+            inside = np.all(vc[:, :3] >= -1e-10, axis=1) & (np.abs(vc[:, 3]) < 1e-8)
+            for e in np.flatnonzero(inside):
+                out.append((int(e), np.r_[vc[e, :3], chi]))
+        else:
+            u = np.einsum("eij,ej->ei", self.D, p - verts[:, 0])
+            inside = np.all((u[:, :2] >= -1e-10) & (u[:, :2] <= 1 + 1e-10), axis=1) & (np.abs(u[:, 2]) < 1e-8)
+            for e in np.flatnonzero(inside):
+                out.append((int(e), np.r_[u[e, :2], chi]))
+        if not out:
+            raise ValueError(f"point {p.tolist()} lies in no element of the straight mesh")
+        return out

@@ -1,0 +1,71 @@
+"""Constitutive laws, kept apart from the kernels.
+
+A law maps the Green-Lagrange strain E (..., 3, 3) to the second Piola-Kirchhoff
+stress S (..., 3, 3), gives the strain-energy density psi(E) [J/m^3] and the
+material tangent dS/dE in Voigt form (6 x 6, order xx, yy, zz, yz, xz, xy,
+engineering shear strains). The kernels use only these three methods, so another
+hyperelastic law needs only a new class with the same methods.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Voigt order used throughout: (i, j) index pairs of xx, yy, zz, yz, xz, xy
+VOIGT = ((0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1))
+
+
+def to_voigt(T: np.ndarray) -> np.ndarray:
+    """Symmetric tensors (..., 3, 3) -> tensor components (..., 6) in VOIGT order."""
+    return np.stack([T[..., i, j] for i, j in VOIGT], axis=-1)
+
+
+def check_positive(**values) -> None:
+    for name, v in values.items():
+        if not np.isfinite(v) or v <= 0:
+            raise ValueError(f"{name} must be positive and finite, got {v!r}")
+
+
+@dataclass(frozen=True)
+class SaintVenantKirchhoff:
+    """Saint Venant-Kirchhoff law S = lambda tr(E) I + 2 mu E.
+
+    youngs_modulus E [Pa] > 0, poisson_ratio nu in (-1, 0.5), density rho [kg/m^3] > 0.
+    """
+    youngs_modulus: float
+    poisson_ratio: float
+    density: float
+
+    def __post_init__(self):
+        check_positive(youngs_modulus=self.youngs_modulus, density=self.density)
+        nu = self.poisson_ratio
+        if not (np.isfinite(nu) and -1.0 < nu < 0.5):
+            raise ValueError(f"poisson_ratio must lie in (-1, 0.5), got {nu!r}")
+
+    @property
+    def lame(self) -> tuple[float, float]:
+        """(lambda, mu) [Pa]."""
+        E, nu = self.youngs_modulus, self.poisson_ratio
+        return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+
+    def stress(self, strain: np.ndarray) -> np.ndarray:
+        """Second Piola-Kirchhoff stress (..., 3, 3) from Green-Lagrange strain (..., 3, 3)."""
+        lam, mu = self.lame
+        tr = np.trace(strain, axis1=-2, axis2=-1)
+        return lam * tr[..., None, None] * np.eye(3) + 2 * mu * strain
+
+    def energy_density(self, strain: np.ndarray) -> np.ndarray:
+        """psi = lambda/2 tr(E)^2 + mu E:E  [J/m^3], shape (...)."""
+        lam, mu = self.lame
+        tr = np.trace(strain, axis1=-2, axis2=-1)
+        return 0.5 * lam * tr**2 + mu * np.einsum("...ij,...ij->...", strain, strain)
+
+    def tangent_voigt(self) -> np.ndarray:
+        """dS/dE as a constant 6 x 6 matrix (engineering shear strains)."""
+        lam, mu = self.lame
+        C = np.zeros((6, 6))
+        C[:3, :3] = lam
+        C[np.arange(3), np.arange(3)] += 2 * mu
+        C[np.arange(3, 6), np.arange(3, 6)] = mu
+        return C
