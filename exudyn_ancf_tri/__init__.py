@@ -14,7 +14,7 @@ Quick start::
 from .elements import ELEMENTS, ANCF_TRIANGLES, element
 from .kernels import ElementInversionError, MeshKernels
 from .material import SaintVenantKirchhoff
-from .mesh import (Mesh, cylindrical_panel, plate, quad_grid, rectangle_triangulation,
+from .mesh import (Mesh, cylindrical_panel, plate, quad_grid, rectangle_triangulation, transform_coordinates,
                    spherical_cap, twisted_plate)
 from .quadrature import table2
 
@@ -22,4 +22,4 @@ __version__ = "0.1.0"
 
 __all__ = ["ELEMENTS", "ANCF_TRIANGLES", "element", "MeshKernels", "ElementInversionError",
            "SaintVenantKirchhoff", "Mesh", "plate", "quad_grid", "rectangle_triangulation",
-           "cylindrical_panel", "twisted_plate", "spherical_cap", "table2"]
+           "cylindrical_panel", "twisted_plate", "spherical_cap", "transform_coordinates", "table2"]

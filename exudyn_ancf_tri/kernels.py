@@ -129,6 +129,7 @@ class MeshKernels:
     def mass_matrix(self) -> sp.csr_matrix:
         """M = sum_e T^T (int rho S^T S |J0| dV) T (Eq. 43), csr (n, n) [kg]."""
         Ms = np.einsum("eq,eqa,eqb->eab", self.material.density * self.dV, self.N, self.N)
+        Ms = 0.5 * (Ms + Ms.transpose(0, 2, 1))      # exactly symmetric, not just to round-off
         return self._assemble(self._expand(Ms))
 
     def body_force(self, acceleration) -> np.ndarray:
@@ -164,7 +165,8 @@ class MeshKernels:
         return F
 
     def _check(self, F):
-        det = np.linalg.det(F)
+        with np.errstate(invalid="ignore"):
+            det = np.linalg.det(F)
         bad = ~(det > 0)                                     # catches NaN too
         if bad.any():
             e, p = np.argwhere(bad)[0]

@@ -392,3 +392,27 @@ def plate(element, length: float, width: float, thickness: float, nm: int = 1,
     else:
         pts, cells = rectangle_triangulation(length, width, nm, ny, pattern)
     return Mesh.from_arrays(pts, cells, etype, thickness, reference=reference)
+
+
+def transform_coordinates(mesh: Mesh, q: np.ndarray, mapping: Callable, jacobian: Callable) -> np.ndarray:
+    """Push the nodal coordinates ``q`` (n,) through a 3D map phi: X -> phi(X).
+
+    ``mapping(X)`` and ``jacobian(X)`` take node positions (N, 3) and return
+    (N, 3) and (N, 3, 3). Positions become phi(r), gradient vectors g (r_x, r_y,
+    r_z or the director slope) become dphi(r) g. Exact for affine maps
+    (rigid motions, homogeneous deformations), which the patch and rigid-body
+    tests use; a useful smooth large deformation otherwise.
+    """
+    q = np.asarray(q, float)
+    if q.shape != (mesh.n_coordinates,):
+        raise ValueError(f"q must have shape ({mesh.n_coordinates},), got {q.shape}")
+    vec = q.reshape(-1, 3).copy()
+    pos_slots = mesh.offsets[:-1]
+    X = vec[pos_slots]
+    phi, dphi = np.asarray(mapping(X), float), np.asarray(jacobian(X), float)
+    owner = np.repeat(np.arange(mesh.n_nodes), np.diff(mesh.offsets))
+    is_pos = np.zeros(len(vec), bool)
+    is_pos[pos_slots] = True
+    out = np.einsum("sij,sj->si", dphi[owner], vec)
+    out[is_pos] = phi
+    return out.ravel()

@@ -1,0 +1,120 @@
+"""Mesh kernels: mass properties, rigid-body motion, derivative checks, fixed sparsity."""
+import numpy as np
+import pytest
+
+from exudyn_ancf_tri import MeshKernels, ElementInversionError, plate, transform_coordinates
+from tests.conftest import PLATE_91, affine_map, large_deformation, rotation
+
+PATTERNS = ["asymmetric", "symmetric"]
+
+
+@pytest.mark.parametrize("pattern", PATTERNS)
+@pytest.mark.parametrize("nm", [1, 2])
+def test_sec91_mass_and_inertia(element_name, pattern, nm, steel):
+    """Sec. 9.1: m = 0.786 kg, Ixx = Iyy = 6.6155e-4, Izz = 1.3100e-3 kg m^2 about the centre."""
+    mesh = plate(element_name, **PLATE_91, nm=nm, pattern=pattern)
+    props = MeshKernels(mesh, steel).mass_properties()
+    assert props["mass"] == pytest.approx(0.786, rel=1e-12)
+    np.testing.assert_allclose(props["centre_of_mass"], [0.05, 0.05, 0.0], atol=1e-15)
+    I = props["inertia"]
+    np.testing.assert_allclose(np.diag(I), [6.6155e-4, 6.6155e-4, 1.3100e-3], rtol=1e-12)
+    np.testing.assert_allclose(I - np.diag(np.diag(I)), 0, atol=1e-14 * I[2, 2])
+
+
+def deformed_state(mesh, noise=1e-4, seed=3):
+    phi, dphi = large_deformation(scale=0.1)
+    q = transform_coordinates(mesh, mesh.q0, phi, dphi)
+    return q + noise * np.random.default_rng(seed).standard_normal(q.shape) * 0.01
+
+
+@pytest.fixture
+def kernels_91(element_name, steel):
+    return MeshKernels(plate(element_name, **PLATE_91, nm=1, pattern="symmetric"), steel)
+
+
+def test_rigid_body_motion_gives_zero_strain_and_force(kernels_91):
+    """An arbitrary large rotation plus translation of the reference: zero strain, zero force."""
+    mesh = kernels_91.mesh
+    R = rotation([1, -2, 0.5], 2.3)
+    q = transform_coordinates(mesh, mesh.q0, *affine_map(R, [0.4, -1.0, 2.0]))
+    F = kernels_91.deformation_gradient(q)
+    E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
+    assert np.abs(E).max() < 1e-12      # round-off: translations of 2 m on 0.05 m elements
+    # force scale: 1e-3 uniform stretch of the same plate
+    stretch = transform_coordinates(mesh, mesh.q0, *affine_map(np.diag([1.001, 1, 1]), [0, 0, 0]))
+    scale = np.abs(kernels_91.elastic_force(stretch)).max()
+    assert np.abs(kernels_91.elastic_force(q)).max() < 1e-10 * scale
+    assert kernels_91.strain_energy(q) < 1e-20 * kernels_91.strain_energy(stretch) + 1e-30
+
+
+def test_elastic_force_is_minus_energy_gradient(kernels_91):
+    q = deformed_state(kernels_91.mesh)
+    Q = kernels_91.elastic_force(q)
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        d = rng.standard_normal(q.shape)
+        d /= np.abs(d).max()
+        h = 1e-6 * 0.1
+        dU = (kernels_91.strain_energy(q + h * d) - kernels_91.strain_energy(q - h * d)) / (2 * h)
+        assert -Q @ d == pytest.approx(dU, rel=1e-6)
+
+
+def test_tangent_is_minus_force_derivative(kernels_91):
+    q = deformed_state(kernels_91.mesh)
+    Q, K = kernels_91.force_and_tangent(q)
+    np.testing.assert_allclose(Q, kernels_91.elastic_force(q), rtol=1e-12, atol=1e-12 * np.abs(Q).max())
+    rng = np.random.default_rng(1)
+    h = 1e-7 * 0.1
+    for _ in range(3):
+        d = rng.standard_normal(q.shape)
+        dQ = (kernels_91.elastic_force(q + h * d) - kernels_91.elastic_force(q - h * d)) / (2 * h)
+        np.testing.assert_allclose(K @ d, -dQ, atol=1e-6 * np.abs(dQ).max())
+    Kd = K.toarray()
+    np.testing.assert_allclose(Kd, Kd.T, atol=1e-10 * np.abs(Kd).max())
+
+
+def test_tangent_pattern_is_fixed(kernels_91):
+    K1 = kernels_91.tangent_stiffness(kernels_91.mesh.q0)
+    K2 = kernels_91.tangent_stiffness(deformed_state(kernels_91.mesh))
+    np.testing.assert_array_equal(K1.indptr, K2.indptr)
+    np.testing.assert_array_equal(K1.indices, K2.indices)
+    assert K1.nnz == kernels_91.nnz
+
+
+def test_body_force_is_weight(kernels_91):
+    f = kernels_91.body_force([0, 0, -9.81])
+    pos = kernels_91.mesh.position_indices
+    assert f[pos[:, 2]].sum() == pytest.approx(-0.786 * 9.81, rel=1e-12)
+    # gravity does virtual work m g . dr for a rigid translation only
+    assert abs(f[pos[:, 0]].sum()) < 1e-15
+
+
+def test_strain_at_material_point_matches_quadrature_values(kernels_91):
+    q = deformed_state(kernels_91.mesh)
+    F = kernels_91.deformation_gradient(q)
+    E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
+    pts = kernels_91.rule.points
+    e = kernels_91.nE - 1
+    got = kernels_91.strain_at(q, np.full(len(pts), e), pts)
+    np.testing.assert_allclose(got, E[e], atol=1e-13)
+    S = kernels_91.stress_at(q, [e], pts[:1])
+    np.testing.assert_allclose(S[0], kernels_91.material.stress(E[e, 0]), rtol=1e-12)
+
+
+def test_inverted_element_is_named(kernels_91):
+    mesh = kernels_91.mesh
+    q = transform_coordinates(mesh, mesh.q0, *affine_map(np.diag([1, 1, -1.0]), [0, 0, 0]))
+    with pytest.raises(ElementInversionError, match=r"element 0 inverted \(det F = -1\) at quadrature point 0"):
+        kernels_91.elastic_force(q)
+    q = mesh.q0.copy()
+    q[5] = np.nan
+    with pytest.raises(ElementInversionError, match="non-finite"):
+        kernels_91.force_and_tangent(q)
+
+
+def test_locate_centre_of_symmetric_macro_element(steel):
+    kern = MeshKernels(plate("FNMC", **PLATE_91, nm=1, pattern="symmetric"), steel)
+    hits = kern.locate([0.05, 0.05, 0.0])
+    assert len(hits) == 8      # the centre node is shared by all 8 triangles
+    x = kern.position_at(kern.mesh.q0, [h[0] for h in hits], [h[1] for h in hits])
+    np.testing.assert_allclose(x, np.tile([0.05, 0.05, 0], (8, 1)), atol=1e-15)
