@@ -92,6 +92,33 @@ class Mesh:
         """(N, 3) node positions in configuration ``q``."""
         return np.asarray(q)[self.position_indices]
 
+    def node_at(self, point, atol: float = 1e-9) -> int:
+        """Index of the node whose straight position is ``point`` (3,) [m]."""
+        d = np.linalg.norm(self.straight - np.asarray(point, float), axis=1)
+        k = int(np.argmin(d))
+        if d[k] > atol * max(np.ptp(self.straight, axis=0).max(), 1.0):
+            raise ValueError(f"no node at {list(point)} (nearest is node {k} at {self.straight[k].tolist()})")
+        return k
+
+    def coordinate_index(self, node: int, vector: str, component: str) -> int:
+        """Global index of e.g. ``(node, "r_z", "x")``: component x of node's r_z."""
+        names = NODE_VECTORS[self.node_kinds[node]]
+        if vector not in names:
+            raise ValueError(f"node {node} ({self.node_kinds[node]}) carries {names}, not {vector!r}")
+        return 3 * (self.offsets[node] + names.index(vector)) + "xyz".index(component)
+
+    def minimal_supports(self, a1, a2) -> np.ndarray:
+        """The 6 coordinates that remove the rigid-body modes with supports at A1 and A2 (Sec. 9.2).
+
+        r at A1 (3, translations), r[x] and r[z] at A2 (2, rotations about z and x
+        for A1-A2 along y) and r_z[x] at A1 (1, the rotation about the axis A1-A2).
+        Returns the 6 global coordinate indices.
+        """
+        n1, n2 = self.node_at(a1), self.node_at(a2)
+        r1 = [self.coordinate_index(n1, "r", c) for c in "xyz"]
+        return np.array(r1 + [self.coordinate_index(n2, "r", "x"), self.coordinate_index(n2, "r", "z"),
+                              self.coordinate_index(n1, "r_z", "x")])
+
     def boundary_nodes(self, atol: float = 1e-12) -> np.ndarray:
         """Indices of nodes on the straight mesh's outer boundary (edges used once)."""
         edges = _element_edges(self)
@@ -361,15 +388,38 @@ def rectangle_triangulation(length: float, width: float, nx: int, ny: int,
     return points, np.array(tris, dtype=np.int64)
 
 
+def patch_triangulation(length: float, width: float) -> tuple[np.ndarray, np.ndarray]:
+    """Irregular, distorted 10-triangle mesh of [0, length] x [0, width] for the patch test (Sec. 9.2).
+
+    The paper's node table (Table 3) was lost; this mesh has 9 nodes: the 4
+    corners, 2 off-centre nodes on the lower and upper sides and 3 interior
+    nodes, so no two triangles are congruent. Returns points (9, 3), triangles (10, 3).
+    """
+    _check_lengths(length=length, width=width)
+    unit = np.array([(0, 0), (1, 0), (1, 1), (0, 1), (0.45, 0), (0.6, 1),
+                     (0.25, 0.4), (0.7, 0.35), (0.5, 0.7)], float)
+    tris = np.array([[5, 8, 2], [8, 5, 3], [6, 3, 0], [6, 8, 3], [4, 6, 0],
+                     [7, 4, 1], [2, 7, 1], [8, 7, 2], [6, 7, 8], [7, 6, 4]])
+    return np.c_[unit * [length, width], np.zeros(len(unit))], tris
+
+
+def tensor_quad_grid(xs, ys) -> tuple[np.ndarray, np.ndarray]:
+    """Quads of the tensor grid xs x ys (strictly increasing coordinate arrays)."""
+    xs, ys = np.asarray(xs, float), np.asarray(ys, float)
+    if np.any(np.diff(xs) <= 0) or np.any(np.diff(ys) <= 0):
+        raise ValueError("grid coordinates must be strictly increasing")
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    points = np.c_[X.ravel(), Y.ravel(), np.zeros(X.size)]
+    idx = np.arange(X.size).reshape(len(xs), len(ys))
+    quads = [(idx[i, j], idx[i + 1, j], idx[i + 1, j + 1], idx[i, j + 1])
+             for i in range(len(xs) - 1) for j in range(len(ys) - 1)]
+    return points, np.array(quads, dtype=np.int64)
+
+
 def quad_grid(length: float, width: float, nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
     """Rectangular grid of nx x ny counter-clockwise quads on [0, length] x [0, width]."""
     _check_lengths(length=length, width=width)
-    X, Y = np.meshgrid(np.linspace(0, length, nx + 1), np.linspace(0, width, ny + 1), indexing="ij")
-    points = np.c_[X.ravel(), Y.ravel(), np.zeros(X.size)]
-    idx = np.arange(X.size).reshape(nx + 1, ny + 1)
-    quads = [(idx[i, j], idx[i + 1, j], idx[i + 1, j + 1], idx[i, j + 1])
-             for i in range(nx) for j in range(ny)]
-    return points, np.array(quads, dtype=np.int64)
+    return tensor_quad_grid(np.linspace(0, length, nx + 1), np.linspace(0, width, ny + 1))
 
 
 def _check_lengths(**values):

@@ -1,0 +1,44 @@
+"""Newton solution of static equilibrium with the mesh kernels alone (no Exudyn).
+
+Solves Q_s(q) + f = 0 on the free coordinates, with prescribed values on the
+fixed ones; the reference solution that Exudyn's SolveStatic is checked against.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .kernels import MeshKernels
+
+
+def solve_static(kernels: MeshKernels, q_start, fixed, load=None, *, tol: float = 1e-12,
+                 max_iterations: int = 50, load_steps: int = 1) -> tuple[np.ndarray, int]:
+    """Equilibrium q (n,) by Newton's method with the analytic tangent.
+
+    q_start: (n,) initial guess; fixed coordinates keep their values from it.
+    fixed:   indices of prescribed coordinates.
+    load:    (n,) external generalized force (e.g. ``kernels.body_force(g)``), optional.
+    tol:     on the free residual norm, relative to the load (or first residual) norm.
+    load_steps: apply the load in this many equal increments.
+    Returns (q, total Newton iterations). Raises RuntimeError if it does not converge.
+    """
+    q = np.array(q_start, float)
+    n = kernels.n
+    free = np.setdiff1d(np.arange(n), np.asarray(fixed, int))
+    f = np.zeros(n) if load is None else np.asarray(load, float)
+    its = 0
+    for step in range(1, load_steps + 1):
+        fs = f * step / load_steps
+        r0 = None
+        for _ in range(max_iterations):
+            Q, K = kernels.force_and_tangent(q)
+            res = (Q + fs)[free]
+            r0 = r0 or max(np.linalg.norm(fs[free]), np.linalg.norm(res), 1e-300)
+            if np.linalg.norm(res) <= tol * r0:
+                break
+            q[free] += spla.spsolve(K[free][:, free].tocsc(), res)
+            its += 1
+        else:
+            raise RuntimeError(f"Newton did not converge in {max_iterations} iterations "
+                               f"(load step {step}/{load_steps}, residual {np.linalg.norm(res):.3e})")
+    return q, its
