@@ -27,6 +27,7 @@ import numpy as np
 
 from .elements import ElementType, element as element_type
 from .elements.base import NODE_VECTORS
+from .geometry import quad_frame
 
 
 @dataclass
@@ -153,6 +154,8 @@ class Mesh:
                              f"have {W[bad[:10]].tolist()}")
         _check_duplicates(pts)
         _check_cell_geometry(pts, cells, check_orientation)
+        if etype.cell == "quad":
+            quad_frame(pts[cells], W)          # raises unless every cell is a parallelogram
 
         kinds = [etype.node_kinds[0]] * len(pts)
         straight = [pts]

@@ -1,0 +1,63 @@
+"""SVK law and its use by the kernels: uniaxial stretch of one element against the analytic stress."""
+import numpy as np
+import pytest
+
+from exudyn_ancf_tri import Mesh, MeshKernels, SaintVenantKirchhoff, transform_coordinates
+from exudyn_ancf_tri.material import to_voigt
+from tests.conftest import affine_map
+
+
+def one_element(name, W=0.01):
+    from exudyn_ancf_tri import element
+    if element(name).cell == "quad":
+        return Mesh.from_arrays([[0, 0], [0.1, 0], [0.1, 0.06], [0, 0.06]], [[0, 1, 2, 3]], name, W)
+    return Mesh.from_arrays([[0, 0], [0.1, 0], [0.03, 0.08]], [[0, 1, 2]], name, W)
+
+
+@pytest.mark.parametrize("stretch", [1.2, 0.8])
+def test_uniaxial_stretch_matches_analytic_svk(element_name, steel, stretch):
+    """F = diag(l, lt, lt) with lt chosen for zero lateral stress: S_xx = E * E_xx exactly."""
+    mesh = one_element(element_name)
+    kern = MeshKernels(mesh, steel)
+    Exx = 0.5 * (stretch**2 - 1)
+    lt = np.sqrt(1 - 2 * steel.poisson_ratio * Exx)     # SVK is linear in E: E_yy = -nu E_xx
+    F = np.diag([stretch, lt, lt])
+    q = transform_coordinates(mesh, mesh.q0, *affine_map(F, [0, 0, 0]))
+    S = kern.material.stress(0.5 * (np.einsum("eqki,eqkj->eqij", *(2 * [kern.deformation_gradient(q)])) - np.eye(3)))
+    expected = np.zeros((3, 3))
+    expected[0, 0] = steel.youngs_modulus * Exx
+    np.testing.assert_allclose(S, np.broadcast_to(expected, S.shape), atol=1e-9 * abs(expected[0, 0]))
+    # generalized force by virtual work of a uniform virtual stretch dF = e_x e_x^T:
+    # Q . dq = -int P : dF dV = -V F_xx S_xx
+    dq = transform_coordinates(mesh, mesh.q0, *affine_map(np.diag([1.0, 0, 0]), [0, 0, 0]))
+    V = kern.dV.sum()
+    assert kern.elastic_force(q) @ dq == pytest.approx(-V * stretch * expected[0, 0], rel=1e-10)
+    # strain energy = V psi
+    assert kern.strain_energy(q) == pytest.approx(V * 0.5 * steel.youngs_modulus * Exx**2, rel=1e-10)
+
+
+def test_svk_tangent_is_stress_derivative(steel):
+    rng = np.random.default_rng(2)
+    E = rng.standard_normal((3, 3)) * 0.1
+    E = 0.5 * (E + E.T)
+    dE = rng.standard_normal((3, 3))
+    dE = 0.5 * (dE + dE.T)
+    h = 1e-6
+    dS = (steel.stress(E + h * dE) - steel.stress(E - h * dE)) / (2 * h)
+    dE_voigt = to_voigt(dE) * np.array([1, 1, 1, 2, 2, 2])    # engineering shears
+    np.testing.assert_allclose(to_voigt(dS), steel.tangent_voigt() @ dE_voigt, rtol=1e-8)
+    dpsi = (steel.energy_density(E + h * dE) - steel.energy_density(E - h * dE)) / (2 * h)
+    assert dpsi == pytest.approx(np.sum(steel.stress(E) * dE), rel=1e-8)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(youngs_modulus=0.0, poisson_ratio=0.3, density=1.0), "youngs_modulus must be positive"),
+    (dict(youngs_modulus=-1.0, poisson_ratio=0.3, density=1.0), "youngs_modulus must be positive"),
+    (dict(youngs_modulus=1.0, poisson_ratio=0.3, density=0.0), "density must be positive"),
+    (dict(youngs_modulus=1.0, poisson_ratio=0.5, density=1.0), r"poisson_ratio must lie in \(-1, 0.5\)"),
+    (dict(youngs_modulus=1.0, poisson_ratio=-1.0, density=1.0), r"poisson_ratio must lie in \(-1, 0.5\)"),
+    (dict(youngs_modulus=np.nan, poisson_ratio=0.3, density=1.0), "youngs_modulus"),
+])
+def test_bad_material_parameters(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        SaintVenantKirchhoff(**kwargs)

@@ -1,0 +1,113 @@
+"""Mesh generators, automatic extra nodes, curved references and input checks."""
+import numpy as np
+import pytest
+
+from exudyn_ancf_tri import (Mesh, MeshKernels, cylindrical_panel, plate, rectangle_triangulation,
+                             spherical_cap, twisted_plate)
+
+
+@pytest.mark.parametrize("nm", [1, 3])
+def test_macro_element_counts(nm):
+    pts, tris = rectangle_triangulation(1.0, 1.0, nm, nm, "symmetric")
+    assert len(tris) == 8 * nm**2 and len(pts) == (2 * nm + 1) ** 2
+    pts, tris = rectangle_triangulation(1.0, 1.0, nm, nm, "asymmetric")
+    assert len(tris) == 2 * nm**2 and len(pts) == (nm + 1) ** 2
+
+
+def test_extra_nodes_added():
+    snq = plate("SNQ", 1, 1, 0.1, nm=2, pattern="symmetric")        # 32 triangles, 25 corners
+    assert snq.n_corner_nodes == 25
+    # one mid-side node per unique edge: (3 * 32 + 16 boundary edges) / 2 = 56
+    assert snq.n_nodes - 25 == 56
+    mid = snq.straight[snq.connectivity[:, 3]]
+    np.testing.assert_allclose(mid, snq.straight[snq.connectivity[:, :2]].mean(1))
+    fn = plate("FNMC", 1, 1, 0.1, nm=2, pattern="symmetric")
+    assert fn.n_nodes == 25 + 32 and fn.n_coordinates == 25 * 12 + 32 * 3
+    np.testing.assert_allclose(fn.straight[25:], fn.straight[fn.connectivity[:, :3]].mean(1))
+
+
+def test_coordinate_layout():
+    m = plate("TN1", 1, 1, 0.1, nm=1, pattern="asymmetric")
+    assert m.coordinate_index(2, "r_z", "x") == 2 * 12 + 9
+    k = m.node_at([1, 1, 0])
+    np.testing.assert_array_equal(m.q0[m.node_coordinates(k)], [1, 1, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1])
+    with pytest.raises(ValueError, match="no node at"):
+        m.node_at([0.5, 0.3, 0])
+
+
+@pytest.mark.parametrize("surface", [cylindrical_panel(0.8), twisted_plate(1.5), spherical_cap(2.0, (0.5, 0.5))],
+                         ids=["cylinder", "twisted", "sphere"])
+@pytest.mark.parametrize("name", ["FNMC", "TN1", "TN2", "SNQ", "RECT"])
+def test_curved_reference_is_stress_free(surface, name, steel):
+    """Sec. 7.2: only the reference coordinates change; J = Je J0^-1 makes it stress free."""
+    mesh = plate(name, 1.0, 1.0, 0.05, nm=2, pattern="symmetric", reference=surface)
+    kern = MeshKernels(mesh, steel)
+    F = kern.deformation_gradient(mesh.q0)
+    np.testing.assert_allclose(F, np.broadcast_to(np.eye(3), F.shape), atol=1e-12)
+    assert np.abs(kern.elastic_force(mesh.q0)).max() < 1e-6      # N, with E = 2.1e9
+    # and the shell really is curved: positions follow the map at the nodes
+    X, _, _ = surface(mesh.straight[:, :2])
+    np.testing.assert_allclose(mesh.positions(mesh.q0), X, atol=1e-15)
+
+
+def test_cylinder_volume_converges(steel):
+    """A quarter-turn cylindrical panel carries its true volume in the limit. The ANCF
+    elements interpolate r_z (hence the normal) linearly in-plane (s4 = xi chi), so
+    |J0| and the volume converge as h^2; SNQ's quadratic normal field gives h^4."""
+    R, W, length = 1.0, 0.02, np.pi / 2
+    exact = steel.density * length * 0.5 * W
+    def error(name, nm):
+        mesh = plate(name, length, 0.5, W, nm=nm, pattern="symmetric", reference=cylindrical_panel(R))
+        return abs(MeshKernels(mesh, steel).mass_properties()["mass"] / exact - 1)
+    for name, order in (("FNMC", 2), ("TN2", 2), ("SNQ", 4)):
+        errs = [error(name, nm) for nm in (2, 4)]
+        rate = np.log(errs[0] / errs[1]) / np.log(2)
+        assert rate == pytest.approx(order, abs=0.15), (name, errs)
+    assert error("FNMC", 4) < 4e-3
+
+
+@pytest.mark.parametrize("points, cells, message", [
+    ([[0, 0], [1, 0], [2, 0]], [[0, 1, 2]], "zero area"),
+    ([[0, 0], [1, 0], [0, 1]], [[0, 2, 1]], r"ordered clockwise .* e\.g\. \[1, 2, 0\]"),
+    ([[0, 0], [1, 0], [0, 1], [5, 5]], [[0, 1, 2]], r"node\(s\) \[3\] are not referenced"),
+    ([[0, 0], [1, 0], [0, 1], [1, 0]], [[0, 1, 2], [3, 2, 1]], r"duplicated nodes \[1, 3\]"),
+    ([[0, 0], [1, 0], [0, np.inf]], [[0, 1, 2]], "non-finite"),
+    ([[0, 0], [1, 0], [0, 1]], [[0, 1, 3]], "outside"),
+    ([[0, 0], [1, 0], [0, 1]], [[0, 1]], r"cells of shape \(E, 3\)"),
+    ([0, 0, 1], [[0, 1, 2]], r"shape \(N, 2\) or \(N, 3\)"),
+    ([[0, 0], [1, 0], [0, 1]], [[0, 1, 1]], "repeat a node"),
+])
+def test_bad_meshes_are_rejected_with_reason(points, cells, message):
+    with pytest.raises(ValueError, match=message):
+        Mesh.from_arrays(points, cells, "TN1", 0.01)
+
+
+def test_inconsistent_orientation_in_3d():
+    pts = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 1]]
+    with pytest.raises(ValueError, match="inconsistently oriented"):
+        Mesh.from_arrays(pts, [[0, 1, 2], [1, 2, 3]], "TN1", 0.01)
+    Mesh.from_arrays(pts, [[0, 1, 2], [2, 1, 3]], "TN1", 0.01)     # consistent: fine
+
+
+@pytest.mark.parametrize("thickness", [0.0, -0.1, np.nan])
+def test_bad_thickness(thickness):
+    with pytest.raises(ValueError, match="thickness must be positive"):
+        plate("FNMC", 1, 1, thickness)
+
+
+def test_bad_generators_and_shapes(steel):
+    with pytest.raises(ValueError, match="pattern must be"):
+        rectangle_triangulation(1, 1, 2, 2, "diagonal")
+    with pytest.raises(ValueError, match="nx must be a positive integer"):
+        rectangle_triangulation(1, 1, 0, 2)
+    with pytest.raises(ValueError, match="length must be positive"):
+        plate("TN2", -1, 1, 0.1)
+    with pytest.raises(ValueError, match="not parallelograms"):
+        Mesh.from_arrays([[0, 0], [1, 0], [1.3, 1], [0, 1]], [[0, 1, 2, 3]], "RECT", 0.1)
+    kern = MeshKernels(plate("TN2", 1, 1, 0.1), steel)
+    with pytest.raises(ValueError, match="acceleration must have shape"):
+        kern.body_force([0, -9.81])
+    with pytest.raises(ValueError, match=r"points must have shape \(1, 4\)"):
+        kern.strain_at(kern.mesh.q0, [0], [[0.3, 0.3, 0.4]])
+    with pytest.raises(IndexError):
+        kern.elastic_force(np.zeros(5))
