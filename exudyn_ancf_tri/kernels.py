@@ -27,6 +27,12 @@ from .mesh import Mesh
 from .quadrature import Rule
 
 
+# Voigt axes (xx, yy, zz, yz, xz, xy): first and second index, and the factor 1/2 on normals
+_VI = np.array([i for i, _ in VOIGT])
+_VJ = np.array([j for _, j in VOIGT])
+_VHALF = np.array([0.5, 0.5, 0.5, 1.0, 1.0, 1.0])
+
+
 class ElementInversionError(FloatingPointError):
     """det F <= 0 (or a non-finite state) at a quadrature point; names where."""
 
@@ -94,6 +100,9 @@ class MeshKernels:
         self.N = N
         self.dV = self.rule.weights[None] * self.volume[:, None] * det0     # (E, Q)
         self._C = material.tangent_voigt()
+        # gradients in the layouts the tangent wants: (E, A, Q, 3) and picked Voigt axes (E, A, Q, 6)
+        self._Gt = np.ascontiguousarray(self.G.transpose(0, 2, 1, 3))
+        self._GI, self._GJ = self._Gt[..., _VI], self._Gt[..., _VJ]
         self._pattern()
 
     # ------------------------------------------------------------ helpers
@@ -195,22 +204,20 @@ class MeshKernels:
         F = self.deformation_gradient(q)                                   # (E, Q, 3, 3)
         E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
         S = self.material.stress(E)                                         # (E, Q, 3, 3)
-        G, dV = self.G, self.dV
-        # dE/dx_(a,i) in Voigt form (engineering shears): (E, Q, A, 3, 6)
-        FG = np.einsum("eqiI,eqaJ->eqaiIJ", F, G)
-        B = np.stack([FG[..., I, J] + FG[..., J, I] if I != J else FG[..., I, I]
-                      for I, J in VOIGT], axis=-1)
-        nE, nQ, m = self.nE, dV.shape[1], 3 * self.nA
-        Bt = B.reshape(nE, nQ, m, 6)
-        force = -np.einsum("eqmv,eqv->em", Bt, to_voigt(S) * dV[..., None]).reshape(nE, self.nA, 3)
-        CB = (Bt @ self._C) * dV[..., None, None]                          # (E, Q, 3A, 6)
-        Bt = Bt.transpose(0, 2, 1, 3).reshape(nE, m, nQ * 6)
-        CB = CB.transpose(0, 2, 1, 3).reshape(nE, m, nQ * 6)
-        Kmat = Bt @ CB.transpose(0, 2, 1)                                  # (E, 3A, 3A)
-        SG = np.einsum("eqIJ,eqbJ->eqbI", S * dV[..., None, None], G)      # (E, Q, A, 3)
-        Kgeo = np.einsum("eqaI,eqbI->eab", G, SG)                          # (E, A, A)
-        K = Kmat + self._expand(Kgeo)
-        return self._scatter(force), self._assemble(K)
+        nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
+        # B = dE_voigt/dx_(a,i) (engineering shears), laid out (E, A, i, Q, v) so that
+        # (E, 3A, 6Q) is a free reshape: B = (F_iI G_aJ + F_iJ G_aI) * (1/2 on normals)
+        FI = (F[..., _VI] * _VHALF).transpose(0, 2, 1, 3)[:, None]          # (E, 1, 3, Q, 6)
+        FJ = (F[..., _VJ] * _VHALF).transpose(0, 2, 1, 3)[:, None]
+        B = FI * self._GJ[:, :, None] + FJ * self._GI[:, :, None]          # (E, A, 3, Q, 6)
+        Sv = to_voigt(S) * self.dV[..., None]                               # (E, Q, 6)
+        force = -np.einsum("eaiqv,eqv->eai", B, Sv)
+        B = B.reshape(nE, 3 * nA, nQ * 6)
+        CB = ((B.reshape(nE, 3 * nA, nQ, 6) @ self._C) * self.dV[:, None, :, None]).reshape(B.shape)
+        Kmat = B @ CB.transpose(0, 2, 1)                                    # (E, 3A, 3A)
+        SG = np.einsum("eqIJ,eaqJ->eaqI", S * self.dV[..., None, None], self._Gt)   # (E, A, Q, 3)
+        Kgeo = self._Gt.reshape(nE, nA, nQ * 3) @ SG.reshape(nE, nA, nQ * 3).transpose(0, 2, 1)
+        return self._scatter(force), self._assemble(Kmat + self._expand(Kgeo))
 
     def tangent_stiffness(self, q) -> sp.csr_matrix:
         """K(q) = -dQ_s/dq, symmetric csr (n, n) with a fixed pattern [N/m]."""

@@ -118,3 +118,21 @@ def test_locate_centre_of_symmetric_macro_element(steel):
     assert len(hits) == 8      # the centre node is shared by all 8 triangles
     x = kern.position_at(kern.mesh.q0, [h[0] for h in hits], [h[1] for h in hits])
     np.testing.assert_allclose(x, np.tile([0.05, 0.05, 0], (8, 1)), atol=1e-15)
+
+
+@pytest.mark.parametrize("name, continuous", [("FNMC", True), ("TN1", True), ("TN2", True),
+                                               ("TNL", False), ("SNQ", False)])
+def test_strain_continuity_at_shared_nodes(name, continuous, steel):
+    """Sec. 9.4: the ANCF triangles carry the full gradient at the nodes, so every element
+    meeting at a corner node gives the same strain there; TNL/SNQ do not."""
+    mesh = plate(name, **PLATE_91, nm=1, pattern="symmetric")
+    kern = MeshKernels(mesh, steel)
+    q = transform_coordinates(mesh, mesh.q0, *large_deformation(0.1))
+    E = kern.nodal_strain(q)                                  # (8, nodes, 3, 3)
+    centre = mesh.node_at([0.05, 0.05, 0])
+    at_centre = E[np.nonzero(mesh.connectivity == centre)]    # 8 values, one per element
+    spread = np.abs(at_centre - at_centre.mean(0)).max() / np.abs(at_centre).max()
+    if continuous:
+        assert spread < 1e-12
+    else:
+        assert spread > 1e-3
