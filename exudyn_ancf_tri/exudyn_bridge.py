@@ -1,0 +1,385 @@
+"""The Exudyn bridge: a plate mesh as one Exudyn body. The only module importing exudyn.
+
+Each mesh node becomes a ``NodePoint`` (its position r, so that Exudyn's markers,
+joints and sensors reach it) followed, for nodes with gradients, by a
+``NodeGenericODE2`` holding r_x, r_y, r_z (9 coordinates) or the director slope
+r_z (3). One ``ObjectGenericODE2`` per mesh carries the constant sparse mass
+matrix, a force callback (elastic + gravity, one vectorized kernel call) and an
+analytic sparse jacobian callback honouring Exudyn's factors, so that
+GeneralizedAlpha, SolveStatic and ComputeODE2Eigenvalues run without numerical
+differentiation.
+
+Exudyn passes displacements from the reference to the callbacks; the body adds
+its reference coordinates. Nodes listed in ``pinned`` get a ``NodePointGround``
+instead of a ``NodePoint``: their positions leave the model (the paper's
+elimination of the fixed coordinates at preprocessing), which is exact and is
+the route that Exudyn's explicit solvers handle correctly.
+
+Example::
+
+    import exudyn as exu
+    from exudyn_ancf_tri import plate, SaintVenantKirchhoff
+    from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
+
+    SC = exu.SystemContainer(); mbs = SC.AddSystem()
+    mesh = plate("FNMC", 1.0, 1.0, 0.1, nm=2)
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e6, 0.27, 7860), gravity=[0, 0, -9.81])
+    body.add_revolute_support([0, 0, 0], [0, 1, 0])           # spherical joints at A1, A2
+    sB = body.add_position_sensor([1, 0, 0])
+    mbs.Assemble()
+    solve_dynamic(mbs, default_settings(end_time=0.2, step=1e-3))
+    tip = mbs.GetSensorStoredData(sB)                          # t, x, y, z per step
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import exudyn as exu
+import exudyn.itemInterface as ei
+import numpy as np
+import scipy.sparse as sp
+
+from .elements.base import NODE_VECTORS
+from .kernels import ElementInversionError, MeshKernels
+from .mesh import Mesh
+
+EXPLICIT_SOLVERS = {getattr(exu.DynamicSolverType, name) for name in
+                    ("ExplicitEuler", "ExplicitMidpoint", "RK33", "RK44", "RK67", "ODE23", "DOPRI5", "DVERK6")
+                    if hasattr(exu.DynamicSolverType, name)}
+
+
+@dataclass
+class CallbackTimes:
+    """Wall time [s] and counts of the force and jacobian callbacks (for benchmarks)."""
+    force: float = 0.0
+    jacobian: float = 0.0
+    n_force: int = 0
+    n_jacobian: int = 0
+
+
+@dataclass
+class PlateBody:
+    """A mesh living in an Exudyn ``mbs``; returned by :func:`add_plate`.
+
+    Attributes: ``object_number`` (the ObjectGenericODE2), ``point_nodes`` (N,
+    Exudyn node of each mesh node's position; a NodePointGround where pinned),
+    ``gradient_nodes`` (N, NodeGenericODE2 or None), ``kernels``
+    (:class:`~exudyn_ancf_tri.kernels.MeshKernels`), ``active`` (indices of the
+    mesh coordinates Exudyn integrates), ``q_ref`` (n,) reference coordinates.
+    """
+    mbs: exu.MainSystem
+    mesh: Mesh
+    kernels: MeshKernels
+    gravity_force: np.ndarray
+    q_ref: np.ndarray
+    active: np.ndarray
+    object_number: int = -1
+    point_nodes: list = field(default_factory=list)
+    gradient_nodes: list = field(default_factory=list)
+    times: CallbackTimes = field(default_factory=CallbackTimes)
+    _local_point_index: dict = field(default_factory=dict)
+    _ltg: np.ndarray | None = None
+
+    # ------------------------------------------------------------ state
+    @property
+    def all_active(self) -> bool:
+        return len(self.active) == self.mesh.n_coordinates
+
+    def full_coordinates(self, displacement) -> np.ndarray:
+        """Absolute mesh coordinates (n,) from Exudyn's displacement vector of the active ones."""
+        q = self.q_ref.copy()
+        q[self.active] += np.asarray(displacement, float)
+        return q
+
+    def coordinates(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
+        """Current absolute mesh coordinates q (n,) read from the ``mbs`` [m, -]."""
+        return self.full_coordinates(self._ode2(self.mbs.systemData.GetODE2Coordinates(configuration)))
+
+    def velocities(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
+        """Mesh coordinate velocities (n,), zero on pinned coordinates."""
+        v = np.zeros(self.mesh.n_coordinates)
+        v[self.active] = self._ode2(self.mbs.systemData.GetODE2Coordinates_t(configuration))
+        return v
+
+    def _ode2(self, values) -> np.ndarray:
+        if self._ltg is None:
+            self._ltg = np.asarray(self.mbs.systemData.GetObjectLTGODE2(self.object_number), int)
+        return np.asarray(values)[self._ltg]
+
+    def energies(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
+        """[kinetic, gravity potential (zero at the reference), strain] [J]."""
+        q, v = self.coordinates(configuration), self.velocities(configuration)
+        kinetic = 0.5 * v @ (self.kernels.mass_matrix() @ v)
+        return np.array([kinetic, -self.gravity_force @ (q - self.mesh.q0), self.kernels.strain_energy(q)])
+
+    def mass_properties(self) -> dict:
+        """Mass [kg], centre of mass [m] and inertia about it [kg m^2] of the reference."""
+        return self.kernels.mass_properties()
+
+    # ------------------------------------------------------------ markers
+    def node_at(self, point) -> int:
+        return self.mesh.node_at(point)
+
+    def marker(self, point) -> int:
+        """Position marker at ``point`` (3,) of the straight mesh.
+
+        At a mesh node: ``MarkerNodePosition`` on its NodePoint (exact). Elsewhere: a
+        ``MarkerSuperElementPosition`` weighting the enclosing element's corner
+        NodePoints with the point's linear (barycentric) coordinates: exact for
+        the reference and for rigid motion, an approximation of the cubic field
+        under deformation; put a node at a point that needs an exact joint.
+        """
+        try:
+            node = self.mesh.node_at(point)
+            return self.mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=self.point_nodes[node]))
+        except ValueError:
+            pass
+        e, p = self.kernels.locate(point)[0]
+        corners = self.mesh.connectivity[e, :self.mesh.element.n_corners()]
+        if self.mesh.element.cell == "triangle":
+            w = p[:3]
+        else:
+            u, v = p[0], p[1]
+            w = np.array([(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v])
+        if any(self.pinned_node(k) for k in corners):
+            raise ValueError(f"point {list(point)} lies next to a pinned node; Exudyn's weighted "
+                             "markers cannot use ground nodes")
+        local = [self._local_point_index[k] for k in corners]
+        return self.mbs.AddMarker(ei.MarkerSuperElementPosition(
+            bodyNumber=self.object_number, meshNodeNumbers=local, weightingFactors=list(w)))
+
+    def pinned_node(self, node: int) -> bool:
+        return not np.isin(3 * self.mesh.offsets[node], self.active)
+
+    # ------------------------------------------------------------ joints
+    def add_spherical_joint(self, point, body=None, local_position=None) -> int:
+        """Spherical joint between the plate at ``point`` and ground (``body=None``) or a
+        rigid ``body`` at ``local_position`` (default: the point's current location in
+        the body frame at the reference). Returns the joint's ObjectIndex."""
+        m_plate = self.marker(point)
+        if body is None:
+            pos = np.asarray(point, float)
+            g = self.mbs.AddObject(ei.ObjectGround(referencePosition=list(pos)))
+            m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=g))
+        else:
+            if local_position is None:
+                node = self.mbs.GetObject(body)["nodeNumber"]
+                ref = np.asarray(self.mbs.GetNodeParameter(node, "referenceCoordinates"))[:3]
+                local_position = np.asarray(point, float) - ref   # body frame = global at reference
+            m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body, localPosition=list(local_position)))
+        return self.mbs.AddObject(ei.ObjectJointSpherical(markerNumbers=[m_other, m_plate]))
+
+    def add_revolute_support(self, a1, a2, body=None) -> list[int]:
+        """The paper's revolute-type support (Sec. 9.1): spherical joints at A1 and A2,
+        to ground or to a rigid ``body``. Returns the two joints."""
+        return [self.add_spherical_joint(a1, body), self.add_spherical_joint(a2, body)]
+
+    # ------------------------------------------------------------ sensors
+    def _locate_points(self, point, chi, average):
+        hits = self.kernels.locate(point, chi=chi)
+        if not average:
+            hits = hits[:1]
+        return np.array([h[0] for h in hits]), np.array([h[1] for h in hits])
+
+    def add_position_sensor(self, point, chi: float = 0.0) -> int:
+        """Sensor of the current position of a material point [m], stored every output step.
+        A node on the mid-surface uses Exudyn's SensorNode; other points evaluate the
+        element's field exactly."""
+        if chi == 0.0:
+            try:
+                node = self.mesh.node_at(point)
+                return self.mbs.AddSensor(ei.SensorNode(nodeNumber=self.point_nodes[node], storeInternal=True,
+                                                        outputVariableType=exu.OutputVariableType.Position))
+            except ValueError:
+                pass
+        el, pts = self._locate_points(point, chi, average=False)
+
+        def position(mbs, t, sensorNumbers, factors, configuration):
+            return list(self.kernels.position_at(self.coordinates(configuration), el, pts)[0])
+        return self._user_sensor(position)
+
+    def add_strain_sensor(self, point, chi: float = 0.0, quantity: str = "strain", average: bool = True) -> int:
+        """Sensor of Green-Lagrange strain (or 2nd Piola-Kirchhoff stress [Pa] with
+        ``quantity="stress"``) at a material point, as [xx, yy, zz, yz, xz, xy] tensor
+        components. ``average``: mean over all elements containing the point (the same
+        for ANCF elements, which are continuous there; TNL/SNQ are not)."""
+        if quantity not in ("strain", "stress"):
+            raise ValueError(f"quantity must be 'strain' or 'stress', got {quantity!r}")
+        el, pts = self._locate_points(point, chi, average)
+        from .material import to_voigt
+        fn = self.kernels.strain_at if quantity == "strain" else self.kernels.stress_at
+
+        def sensor(mbs, t, sensorNumbers, factors, configuration):
+            return list(to_voigt(fn(self.coordinates(configuration), el, pts)).mean(axis=0))
+        return self._user_sensor(sensor)
+
+    def add_energy_sensor(self) -> int:
+        """Sensor of [kinetic, gravity potential, strain] energy [J] of this body."""
+        return self._user_sensor(lambda mbs, t, s, f, configuration: list(self.energies(configuration)))
+
+    def _user_sensor(self, fn) -> int:
+        return self.mbs.AddSensor(ei.SensorUserFunction(sensorNumbers=[], factors=[], sensorUserFunction=fn,
+                                                        storeInternal=True, writeToFile=False))
+
+    # ------------------------------------------------------------ callbacks
+    def _force(self, mbs, t, itemNumber, q, q_t):
+        import time
+        t0 = time.perf_counter()
+        q_abs = self.full_coordinates(q)
+        try:
+            f = self.kernels.elastic_force(q_abs)
+        except ElementInversionError as e:
+            raise ElementInversionError(f"at t = {t:.6g} s: {e}", e.element, e.point, e.det) from None
+        f += self.gravity_force
+        if not np.all(np.isfinite(f)):
+            bad = int(np.flatnonzero(~np.isfinite(f))[0])
+            raise FloatingPointError(f"at t = {t:.6g} s: non-finite generalized force at mesh coordinate {bad}")
+        self.times.force += time.perf_counter() - t0
+        self.times.n_force += 1
+        return f if self.all_active else f[self.active]
+
+    def _jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
+        import time
+        t0 = time.perf_counter()
+        K = self.kernels.tangent_stiffness(self.full_coordinates(q))
+        if not self.all_active:
+            K = K[self.active][:, self.active]
+        self.times.jacobian += time.perf_counter() - t0
+        self.times.n_jacobian += 1
+        return K * fODE2          # fODE2 (-df/dq); no velocity dependence
+
+
+def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), rule=None,
+              color=(0.2, 0.5, 0.9, 1.0), show_nodes: bool = False) -> PlateBody:
+    """Add ``mesh`` to ``mbs`` as Exudyn nodes and one ObjectGenericODE2.
+
+    mesh:     :class:`~exudyn_ancf_tri.mesh.Mesh` (any element type)
+    material: e.g. :class:`~exudyn_ancf_tri.material.SaintVenantKirchhoff`
+    gravity:  uniform acceleration (3,) [m/s^2], applied as a consistent body force
+    pinned:   points (3,) whose node positions are fixed to ground by elimination
+              (exact; needed for explicit solvers, optional otherwise)
+    rule:     quadrature rule, default the element's
+    Returns a :class:`PlateBody` with the node and object numbers.
+    """
+    kernels = MeshKernels(mesh, material, rule)
+    n = mesh.n_coordinates
+    pinned_nodes = sorted({mesh.node_at(p) for p in pinned})
+    fixed = np.zeros(n, bool)
+    for k in pinned_nodes:
+        fixed[3 * mesh.offsets[k]: 3 * mesh.offsets[k] + 3] = True
+    active = np.flatnonzero(~fixed)
+    body = PlateBody(mbs, mesh, kernels, kernels.body_force(gravity), mesh.q0.copy(), active)
+    node_numbers, local = [], {}
+    for k, kind in enumerate(mesh.node_kinds):
+        sl = mesh.node_coordinates(k)
+        ref = mesh.q0[sl]
+        if k in pinned_nodes:
+            nP = mbs.AddNode(ei.NodePointGround(referenceCoordinates=list(ref[:3])))
+        else:
+            local[k] = len(node_numbers)
+            nP = mbs.AddNode(ei.NodePoint(referenceCoordinates=list(ref[:3])))
+        node_numbers.append(nP)
+        body.point_nodes.append(nP)
+        if len(NODE_VECTORS[kind]) > 1:
+            nG = mbs.AddNode(ei.NodeGenericODE2(numberOfODE2Coordinates=len(ref) - 3,
+                                                referenceCoordinates=list(ref[3:]),
+                                                initialCoordinates=[0.0] * (len(ref) - 3),
+                                                initialCoordinates_t=[0.0] * (len(ref) - 3)))
+            node_numbers.append(nG)
+            body.gradient_nodes.append(nG)
+        else:
+            body.gradient_nodes.append(None)
+    # local index (into nodeNumbers) of every NodePoint, for markers and the drawing
+    body._local_point_index = {k: node_numbers.index(body.point_nodes[k]) for k in range(mesh.n_nodes)}
+    M = kernels.mass_matrix()
+    if len(active) < n:
+        M = M[active][:, active]
+    body.object_number = mbs.AddObject(ei.ObjectGenericODE2(
+        nodeNumbers=node_numbers,
+        massMatrix=exu.MatrixContainer(sp.csr_matrix(M)),
+        forceUserFunction=body._force,
+        jacobianUserFunction=body._jacobian,
+        visualization=ei.VObjectGenericODE2(triangleMesh=_drawing_triangles(body, pinned_nodes),
+                                            color=list(color), showNodes=show_nodes)))
+    return body
+
+
+def _drawing_triangles(body: PlateBody, pinned_nodes) -> list[list[int]]:
+    """Triangles over NodePoints (local indices) for Exudyn's renderer; quads split in two.
+    Triangles touching a pinned (ground) node are left out of the drawing."""
+    c = body.mesh.connectivity[:, :body.mesh.element.n_corners()]
+    tris = c if c.shape[1] == 3 else np.r_[c[:, [0, 1, 2]], c[:, [0, 2, 3]]]
+    keep = ~np.isin(tris, pinned_nodes).any(axis=1)
+    return [[body._local_point_index[k] for k in t] for t in tris[keep]]
+
+
+# ---------------------------------------------------------------- solving
+def default_settings(end_time: float, step: float, *, spectral_radius: float = 1.0,
+                     solver=exu.DynamicSolverType.GeneralizedAlpha, write_period: float | None = None,
+                     modified_newton: bool = True) -> exu.SimulationSettings:
+    """Simulation settings that suit these bodies: sparse linear solver, no solution
+    file, sensors stored every ``write_period`` (default: every step)."""
+    s = exu.SimulationSettings()
+    s.timeIntegration.endTime = end_time
+    s.timeIntegration.numberOfSteps = int(round(end_time / step))
+    s.timeIntegration.verboseMode = 0
+    s.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
+    s.timeIntegration.newton.useModifiedNewton = modified_newton
+    s.timeIntegration.solverType = solver
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    s.staticSolver.verboseMode = 0
+    s.solution.file.write = False
+    s.solution.sensors.writePeriod = write_period or step
+    s.displayStatistics = False
+    return s
+
+
+def check_explicit_solver(mbs, settings) -> None:
+    """Refuse an explicit solver on a system with constraints (Exudyn's explicit
+    solvers ignore joints and mishandle CoordinateConstraints with a consistent mass
+    matrix). Pin supports with ``add_plate(..., pinned=...)`` instead."""
+    if settings.timeIntegration.solverType not in EXPLICIT_SOLVERS:
+        return
+    constraints = [i for i in range(mbs.systemData.NumberOfObjects())
+                   if any(w in str(mbs.GetObject(i)["objectType"]) for w in ("Joint", "Constraint"))]
+    if constraints:
+        names = sorted({str(mbs.GetObject(i)["objectType"]) for i in constraints})
+        raise ValueError(f"explicit solver {settings.timeIntegration.solverType} with constraint objects "
+                         f"{names} (objects {constraints[:5]}): Exudyn's explicit solvers ignore joints and "
+                         "give wrong answers for coordinate constraints with a consistent mass matrix. "
+                         "Use an implicit solver, or pin supports by elimination: add_plate(..., pinned=[...]).")
+
+
+def _root_cause(exc: BaseException) -> BaseException:
+    """The first element-inversion or non-finite-force error in the exception chain, else exc."""
+    seen = exc
+    while seen is not None:
+        if isinstance(seen, (ElementInversionError, FloatingPointError)):
+            return seen
+        seen = seen.__cause__ or seen.__context__
+    return exc
+
+
+def solve_dynamic(mbs, settings, **kwargs) -> bool:
+    """``mbs.SolveDynamic`` with the checks these bodies need: refuses explicit solvers
+    on constrained systems, and re-raises an element inversion or non-finite force from
+    inside a callback as the original error (element, point and time in its message)."""
+    check_explicit_solver(mbs, settings)
+    try:
+        return mbs.SolveDynamic(settings, **kwargs)
+    except Exception as exc:          # exudyn wraps callback errors in its ModelError
+        cause = _root_cause(exc)
+        if isinstance(cause, (ElementInversionError, FloatingPointError)) and cause is not exc:
+            raise cause from None
+        raise
+
+
+def solve_static(mbs, settings, **kwargs) -> bool:
+    """``mbs.SolveStatic`` with the same error translation as :func:`solve_dynamic`."""
+    try:
+        return mbs.SolveStatic(settings, **kwargs)
+    except Exception as exc:
+        cause = _root_cause(exc)
+        if isinstance(cause, (ElementInversionError, FloatingPointError)) and cause is not exc:
+            raise cause from None
+        raise

@@ -1,0 +1,147 @@
+"""Shared options, runs and outputs of the pendulum models (not part of the package).
+
+Geometry (the paper's figures are lost; the project's definition): plate
+0 <= x <= L, 0 <= y <= H, mid-surface z = 0, horizontal and at rest at t = 0,
+gravity -z; supports A1 = (0, 0, 0), A2 = (0, H, 0); tip B = (L, 0, 0);
+centre C = (L/2, H/2, 0).
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from exudyn_ancf_tri import SaintVenantKirchhoff, plate
+from exudyn_ancf_tri.results import write_json
+
+GRAVITY = (0.0, 0.0, -9.81)
+# Sec. 9.3 flexible pendulum
+SEC93 = dict(length=1.0, width=1.0, thickness=0.1, youngs_modulus=2.1e6, poisson=0.27, density=7860.0)
+# Sec. 9.1 stiff pendulum
+SEC91 = dict(length=0.1, width=0.1, thickness=0.01, youngs_modulus=2.1e9, poisson=0.27, density=7860.0)
+
+
+def points(args) -> dict:
+    L, H = args.length, args.width
+    return {"A1": (0.0, 0.0, 0.0), "A2": (0.0, H, 0.0), "B": (L, 0.0, 0.0), "C": (L / 2, H / 2, 0.0)}
+
+
+def parser(description: str, **defaults) -> argparse.ArgumentParser:
+    """The options every model shares; ``defaults`` override the Sec. 9.3 values."""
+    d = dict(SEC93, element="FNMC", pattern="symmetric", nm=4, end_time=1.0, step=1e-3,
+             spectral_radius=0.9)
+    d.update(defaults)
+    ap = argparse.ArgumentParser(description=description,
+                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap.add_argument("--element", default=d["element"], help="FNMC, TN1, TN2, TNL, SNQ or RECT")
+    ap.add_argument("--pattern", default=d["pattern"], choices=["symmetric", "asymmetric"])
+    ap.add_argument("--nm", type=int, default=d["nm"], help="macro-elements per side (RECT: elements per side)")
+    ap.add_argument("--length", type=float, default=d["length"], help="L [m]")
+    ap.add_argument("--width", type=float, default=d["width"], help="H [m]")
+    ap.add_argument("--thickness", type=float, default=d["thickness"], help="W [m]")
+    ap.add_argument("--youngs-modulus", type=float, default=d["youngs_modulus"], help="E [Pa]")
+    ap.add_argument("--poisson", type=float, default=d["poisson"], help="nu [-]")
+    ap.add_argument("--density", type=float, default=d["density"], help="rho [kg/m^3]")
+    ap.add_argument("--end-time", type=float, default=d["end_time"], help="T [s]")
+    ap.add_argument("--step", type=float, default=d["step"], help="time step h [s]")
+    ap.add_argument("--spectral-radius", type=float, default=d["spectral_radius"],
+                    help="generalized-alpha rho_inf (1: no numerical damping)")
+    ap.add_argument("--solver", default="GeneralizedAlpha",
+                    help="Exudyn DynamicSolverType name (explicit ones need pinned supports)")
+    ap.add_argument("--out", default=None, help="results JSON file")
+    ap.add_argument("--plot", default=None, help="figure PNG file")
+    return ap
+
+
+def material(args) -> SaintVenantKirchhoff:
+    return SaintVenantKirchhoff(args.youngs_modulus, args.poisson, args.density)
+
+
+def plate_mesh(args):
+    return plate(args.element, args.length, args.width, args.thickness, nm=args.nm, pattern=args.pattern)
+
+
+@dataclass
+class Run:
+    """What a model hands back: the system and the sensors to record."""
+    mbs: object
+    sensors: dict            # name -> Exudyn sensor index (B, strain_C, energy ...)
+    meta: dict
+
+
+def settings(args):
+    import exudyn as exu
+    from exudyn_ancf_tri.exudyn_bridge import default_settings
+    return default_settings(args.end_time, args.step, spectral_radius=args.spectral_radius,
+                            solver=getattr(exu.DynamicSolverType, args.solver))
+
+
+def simulate(run: Run, args) -> dict:
+    """Solve, then collect the stored sensor data into the results dictionary.
+
+    On failure the data recorded so far are still written (meta.status says why)
+    before the error propagates."""
+    from exudyn_ancf_tri.exudyn_bridge import solve_dynamic
+    t0 = time.perf_counter()
+    status, error = "completed", None
+    try:
+        solve_dynamic(run.mbs, settings(args))
+    except Exception as exc:
+        status, error = f"failed: {exc}", exc
+    results = collect(run, time.perf_counter() - t0, status)
+    if args.out:
+        write_json(args.out, results)
+    if args.plot and len(results["t"]):
+        plot(results, args.plot)
+    if error is not None:
+        raise error
+    return results
+
+
+def collect(run: Run, wall: float, status: str) -> dict:
+    mbs = run.mbs
+    out = {}
+    for name, s in run.sensors.items():
+        data = np.asarray(mbs.GetSensorStoredData(s))
+        if data.ndim == 2 and len(data):
+            out["t"] = data[:, 0]
+            out[name] = data[:, 1:]
+        else:
+            out.setdefault("t", np.zeros(0))
+            out[name] = np.zeros((0, 3))
+    out["meta"] = dict(run.meta, wall_time_s=wall, status=status)
+    return out
+
+
+def plot(results: dict, path: str) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    m = results["meta"]
+    t = np.asarray(results["t"])
+    B = np.asarray(results["B"])
+    fig, ax = plt.subplots(1, 3 if "strain_C" in results else 2, figsize=(13, 3.8))
+    ax[0].plot(t, B[:, 2] - B[0, 2])
+    ax[0].set(xlabel="t [s]", ylabel="vertical displacement of B [m]")
+    if "strain_C" in results:
+        E = np.asarray(results["strain_C"])
+        for k, lab in enumerate(["xx", "yy", "zz"]):
+            ax[1].plot(t, E[:, k], label=f"eps_{lab}")
+        ax[1].set(xlabel="t [s]", ylabel="Green-Lagrange strain at C")
+        ax[1].legend()
+    en = np.asarray(results["energy"])
+    tot = en.sum(axis=1)
+    ax[-1].plot(t, tot - tot[0], label="total - total(0)")
+    ax[-1].set(xlabel="t [s]", ylabel="energy change [J]")
+    ax[-1].legend()
+    fig.suptitle(f"{m.get('model')}: {m.get('element')} {m.get('mesh')}, {m.get('coordinates')} coordinates; "
+                 f"{m.get('solver')} h = {m.get('step')} s, wall {m.get('wall_time_s', 0):.1f} s", fontsize=9)
+    fig.tight_layout()
+    import os, tempfile
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".png")
+    os.close(fd)
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
