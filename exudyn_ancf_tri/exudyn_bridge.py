@@ -169,6 +169,25 @@ class PlateBody:
             m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body, localPosition=list(local_position)))
         return self.mbs.AddObject(ei.ObjectJointSpherical(markerNumbers=[m_other, m_plate]))
 
+    def fix_coordinates(self, coordinates) -> list[int]:
+        """Fix mesh coordinates (global indices, e.g. from ``mesh.coordinate_index``) at their
+        reference values with CoordinateConstraints to a ground node. Returns the constraints.
+        (For explicit solvers pin positions with ``add_plate(..., pinned=...)`` instead.)"""
+        if not hasattr(self, "_ground_node"):
+            self._ground_node = self.mbs.AddNode(ei.NodePointGround())
+            self._ground_coordinate = self.mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=self._ground_node,
+                                                                                 coordinate=0))
+        out = []
+        for c in np.atleast_1d(coordinates):
+            node = int(np.searchsorted(self.mesh.offsets, c // 3, side="right") - 1)
+            local = int(c - 3 * self.mesh.offsets[node])
+            if self.pinned_node(node) and local < 3:
+                continue                                      # already eliminated
+            exu_node, k = (self.point_nodes[node], local) if local < 3 else (self.gradient_nodes[node], local - 3)
+            m = self.mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=exu_node, coordinate=k))
+            out.append(self.mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[self._ground_coordinate, m])))
+        return out
+
     def add_revolute_support(self, a1, a2, body=None) -> list[int]:
         """The paper's revolute-type support (Sec. 9.1): spherical joints at A1 and A2,
         to ground or to a rigid ``body``. Returns the two joints."""
@@ -330,7 +349,6 @@ def default_settings(end_time: float, step: float, *, spectral_radius: float = 1
     s.staticSolver.verboseMode = 0
     s.solution.file.write = False
     s.solution.sensors.writePeriod = write_period or step
-    s.displayStatistics = False
     return s
 
 

@@ -128,7 +128,8 @@ class MeshKernels:
     def _assemble(self, Ke: np.ndarray) -> sp.csr_matrix:
         """Element matrices (E, 3A, 3A) -> global csr (n, n), same pattern every call."""
         data = np.bincount(self._csr_map, Ke.reshape(-1), minlength=self.nnz)
-        return sp.csr_matrix((data, self._indices, self._indptr), shape=(self.n, self.n))
+        # copies: a caller may edit the returned matrix in place (e.g. eliminate_zeros)
+        return sp.csr_matrix((data, self._indices.copy(), self._indptr.copy()), shape=(self.n, self.n))
 
     def _expand(self, Ms: np.ndarray) -> np.ndarray:
         """Scalar element matrices (E, A, A) -> (E, 3A, 3A) = kron(Ms, I3)."""
@@ -139,7 +140,9 @@ class MeshKernels:
         """M = sum_e T^T (int rho S^T S |J0| dV) T (Eq. 43), csr (n, n) [kg]."""
         Ms = np.einsum("eq,eqa,eqb->eab", self.material.density * self.dV, self.N, self.N)
         Ms = 0.5 * (Ms + Ms.transpose(0, 2, 1))      # exactly symmetric, not just to round-off
-        return self._assemble(self._expand(Ms))
+        M = self._assemble(self._expand(Ms))
+        M.eliminate_zeros()                           # the x-y-z couplings are structurally zero
+        return M
 
     def body_force(self, acceleration) -> np.ndarray:
         """Q_e = sum_e T^T int S^T rho g |J0| dV (Eq. 44) for a uniform field g (3,) [m/s^2]."""

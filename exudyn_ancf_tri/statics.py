@@ -11,7 +11,7 @@ import scipy.sparse.linalg as spla
 from .kernels import MeshKernels
 
 
-def solve_static(kernels: MeshKernels, q_start, fixed, load=None, *, tol: float = 1e-12,
+def solve_static(kernels: MeshKernels, q_start, fixed, load=None, *, tol: float = 1e-10,
                  max_iterations: int = 50, load_steps: int = 1) -> tuple[np.ndarray, int]:
     """Equilibrium q (n,) by Newton's method with the analytic tangent.
 
