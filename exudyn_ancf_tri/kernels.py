@@ -33,6 +33,19 @@ _VJ = np.array([j for _, j in VOIGT])
 _VHALF = np.array([0.5, 0.5, 0.5, 1.0, 1.0, 1.0])
 
 
+def det3(A: np.ndarray) -> np.ndarray:
+    """Determinants of stacked 3 x 3 matrices (..., 3, 3), by the explicit formula
+    (several times faster than np.linalg.det's batched LU)."""
+    return (A[..., 0, 0] * (A[..., 1, 1] * A[..., 2, 2] - A[..., 1, 2] * A[..., 2, 1])
+            - A[..., 0, 1] * (A[..., 1, 0] * A[..., 2, 2] - A[..., 1, 2] * A[..., 2, 0])
+            + A[..., 0, 2] * (A[..., 1, 0] * A[..., 2, 1] - A[..., 1, 1] * A[..., 2, 0]))
+
+
+def green_lagrange(F: np.ndarray) -> np.ndarray:
+    """E = (F^T F - I) / 2 for stacked F (..., 3, 3)."""
+    return 0.5 * (F.swapaxes(-1, -2) @ F - np.eye(3))
+
+
 class ElementInversionError(FloatingPointError):
     """det F <= 0 (or a non-finite state) at a quadrature point; names where."""
 
@@ -102,7 +115,8 @@ class MeshKernels:
         self._C = material.tangent_voigt()
         # gradients in the layouts the tangent wants: (E, A, Q, 3) and picked Voigt axes (E, A, Q, 6)
         self._Gt = np.ascontiguousarray(self.G.transpose(0, 2, 1, 3))
-        self._GI, self._GJ = self._Gt[..., _VI], self._Gt[..., _VJ]
+        self._GI = np.ascontiguousarray(self._Gt[..., _VI])
+        self._GJ = np.ascontiguousarray(self._Gt[..., _VJ])
         self._pattern()
 
     # ------------------------------------------------------------ helpers
@@ -171,14 +185,15 @@ class MeshKernels:
     # ------------------------------------------------------------ state
     def deformation_gradient(self, q, check: bool = True) -> np.ndarray:
         """F = Je J0^-1 at every quadrature point (E, Q, 3, 3)."""
-        F = np.einsum("eai,eqaj->eqij", self._element_vectors(q), self.G)
+        x = self._element_vectors(q)                                        # (E, A, 3)
+        F = np.matmul(x.transpose(0, 2, 1)[:, None], self.G)               # (E, Q, 3, 3)
         if check:
             self._check(F)
         return F
 
     def _check(self, F):
         with np.errstate(invalid="ignore"):
-            det = np.linalg.det(F)
+            det = det3(F)
         bad = ~(det > 0)                                     # catches NaN too
         if bad.any():
             e, p = np.argwhere(bad)[0]
@@ -191,34 +206,38 @@ class MeshKernels:
 
     def strain_energy(self, q) -> float:
         """U(q) = int psi(E) |J0| dV [J]."""
-        F = self.deformation_gradient(q)
-        E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
+        E = green_lagrange(self.deformation_gradient(q))
         return float(np.sum(self.dV * self.material.energy_density(E)))
 
     def elastic_force(self, q) -> np.ndarray:
         """Q_s(q) = -dU/dq (Eq. 45), (n,) [N]."""
         F = self.deformation_gradient(q)
-        E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
-        P = np.einsum("eqik,eqkj->eqij", F, self.material.stress(E)) * self.dV[..., None, None]
-        return -self._scatter(np.einsum("eqij,eqaj->eai", P, self.G))
+        E = green_lagrange(F)
+        P = (F @ self.material.stress(E)) * self.dV[..., None, None]       # (E, Q, i, J)
+        nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
+        P2 = P.transpose(0, 2, 1, 3).reshape(nE, 3, nQ * 3)                # (E, i, QJ)
+        return -self._scatter(self._Gt.reshape(nE, nA, nQ * 3) @ P2.transpose(0, 2, 1))
 
     def force_and_tangent(self, q) -> tuple[np.ndarray, sp.csr_matrix]:
         """(Q_s (n,) [N], K = -dQ_s/dq csr (n, n) [N/m]) sharing one pass."""
         F = self.deformation_gradient(q)                                   # (E, Q, 3, 3)
-        E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
-        S = self.material.stress(E)                                         # (E, Q, 3, 3)
+        S = self.material.stress(green_lagrange(F))                                         # (E, Q, 3, 3)
         nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
         # B = dE_voigt/dx_(a,i) (engineering shears), laid out (E, A, i, Q, v) so that
         # (E, 3A, 6Q) is a free reshape: B = (F_iI G_aJ + F_iJ G_aI) * (1/2 on normals)
-        FI = (F[..., _VI] * _VHALF).transpose(0, 2, 1, 3)[:, None]          # (E, 1, 3, Q, 6)
-        FJ = (F[..., _VJ] * _VHALF).transpose(0, 2, 1, 3)[:, None]
-        B = FI * self._GJ[:, :, None] + FJ * self._GI[:, :, None]          # (E, A, 3, Q, 6)
+        FI = np.ascontiguousarray((F[..., _VI] * _VHALF).transpose(0, 2, 1, 3))[:, None]   # (E, 1, 3, Q, 6)
+        FJ = np.ascontiguousarray((F[..., _VJ] * _VHALF).transpose(0, 2, 1, 3))[:, None]
+        B = np.empty((nE, nA, 3, nQ, 6))
+        np.multiply(FI, self._GJ[:, :, None], out=B)
+        B += FJ * self._GI[:, :, None]                                      # (E, A, 3, Q, 6)
         Sv = to_voigt(S) * self.dV[..., None]                               # (E, Q, 6)
-        force = -np.einsum("eaiqv,eqv->eai", B, Sv)
         B = B.reshape(nE, 3 * nA, nQ * 6)
-        CB = ((B.reshape(nE, 3 * nA, nQ, 6) @ self._C) * self.dV[:, None, :, None]).reshape(B.shape)
+        force = -(B @ Sv.reshape(nE, nQ * 6, 1)).reshape(nE, nA, 3)
+        CB = (B.reshape(-1, 6) @ self._C).reshape(nE, 3 * nA, nQ, 6)        # one 2D gemm
+        CB *= self.dV[:, None, :, None]
+        CB = CB.reshape(B.shape)
         Kmat = B @ CB.transpose(0, 2, 1)                                    # (E, 3A, 3A)
-        SG = np.einsum("eqIJ,eaqJ->eaqI", S * self.dV[..., None, None], self._Gt)   # (E, A, Q, 3)
+        SG = ((S * self.dV[..., None, None])[:, None] @ self._Gt[..., None])[..., 0]   # (E, A, Q, 3)
         Kgeo = self._Gt.reshape(nE, nA, nQ * 3) @ SG.reshape(nE, nA, nQ * 3).transpose(0, 2, 1)
         return self._scatter(force), self._assemble(Kmat + self._expand(Kgeo))
 
@@ -258,8 +277,7 @@ class MeshKernels:
         """Green-Lagrange strain (P, 3, 3) at material points (see :meth:`point_gradients`)."""
         _, G = self.point_gradients(elements, points)
         x = self._element_vectors(q)[np.atleast_1d(elements)]
-        F = np.einsum("pai,paj->pij", x, G)
-        return 0.5 * (np.einsum("pki,pkj->pij", F, F) - np.eye(3))
+        return green_lagrange(np.einsum("pai,paj->pij", x, G))
 
     def stress_at(self, q, elements, points) -> np.ndarray:
         """Second Piola-Kirchhoff stress (P, 3, 3) [Pa] at material points."""
