@@ -152,20 +152,27 @@ class PlateBody:
         return not np.isin(3 * self.mesh.offsets[node], self.active)
 
     # ------------------------------------------------------------ joints
+    def reference_position(self, point) -> np.ndarray:
+        """Where the material point at straight position ``point`` sits in the (possibly
+        curved) reference configuration [m]."""
+        e, p = self.kernels.locate(point)[0]
+        return self.kernels.position_at(self.mesh.q0, [e], [p])[0]
+
     def add_spherical_joint(self, point, body=None, local_position=None) -> int:
-        """Spherical joint between the plate at ``point`` and ground (``body=None``) or a
-        rigid ``body`` at ``local_position`` (default: the point's current location in
-        the body frame at the reference). Returns the joint's ObjectIndex."""
+        """Spherical joint between the plate's material point ``point`` (straight mesh
+        coordinates) and ground (``body=None``) or a rigid ``body`` at ``local_position``
+        (default: the point's reference position, in the body frame at its reference).
+        Returns the joint's ObjectIndex."""
         m_plate = self.marker(point)
+        at = self.reference_position(point)
         if body is None:
-            pos = np.asarray(point, float)
-            g = self.mbs.AddObject(ei.ObjectGround(referencePosition=list(pos)))
+            g = self.mbs.AddObject(ei.ObjectGround(referencePosition=list(at)))
             m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=g))
         else:
             if local_position is None:
                 node = self.mbs.GetObject(body)["nodeNumber"]
                 ref = np.asarray(self.mbs.GetNodeParameter(node, "referenceCoordinates"))[:3]
-                local_position = np.asarray(point, float) - ref   # body frame = global at reference
+                local_position = at - ref   # body frame = global at the reference
             m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body, localPosition=list(local_position)))
         return self.mbs.AddObject(ei.ObjectJointSpherical(markerNumbers=[m_other, m_plate]))
 
@@ -194,8 +201,12 @@ class PlateBody:
         return [self.add_spherical_joint(a1, body), self.add_spherical_joint(a2, body)]
 
     # ------------------------------------------------------------ sensors
-    def _locate_points(self, point, chi, average):
+    def _locate_points(self, point, chi, average, element=None):
         hits = self.kernels.locate(point, chi=chi)
+        if element is not None:
+            hits = [h for h in hits if h[0] == element]
+            if not hits:
+                raise ValueError(f"element {element} does not contain point {list(point)}")
         if not average:
             hits = hits[:1]
         return np.array([h[0] for h in hits]), np.array([h[1] for h in hits])
@@ -217,20 +228,26 @@ class PlateBody:
             return list(self.kernels.position_at(self.coordinates(configuration), el, pts)[0])
         return self._user_sensor(position)
 
-    def add_strain_sensor(self, point, chi: float = 0.0, quantity: str = "strain", average: bool = True) -> int:
+    def add_strain_sensor(self, point, chi: float = 0.0, quantity: str = "strain", average: bool = True,
+                          element: int | None = None) -> int:
         """Sensor of Green-Lagrange strain (or 2nd Piola-Kirchhoff stress [Pa] with
         ``quantity="stress"``) at a material point, as [xx, yy, zz, yz, xz, xy] tensor
         components. ``average``: mean over all elements containing the point (the same
-        for ANCF elements, which are continuous there; TNL/SNQ are not)."""
+        for ANCF elements, which are continuous there; TNL/SNQ are not); ``element``:
+        evaluate in that element only."""
         if quantity not in ("strain", "stress"):
             raise ValueError(f"quantity must be 'strain' or 'stress', got {quantity!r}")
-        el, pts = self._locate_points(point, chi, average)
+        el, pts = self._locate_points(point, chi, average, element)
         from .material import to_voigt
         fn = self.kernels.strain_at if quantity == "strain" else self.kernels.stress_at
 
         def sensor(mbs, t, sensorNumbers, factors, configuration):
             return list(to_voigt(fn(self.coordinates(configuration), el, pts)).mean(axis=0))
         return self._user_sensor(sensor)
+
+    def elements_at(self, point) -> list[int]:
+        """Elements of the straight mesh that contain ``point``."""
+        return [h[0] for h in self.kernels.locate(point)]
 
     def add_energy_sensor(self) -> int:
         """Sensor of [kinetic, gravity potential, strain] energy [J] of this body."""

@@ -48,6 +48,8 @@ def parser(description: str, **defaults) -> argparse.ArgumentParser:
     ap.add_argument("--step", type=float, default=d["step"], help="time step h [s]")
     ap.add_argument("--spectral-radius", type=float, default=d["spectral_radius"],
                     help="generalized-alpha rho_inf (1: no numerical damping)")
+    ap.add_argument("--write-period", type=float, default=None, help="sensor output period [s] (default: every step)")
+    ap.add_argument("--newton-tolerance", type=float, default=1e-8, help="Newton relative tolerance")
     ap.add_argument("--solver", default="GeneralizedAlpha",
                     help="Exudyn DynamicSolverType name (explicit ones need pinned supports)")
     ap.add_argument("--out", default=None, help="results JSON file")
@@ -74,8 +76,10 @@ class Run:
 def settings(args):
     import exudyn as exu
     from exudyn_ancf_tri.exudyn_bridge import default_settings
-    return default_settings(args.end_time, args.step, spectral_radius=args.spectral_radius,
-                            solver=getattr(exu.DynamicSolverType, args.solver))
+    s = default_settings(args.end_time, args.step, spectral_radius=args.spectral_radius,
+                         solver=getattr(exu.DynamicSolverType, args.solver), write_period=args.write_period)
+    s.timeIntegration.newton.relativeTolerance = args.newton_tolerance
+    return s
 
 
 def simulate(run: Run, args) -> dict:

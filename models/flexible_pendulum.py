@@ -20,7 +20,9 @@ from exudyn_ancf_tri.exudyn_bridge import EXPLICIT_SOLVERS, add_plate
 from models import common
 
 
-def build(args, mbs=None) -> common.Run:
+def build(args, mbs=None, extra_sensors=None) -> common.Run:
+    """Plate, supports and sensors in ``mbs`` (a new one by default), assembled.
+    ``extra_sensors(body, P)`` may return more {name: sensor} before assembly."""
     if mbs is None:
         mbs = exu.SystemContainer().AddSystem()
     mesh = common.plate_mesh(args)
@@ -35,6 +37,8 @@ def build(args, mbs=None) -> common.Run:
                "strain_C": body.add_strain_sensor(P["C"]),
                "stress_C": body.add_strain_sensor(P["C"], quantity="stress"),
                "energy": body.add_energy_sensor()}
+    if extra_sensors is not None:
+        sensors.update(extra_sensors(body, P))
     mbs.Assemble()
     meta = dict(model="flexible_pendulum", element=mesh.element.name,
                 mesh=f"{args.pattern} {args.nm}x{args.nm}, {mesh.n_elements} elements",

@@ -1,0 +1,203 @@
+"""Shared machinery of the validation studies (Sec. 9): options, a resumable case store,
+one executor interface for local processes or a Dask cluster, pendulum cases, figures.
+
+Every study is ``python validation/<study>.py [--quick] [--results DIR] [--jobs N]
+[--scheduler ADDRESS]``; results go to ``validation/results/<study>[-quick]/``:
+``cases/<key>.json`` (one per finished case, written atomically, so an interrupted
+study resumes), ``summary.json`` (what the report reads) and PNG figures.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+import numpy as np
+
+from exudyn_ancf_tri.results import read_json, write_json
+
+RESULTS = ROOT / "validation" / "results"
+
+
+# ------------------------------------------------------------------ options
+def parser(study: str, description: str) -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(description=description,
+                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="small meshes and short runs (CI, minutes)")
+    ap.add_argument("--results", default=None, help=f"results folder (default validation/results/{study}[-quick])")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="local worker processes")
+    ap.add_argument("--scheduler", default=None, help="Dask scheduler address (e.g. tcp://host:8786)")
+    ap.add_argument("--recompute", action="store_true", help="ignore stored cases")
+    ap.set_defaults(study=study)
+    return ap
+
+
+def results_dir(args) -> Path:
+    d = Path(args.results) if args.results else RESULTS / (args.study + ("-quick" if args.quick else ""))
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+# ------------------------------------------------------------- case store
+class CaseStore:
+    """One JSON file per finished case under ``folder/cases``, written atomically."""
+
+    def __init__(self, folder: Path):
+        self.folder = Path(folder) / "cases"
+        self.folder.mkdir(parents=True, exist_ok=True)
+
+    def path(self, key: str) -> Path:
+        return self.folder / f"{key}.json"
+
+    def done(self, key: str) -> bool:
+        return self.path(key).exists()
+
+    def load(self, key: str) -> dict:
+        return read_json(self.path(key))
+
+    def save(self, key: str, data: dict) -> None:
+        write_json(self.path(key), data)
+
+
+# --------------------------------------------------------------- executors
+class _DaskExecutor:
+    """The subset of concurrent.futures.Executor the studies use, on a Dask cluster."""
+
+    def __init__(self, address: str):
+        try:
+            from dask.distributed import Client, as_completed as dask_completed
+        except ImportError as exc:
+            raise SystemExit("--scheduler needs dask.distributed: pip install 'dask[distributed]'") from exc
+        self.client, self._completed = Client(address), dask_completed
+
+    def submit(self, fn, *args):
+        return self.client.submit(fn, *args, pure=False)
+
+    def as_completed(self, futures):
+        return self._completed(futures)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.client.close()
+
+
+class _LocalExecutor(ProcessPoolExecutor):
+    def as_completed(self, futures):
+        return as_completed(futures)
+
+
+def executor(args):
+    """Dask when ``--scheduler`` is given, else local processes; the same interface."""
+    if args.scheduler:
+        return _DaskExecutor(args.scheduler)
+    return _LocalExecutor(max_workers=max(1, args.jobs))
+
+
+def run_cases(args, cases: dict, fn, store: CaseStore, cost=None) -> dict:
+    """Run ``fn(params)`` for every case not yet stored; return {key: result} for all.
+
+    cases: key -> params (picklable dict). Each finished case is saved at once.
+    cost:  optional key -> relative cost, for the time-left estimate and the order.
+    Prints a progress line: cases done / total, elapsed, estimated time left.
+    """
+    todo = [k for k in cases if args.recompute or not store.done(k)]
+    cost = cost or {k: 1.0 for k in cases}
+    todo.sort(key=lambda k: -cost[k])                    # longest first: better packing
+    total_cost = sum(cost[k] for k in todo) or 1.0
+    n_done, done_cost, t0 = len(cases) - len(todo), 0.0, time.perf_counter()
+    _progress(n_done, len(cases), 0.0, None)
+    if todo:
+        with executor(args) as ex:
+            futures = {ex.submit(fn, cases[k]): k for k in todo}
+            for fut in ex.as_completed(list(futures)):
+                key = futures[fut]
+                store.save(key, fut.result())           # raises here if the case failed
+                n_done += 1
+                done_cost += cost[key]
+                el = time.perf_counter() - t0
+                _progress(n_done, len(cases), el, el * (total_cost - done_cost) / max(done_cost, 1e-12))
+    print(file=sys.stderr)
+    return {k: store.load(k) for k in cases}
+
+
+def _progress(done, total, elapsed, left):
+    width = 30
+    filled = int(width * done / max(total, 1))
+    eta = "?" if left is None else f"{left:6.0f} s"
+    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} cases, "
+                     f"{elapsed:6.0f} s elapsed, {eta} left ")
+    sys.stderr.flush()
+
+
+# ------------------------------------------------------------ pendulum cases
+def pendulum_args(params: dict):
+    """Model arguments from a case dict (keys as the model options, underscores)."""
+    from models import common
+    argv = []
+    for k, v in params.items():
+        if k in ("model", "sensors", "link_length"):
+            continue
+        argv += [f"--{k.replace('_', '-')}", str(v)]
+    return common.parser("case").parse_args(argv)
+
+
+def run_pendulum_case(params: dict, extra_sensors=None) -> dict:
+    """One pendulum simulation (worker side). params: model = "flexible" | "rigid" plus
+    model options; returns t, B, strain_C (when flexible), energy and meta.
+    ``extra_sensors(body, points)`` adds sensors to the flexible model."""
+    import time as _time
+    from models import common, flexible_pendulum, rigid_pendulum
+    args = pendulum_args(params)
+    model = params.get("model", "flexible")
+    if model == "flexible":
+        run = flexible_pendulum.build(args, extra_sensors=extra_sensors)
+    else:
+        run = rigid_pendulum.build(args)
+    wanted = params.get("sensors")
+    if wanted:
+        run.sensors = {k: v for k, v in run.sensors.items() if k in wanted or k.startswith("x_")}
+    t0 = _time.perf_counter()
+    res = common.simulate(run, args)
+    res["meta"]["case_wall_time_s"] = _time.perf_counter() - t0
+    res["meta"]["params"] = params
+    return {k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v) for k, v in res.items()}
+
+
+# ------------------------------------------------------------------- numbers
+def normalized_rms(y, y_ref) -> float:
+    """sqrt(mean((y - y_ref)^2)) / (max(y_ref) - min(y_ref)) over the whole history."""
+    y, y_ref = np.asarray(y, float), np.asarray(y_ref, float)
+    n = min(len(y), len(y_ref))
+    span = y_ref[:n].max() - y_ref[:n].min()
+    return float(np.sqrt(np.mean((y[:n] - y_ref[:n]) ** 2)) / span)
+
+
+# -------------------------------------------------------------------- figures
+def save_figure(fig, path: Path, caption: str) -> Path:
+    """Save with the setup that made it written under the axes; atomically."""
+    import tempfile
+    fig.text(0.01, 0.005, caption, fontsize=7, va="bottom", ha="left", wrap=True)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".png")
+    os.close(fd)
+    fig.savefig(tmp, dpi=110)
+    os.replace(tmp, path)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    return path
+
+
+def pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt

@@ -1,0 +1,101 @@
+"""Sec. 9.5 quasi-periodic motion (Figs. 32-35): the stiffer pendulum over 10 s.
+
+Sec. 9.3 plate with E = 2.1e7 Pa, one symmetric macro-element of 8 FNMC (and TN1, TN2)
+triangles, T = 10 s (quick: 1 s); vertical displacement of B and strains at C, their
+amplitude spectra (Hann window), and the energy balance (kinetic + gravity potential +
+strain). GeneralizedAlpha with rho_inf = 1 (no numerical damping), h = 1e-3 s.
+
+    python validation/quasi_periodic.py [--quick]
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np
+
+import _study
+from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from exudyn_ancf_tri.results import write_json
+
+ELEMENTS = ["FNMC", "TN1", "TN2"]
+
+
+def spectrum(t, y):
+    """Amplitude spectrum (f [Hz], |Y|) of y(t) sampled uniformly, mean removed, Hann window."""
+    y = np.asarray(y) - np.mean(y)
+    w = np.hanning(len(y))
+    Y = np.abs(np.fft.rfft(y * w)) * 2 / w.sum()
+    return np.fft.rfftfreq(len(y), t[1] - t[0]), Y
+
+
+def peaks(f, Y, count=4, floor=0.02):
+    """The ``count`` largest local maxima above ``floor`` x the largest, as (f, amplitude)."""
+    i = np.flatnonzero((Y[1:-1] > Y[:-2]) & (Y[1:-1] >= Y[2:])) + 1
+    i = i[Y[i] > floor * Y.max()]
+    i = i[np.argsort(-Y[i])][:count]
+    return sorted((float(f[k]), float(Y[k])) for k in i)
+
+
+def main(argv=None):
+    args = _study.parser("quasi_periodic", __doc__.split("\n")[0]).parse_args(argv)
+    out = results_dir(args)
+    T, h = (1.0 if args.quick else 10.0), 1e-3
+    cases = {e: dict(model="flexible", element=e, nm=1, pattern="symmetric", youngs_modulus=2.1e7,
+                     end_time=T, step=h, spectral_radius=1.0, sensors=["B", "strain_C", "energy"])
+             for e in ELEMENTS}
+    res = run_cases(args, cases, _study.run_pendulum_case, CaseStore(out))
+    plt = pyplot()
+    rows, figs = [], {}
+    fig, axs = plt.subplots(4, 2, figsize=(13, 11))
+    names = ["B_z [m]", "eps_xx at C", "eps_yy at C", "eps_zz at C"]
+    for e in ELEMENTS:
+        c = res[e]
+        t = np.asarray(c["t"])
+        B = np.asarray(c["B"])
+        E = np.asarray(c["strain_C"])
+        sig = [B[:, 2] - B[0, 2], E[:, 0], E[:, 1], E[:, 2]]
+        en = np.asarray(c["energy"])
+        total = en.sum(axis=1)
+        row = dict(element=e, energy_drift_J=float(np.abs(total - total[0]).max()),
+                   kinetic_max_J=float(en[:, 0].max()),
+                   relative_energy_drift=float(np.abs(total - total[0]).max() / en[:, 0].max()),
+                   wall_time_s=c["meta"]["case_wall_time_s"], peaks={})
+        for j, (name, y) in enumerate(zip(names, sig)):
+            axs[j, 0].plot(t, y, lw=0.8, label=e)
+            f, Y = spectrum(t, y)
+            axs[j, 1].semilogy(f, Y + 1e-30, lw=0.8, label=e)
+            row["peaks"][name] = peaks(f, Y)
+            axs[j, 0].set(xlabel="t [s]", ylabel=name)
+            axs[j, 1].set(xlabel="frequency [Hz]", ylabel="amplitude", xlim=(0, 12))
+        rows.append(row)
+    axs[0, 0].legend(fontsize=8)
+    axs[0, 0].set_title("time histories (paper Figs. 32-35: FNMC)")
+    axs[0, 1].set_title("amplitude spectra")
+    save_figure(fig, out / "quasi_periodic.png", f"Sec. 9.5: 1 x 1 x 0.1 m, E = 2.1e7 Pa, 1 symmetric macro-element "
+                f"(8 triangles); GeneralizedAlpha rho_inf 1, h = {h} s, T = {T} s")
+    figs["histories"] = "quasi_periodic.png"
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for e in ELEMENTS:
+        en = np.asarray(res[e]["energy"])
+        ax.plot(res[e]["t"], en.sum(axis=1) - en.sum(axis=1)[0], label=e)
+    ax.set(xlabel="t [s]", ylabel="total energy - initial [J]", title="energy balance")
+    ax.legend()
+    save_figure(fig, out / "energy.png", f"kinetic + gravity potential + strain energy; GeneralizedAlpha rho_inf 1, "
+                f"h = {h} s")
+    figs["energy"] = "energy.png"
+    summary = dict(study="quasi_periodic", quick=args.quick, rows=rows, figures=figs, end_time=T, step=h,
+                   total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
+                   setup=dict(mesh="symmetric 1x1 (8 triangles)", solver="GeneralizedAlpha rho_inf 1.0", step=h,
+                              end_time=T, E=2.1e7))
+    write_json(out / "summary.json", summary)
+    for r in rows:
+        pk = ", ".join(f"{f:.2f}" for f, _ in r["peaks"]["B_z [m]"])
+        print(f"{r['element']:5s} energy drift {r['relative_energy_drift']:.1e} of max kinetic; B_z peaks at {pk} Hz")
+    return summary
+
+
+if __name__ == "__main__":
+    main()

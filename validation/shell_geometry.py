@@ -1,0 +1,114 @@
+"""Sec. 7.2 shell geometry (Table 1): curved stress-free shells made only by changing
+the reference nodal coordinates.
+
+A 1 x 1 m parameter square, thickness 0.05 m, mapped to a cylindrical panel (R = 1 m),
+a twisted plate (0.8 rad/m) and a spherical cap (R = 2 m); one asymmetric macro-element
+(2 triangles) of FNMC, TN1 and TN2 each, nodal gradients from the map. Checks: zero strain
+and elastic force at the reference; a rendered picture of the element fields; a short
+dynamic run (0.5 s, quick 0.1 s) hanging from spherical joints at the mapped A1, A2 under
+gravity, E = 2.1e6 Pa, GeneralizedAlpha rho_inf 1, h = 1e-3 s, with its energy balance.
+
+    python validation/shell_geometry.py [--quick]
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np
+
+import _study
+from _study import pyplot, results_dir, save_figure
+from exudyn_ancf_tri import (MeshKernels, SaintVenantKirchhoff, cylindrical_panel, plate, spherical_cap,
+                             twisted_plate)
+from exudyn_ancf_tri.kernels import green_lagrange
+from exudyn_ancf_tri.results import write_json
+
+SHELLS = {"cylindrical panel (R = 1 m)": cylindrical_panel(1.0),
+          "twisted plate (0.8 rad/m)": twisted_plate(0.8),
+          "spherical cap (R = 2 m)": spherical_cap(2.0, (0.5, 0.5))}
+ELEMENTS = ["FNMC", "TN1", "TN2"]
+MAT = SaintVenantKirchhoff(2.1e6, 0.27, 7860)
+
+
+def sample_surface(kern, q, n=12):
+    """Mid-surface points of every element on a regular parametric grid: (P, 3), triangles."""
+    pts, tris, base = [], [], 0
+    grid = [(i / n, j / n) for i in range(n + 1) for j in range(n + 1 - i)]
+    index = {g: k for k, g in enumerate(grid)}
+    local = []
+    for i in range(n):
+        for j in range(n - i):
+            local.append((index[(i / n, j / n)], index[((i + 1) / n, j / n)], index[(i / n, (j + 1) / n)]))
+            if i + j < n - 1:
+                local.append((index[((i + 1) / n, j / n)], index[((i + 1) / n, (j + 1) / n)], index[(i / n, (j + 1) / n)]))
+    par = np.array([[1 - a - b, a, b, 0.0] for a, b in grid])
+    for e in range(kern.nE):
+        pts.append(kern.position_at(q, np.full(len(par), e), par))
+        tris += [(a + base, b + base, c + base) for a, b, c in local]
+        base += len(par)
+    return np.vstack(pts), np.array(tris)
+
+
+def dynamic_run(mesh, T, h=1e-3):
+    import exudyn as exu
+    from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
+    mbs = exu.SystemContainer().AddSystem()
+    body = add_plate(mbs, mesh, MAT, gravity=[0, 0, -9.81])
+    body.add_revolute_support([0, 0, 0], [0, 1, 0])   # at the mapped positions of A1, A2
+    sE = body.add_energy_sensor()
+    sB = body.add_position_sensor([1, 0, 0])
+    mbs.Assemble()
+    t0 = time.perf_counter()
+    solve_dynamic(mbs, default_settings(T, h, spectral_radius=1.0))
+    en = np.asarray(mbs.GetSensorStoredData(sE))[:, 1:]
+    B = np.asarray(mbs.GetSensorStoredData(sB))[:, 1:]
+    total = en.sum(axis=1)
+    return dict(wall_time_s=time.perf_counter() - t0, B_displacement_m=(B[-1] - B[0]).tolist(),
+                energy_drift_J=float(np.abs(total - total[0]).max()), kinetic_max_J=float(en[:, 0].max()))
+
+
+def main(argv=None):
+    args = _study.parser("shell_geometry", __doc__.split("\n")[0]).parse_args(argv)
+    out = results_dir(args)
+    T = 0.1 if args.quick else 0.5
+    plt = pyplot()
+    fig = plt.figure(figsize=(14, 4.8))
+    rows = []
+    for k, (name, surface) in enumerate(SHELLS.items()):
+        ax = fig.add_subplot(1, 3, k + 1, projection="3d")
+        for element in ELEMENTS:
+            mesh = plate(element, 1.0, 1.0, 0.05, nm=1, pattern="asymmetric", reference=surface)
+            kern = MeshKernels(mesh, MAT)
+            E = green_lagrange(kern.deformation_gradient(mesh.q0))
+            row = dict(shell=name, element=element, elements=mesh.n_elements,
+                       max_reference_strain=float(np.abs(E).max()),
+                       max_reference_force_N=float(np.abs(kern.elastic_force(mesh.q0)).max()),
+                       volume_m3=float(kern.dV.sum()))
+            if element == "FNMC":
+                P, tri = sample_surface(kern, mesh.q0)
+                ax.plot_trisurf(P[:, 0], P[:, 1], P[:, 2], triangles=tri, cmap="viridis", alpha=0.9, lw=0)
+                nodes = mesh.positions(mesh.q0)[:mesh.n_corner_nodes]
+                ax.scatter(*nodes.T, color="r", s=12)
+                ax.set_title(f"{name}\n2 FNMC triangles", fontsize=9)
+                row["dynamic"] = dynamic_run(mesh, T)
+            rows.append(row)
+    save_figure(fig, out / "shells.png", "Sec. 7.2: the reference configuration of one asymmetric macro-element "
+                "(2 FNMC triangles) per shell, drawn from the element field; red: corner nodes")
+    summary = dict(study="shell_geometry", quick=args.quick, rows=rows, figures={"shells": "shells.png"},
+                   end_time=T, setup=dict(mesh="asymmetric 1x1 (2 triangles), thickness 0.05 m",
+                                          solver="GeneralizedAlpha rho_inf 1", step=1e-3, end_time=T))
+    write_json(out / "summary.json", summary)
+    for r in rows:
+        dyn = r.get("dynamic")
+        extra = (f"; {T} s run: energy drift {dyn['energy_drift_J']:.1e} J of {dyn['kinetic_max_J']:.1f} J kinetic"
+                 if dyn else "")
+        print(f"{r['shell']:28s} {r['element']:5s} max reference strain {r['max_reference_strain']:.1e}{extra}")
+    return summary
+
+
+if __name__ == "__main__":
+    main()
