@@ -2,7 +2,7 @@
 
 Plate 0.1 x 0.1 x 0.01 m, E = 2.1e9 Pa, nu = 0.27, rho = 7860 (Sec. 9.1 data). Modal
 analysis at the reference, free-free and with the minimal supports at A1 and A2
-(r at A1, r_x and r_z components at A2, r_z[x] at A1): eigenvalue table and count of
+(r at A1, the x and z components of r at A2, r_z[x] at A1): eigenvalue table and count of
 zero or spurious modes; and the constant-strain displacement patch test (a homogeneous,
 traction-free finite strain imposed on the boundary, interior solved by Newton). The
 rectangle uses an uneven 3 x 3 grid, since it needs parallelograms.

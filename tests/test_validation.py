@@ -1,0 +1,88 @@
+"""Every validation study in --quick mode checks one physical number; the notebooks execute headless."""
+import json
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+VALIDATION = Path(__file__).resolve().parents[1] / "validation"
+sys.path.insert(0, str(VALIDATION))
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    return tmp_path_factory.mktemp("validation")
+
+
+def run(study, results):
+    module = __import__(study)
+    return module.main(["--quick", "--jobs", "1", "--results", str(results / study)])
+
+
+def test_rigid_body_motion(results):
+    s = run("rigid_body_motion", results)
+    assert {r["element"] for r in s["rows"]} == {"TNL", "SNQ", "TN1", "TN2", "FNMC", "RECT"}
+    assert max(r["max_deviation_over_L"] for r in s["rows"]) < 0.005     # 0.5 % of L
+
+
+def test_patch_test(results):
+    s = run("patch_test", results)
+    for r in s["rows"]:
+        assert (r["zero_modes_free"], r["zero_modes_supported"]) == (6, 0), r["element"]
+        assert r["patch_strain_error"] < 1e-11
+
+
+def test_convergence(results):
+    s = run("convergence", results)
+    for element in ("FNMC", "TN2", "SNQ"):
+        own = [r["vs_own"]["B_z"] for r in s["tables"][element] if "vs_own" in r]
+        assert own[1] < own[0], element                   # refinement reduces the error
+    assert s["timestep"] and all(np.isfinite(t["vs_smallest_step"]["B_z"]) for t in s["timestep"])
+
+
+def test_continuity(results):
+    s = run("continuity", results)
+    spread = {r["element"]: r["max_relative_spread"] for r in s["rows"]}
+    assert max(spread[e] for e in ("FNMC", "TN1", "TN2")) < 1e-10
+    assert min(spread[e] for e in ("TNL", "SNQ")) > 1e-2
+
+
+def test_quasi_periodic(results):
+    s = run("quasi_periodic", results)
+    for r in s["rows"]:
+        assert r["relative_energy_drift"] < 1e-3, r["element"]
+
+
+def test_shell_geometry(results):
+    s = run("shell_geometry", results)
+    assert max(r["max_reference_strain"] for r in s["rows"]) < 1e-12
+    assert all(r["dynamic"]["energy_drift_J"] < 1e-4 * r["dynamic"]["kinetic_max_J"] for r in s["rows"] if "dynamic" in r)
+
+
+def test_report_is_generated_from_summaries(results, tmp_path):
+    import report
+    for study in report.STUDIES:
+        (results / f"{study}-quick").mkdir(exist_ok=True)
+        src = results / study / "summary.json"
+        if src.exists():
+            (results / f"{study}-quick" / "summary.json").write_text(src.read_text())
+    text = report.main(["--results", str(results), "--quick", "--out", str(tmp_path / "REPORT.md")])
+    assert "## 3. Convergence" in text and "Not run yet" not in text
+
+
+@pytest.mark.parametrize("study", ["rigid_body_motion", "patch_test", "convergence", "continuity",
+                                   "quasi_periodic", "shell_geometry"])
+def test_notebook_executes_headless(study, results, monkeypatch):
+    """Run the notebook's code cells in order (quick mode; the stored cases are reused)."""
+    nb = json.loads((VALIDATION / f"{study}.ipynb").read_text())
+    monkeypatch.setenv("VALIDATION_QUICK", "1")
+    monkeypatch.setenv("VALIDATION_RESULTS", str(results / study))
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    monkeypatch.chdir(VALIDATION)
+    ns = {"__name__": "notebook"}
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "code":
+            exec(compile("".join(cell["source"]), f"{study}.ipynb", "exec"), ns)
+    assert ns["summary"]["study"] == study

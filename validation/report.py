@@ -1,0 +1,269 @@
+"""Regenerate validation/REPORT.md from the studies' summary.json files (full runs).
+
+    python validation/report.py [--results validation/results] [--quick]
+
+Each section: what the paper reports, what we get (table, figure), the setup that made
+it, and where and why the two differ.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from exudyn_ancf_tri.results import read_json
+
+HERE = Path(__file__).resolve().parent
+STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry"]
+
+
+def e(x):
+    return f"{x:.3e}" if isinstance(x, (int, float)) else "-"
+
+
+def fig(folder, name, alt):
+    return f"![{alt}]({folder}/{name})"
+
+
+def rigid_body_motion(s, folder):
+    rows = "\n".join(f"| {r['element']} | {r['elements']} | {r['coordinates']} | {e(r['max_deviation_m'])} | "
+                     f"{100 * r['max_deviation_over_L']:.4f} % | {e(r['rms_deviation_m'])} | {r['wall_time_s']:.1f} |"
+                     for r in s["rows"])
+    worst = max(r["max_deviation_over_L"] for r in s["rows"])
+    return f"""## 1. Rigid-body motion (Sec. 9.1, Fig. 12)
+
+**Paper.** The stiff pendulum (0.1 x 0.1 x 0.01 m, E = 2.1e9 Pa) meshed with one asymmetric
+macro-element follows the rigid pendulum "in good agreement" over T = 1 s (figure only;
+explicit Adams-Bashforth 4, dt = 5e-6 s).
+
+**Ours.** Vertical position of B against the rigid model (ObjectRigidBody with the plate's
+inertia on a revolute joint about A1-A2), T = {s['end_time']} s:
+
+| element | elements | coordinates | max abs deviation [m] | max / L | RMS deviation [m] | wall [s] |
+|---|---|---|---|---|---|---|
+{rows}
+
+{fig(folder, s['figures']['tip'], 'tip displacement')}
+
+**Setup.** {s['setup']['mesh']}; {s['setup']['solver']}, h = {s['step']} s; supports: spherical joints at
+A1 = (0, 0, 0) and A2 = (0, H, 0); B = (L, 0, 0). Total wall time {s['total_wall_time_s']:.0f} s.
+
+**Difference.** The paper gives no numbers; every element stays within {100 * worst:.4f} % of L of the
+rigid model. The residual deviation is the elastic sag of the E = 2.1e9 plate (it is the same for
+all elements to within a factor 2), not a kinematic error: rigid motion gives zero strain to
+round-off (tests/test_kernels.py). We integrate implicitly with h = 1e-3 s instead of
+explicitly with 5e-6 s; the positions of A1, A2 and B are our definition (the figure is lost).
+"""
+
+
+def patch_test(s, folder):
+    rows = "\n".join(f"| {r['element']} | {r['coordinates']} | {r['zero_modes_free']} | {r['zero_modes_supported']} | "
+                     f"{', '.join(f'{f:.1f}' for f in r['first_supported_hz'][:5])} | {e(r['patch_strain_error'])} | "
+                     f"{e(r['patch_coordinate_error'])} |" for r in s["rows"])
+    return f"""## 2. Patch test (Sec. 9.2)
+
+**Paper.** A 10-triangle mesh of the rectangular plate (node table lost), supported with a
+minimal set of displacement and gradient conditions at A1 and A2: "no zero spurious
+eigenvalues were found", so constant strain states are captured.
+
+**Ours.** Same count of modes below 1 Hz: 6 free-free (rigid-body modes), none supported; a
+homogeneous finite strain (in-plane stretch and shear, traction-free faces, rotated by 0.8 rad)
+imposed on the boundary nodes is reproduced inside by Newton's method:
+
+| element | coordinates | zero modes, free | zero modes, supported | lowest supported frequencies [Hz] | max strain error | max coordinate error |
+|---|---|---|---|---|---|---|
+{rows}
+
+{fig(folder, s['figures']['patch'], 'patch test mesh and frequencies')}
+
+**Setup.** {s['setup']['mesh']}, 0.1 x 0.1 x 0.01 m, E = 2.1e9 Pa, nu = 0.27, rho = 7860; supports: r at A1,
+the x and z components of r at A2, r_z[x] at A1 (6 coordinates); {s['setup']['solver']}.
+
+**Difference.** None in kind. Our mesh replaces the lost Table 3 (9 nodes, no two triangles
+congruent); the ANCF rectangle cannot use triangles and takes an uneven 3 x 3 grid. The paper gives
+no frequencies to compare with; ours differ between elements as their stiffness does (TNL is the
+stiffest, locking in bending).
+"""
+
+
+def convergence(s, folder):
+    out = [f"""## 3. Convergence (Sec. 9.3, Tables 4-8, Figs. 17-24)
+
+**Paper.** The flexible pendulum (1 x 1 x 0.1 m, E = 2.1e6 Pa, T = 1 s, dt = 5e-5 s explicit) on
+symmetric meshes of 128 ... 1568 triangles; normalized RMS errors against each element's own
+finest mesh (TNL 16, SNQ, TN1, TN2 14, FNMC 12 macro-elements) decrease with refinement; TNL
+converges slowest, TN1/TN2 like SNQ, FNMC fastest. Normalized RMS here and there:
+sqrt(mean((y - y_ref)^2)) / (max(y_ref) - min(y_ref)) over the whole history.
+
+**Ours.** Columns: displacement of B, eps_xx, eps_yy, eps_zz at C; ours, then the paper's
+(Tables 4-7; Table 8, FNMC, did not survive the text extraction). Our reference is each element's
+finest mesh: {', '.join(f'{k} N_m = {v}' for k, v in s['finest'].items())}.
+"""]
+    for element, rows in s["tables"].items():
+        paper = s["paper_tables"].get(element, {})
+        lines = [f"\n**{element}**\n", "| triangles | coordinates | wall [s] | B ours | B paper | eps_xx ours | eps_xx paper "
+                 "| eps_yy ours | eps_yy paper | eps_zz ours | eps_zz paper |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in rows:
+            if "vs_own" not in r:
+                lines.append(f"| {r['elements']} | {r['coordinates']} | {r['wall_time_s']:.0f} | reference | | | | | | | |")
+                continue
+            p = paper.get(str(r["elements"]))
+            cells = []
+            for i, q in enumerate(["B_z", "eps_xx", "eps_yy", "eps_zz"]):
+                cells += [e(r["vs_own"][q]), e(p[i]) if p else "-"]
+            lines.append(f"| {r['elements']} | {r['coordinates']} | {r['wall_time_s']:.0f} | " + " | ".join(cells) + " |")
+        out.append("\n".join(lines))
+    common = "\n".join(f"| {el} | " + " | ".join(f"{r['elements']}: {e(r['vs_common']['B_z'])}" for r in rows) + " |"
+                       for el, rows in s["tables"].items())
+    ts = "\n".join(f"| {t['h']:.1e} | " + " | ".join(e(t['vs_smallest_step'][q]) for q in ["B_z", "eps_xx", "eps_yy", "eps_zz"]) + " |"
+                   for t in s["timestep"])
+    sp = s.get("spatial_error_at_timestep_mesh") or {}
+    out.append(f"""
+**Beyond the paper: one common reference ({s['common_reference']}).** Error of B (elements: error):
+
+| element | meshes |
+|---|---|
+{common}
+
+{fig(folder, s['figures']['errors'], 'errors against elements, coordinates and wall time')}
+
+**Time step.** FNMC, N_m = {s['timestep_nm']}, against the smallest step (h = {min(s['plan']['steps']):.1e} s):
+
+| h [s] | B | eps_xx | eps_yy | eps_zz |
+|---|---|---|---|---|
+{ts}
+
+Spatial error of the same mesh against the finest FNMC (h = 1e-3 s): B {e(sp.get('B_z'))}, eps_xx
+{e(sp.get('eps_xx'))}, eps_yy {e(sp.get('eps_yy'))}, eps_zz {e(sp.get('eps_zz'))}.
+
+{fig(folder, s['figures']['timestep'], 'time step study')}
+
+Histories at the finest meshes (Figs. 17-24 in kind):
+
+{fig(folder, s['figures']['B_z'], 'B')} {fig(folder, s['figures']['eps_xx'], 'eps_xx')}
+{fig(folder, s['figures']['eps_yy'], 'eps_yy')} {fig(folder, s['figures']['eps_zz'], 'eps_zz')}
+
+**Setup.** {s['setup']['solver']}, h = {s['setup']['step']} s, T = {s['setup']['end_time']} s, symmetric pattern;
+C = (0.5, 0.5, 0) is a node of every mesh (for TNL/SNQ the strain there is averaged over the
+elements meeting at C, as the paper averages); total wall time of all cases
+{s['total_wall_time_s'] / 60:.0f} min of CPU on 2 processes.
+
+**Differences.** Our errors are against our own finest meshes, as in the paper, but with FNMC's
+reference at N_m = 14 instead of 12. The paper's figures that define A1, A2, B, C were lost, so the
+signals are not the paper's signals; an implicit GeneralizedAlpha (rho_inf = 0.9) replaces the
+explicit Adams-Bashforth scheme. The paper's strain errors include its strain averaging for
+TNL/SNQ, whose exact form is not given.
+""")
+    return "\n".join(out)
+
+
+def continuity(s, folder):
+    rows = "\n".join(f"| {r['element']} | {r['n_elements_at_C']} | {e(r['max_relative_spread'])} | "
+                     + " | ".join(e(r['relative_spread'][q]) for q in ["eps_xx", "eps_yy", "eps_zz", "sigma_xx", "sigma_yy", "sigma_zz"]) + " |"
+                     for r in s["rows"])
+    figs = " ".join(fig(folder, n, k) for k, n in s["figures"].items())
+    return f"""## 4. Continuity (Sec. 9.4, Figs. 26-31)
+
+**Paper.** One symmetric macro-element of 8 FNMC triangles: eps and sigma at C computed from
+each of the 8 elements coincide over time ("clearly demonstrate the continuity").
+
+**Ours.** Largest spread between the elements at C, max over time of (max - min) / max |mean|:
+
+| element | elements at C | largest | eps_xx | eps_yy | eps_zz | sigma_xx | sigma_yy | sigma_zz |
+|---|---|---|---|---|---|---|---|---|
+{rows}
+
+{figs}
+
+**Setup.** {s['setup']['mesh']}; {s['setup']['solver']}, h = {s['step']} s, T = {s['end_time']} s. Total wall time {s['total_wall_time_s']:.0f} s.
+
+**Difference.** None in kind: the ANCF elements agree to round-off (C is a node carrying the full
+gradient, so every element evaluates F there from the same nodal vectors), TNL and SNQ do not.
+"""
+
+
+def quasi_periodic(s, folder):
+    rows = "\n".join(f"| {r['element']} | {r['wall_time_s']:.0f} | {e(r['energy_drift_J'])} | {e(r['relative_energy_drift'])} | "
+                     + "; ".join(f"{f:.2f}" for f, _ in r["peaks"]["B_z [m]"]) + " | "
+                     + "; ".join(f"{f:.2f}" for f, _ in r["peaks"]["eps_zz at C"]) + " |" for r in s["rows"])
+    return f"""## 5. Quasi-periodic motion (Sec. 9.5, Figs. 32-35)
+
+**Paper.** E = 2.1e7 Pa, T = 10 s, 8 FNMC triangles: B displacement and strains at C show the
+expected quasi-periodic motion (figures only); TN1 and TN2 similar.
+
+**Ours.** Histories and spectra (peaks: the largest local maxima of the amplitude spectra):
+
+| element | wall [s] | max energy drift [J] | drift / max kinetic | B_z spectral peaks [Hz] | eps_zz peaks [Hz] |
+|---|---|---|---|---|---|
+{rows}
+
+{fig(folder, s['figures']['histories'], 'histories and spectra')} {fig(folder, s['figures']['energy'], 'energy')}
+
+**Setup.** {s['setup']['mesh']}; {s['setup']['solver']}, h = {s['step']} s, T = {s['end_time']} s.
+
+**Difference.** The paper gives no spectra or energies. The spectra show the pendulum frequency
+with its harmonics (the swing is large) and incommensurate elastic lines, the mark of
+quasi-periodic motion; the energy is kept to the drift shown.
+"""
+
+
+def shell_geometry(s, folder):
+    rows = "\n".join(f"| {r['shell']} | {r['element']} | {e(r['max_reference_strain'])} | {e(r['max_reference_force_N'])} | "
+                     f"{r['volume_m3']:.5f} | " + (f"{e(r['dynamic']['energy_drift_J'])} of {r['dynamic']['kinetic_max_J']:.1f} J"
+                                                  if r.get('dynamic') else "-") + " |" for r in s["rows"])
+    return f"""## 6. Shell geometry (Sec. 7.2, Table 1)
+
+**Paper.** Curved shells (Table 1, pictures lost) come from one element by changing only the
+reference nodal coordinates; J = J_e J_0^-1 makes them stress free.
+
+**Ours.**
+
+| shell | element | max reference strain | max reference force [N] | volume [m^3] | energy drift in the dynamic run |
+|---|---|---|---|---|---|
+{rows}
+
+{fig(folder, s['figures']['shells'], 'shells')}
+
+**Setup.** {s['setup']['mesh']}; dynamic run {s['end_time']} s hanging from A1, A2 under gravity, {s['setup']['solver']},
+h = {s['setup']['step']} s (FNMC).
+
+**Difference.** None in kind. The volume of a strongly curved single element is off by the
+in-plane linear interpolation of r_z (it converges as h^2, tests/test_mesh.py).
+"""
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--results", default=str(HERE / "results"))
+    ap.add_argument("--quick", action="store_true", help="report the -quick results (for testing)")
+    ap.add_argument("--out", default=str(HERE / "REPORT.md"))
+    a = ap.parse_args(argv)
+    base = Path(a.results)
+    parts = ["# Validation report: Section 9 of the paper, reproduced with the Exudyn models",
+             "", "Generated by `python validation/report.py` from the studies' `summary.json` "
+             "(each study: `python validation/<study>.py`; `--quick` for the CI variant). Figures "
+             "and per-case JSON live beside each summary.", ""]
+    for name in STUDIES:
+        folder = name + ("-quick" if a.quick else "")
+        path = base / folder / "summary.json"
+        if not path.exists():
+            parts.append(f"## {name}\n\nNot run yet: `python validation/{name}.py`.\n")
+            continue
+        s = read_json(path)
+        rel = os.path.relpath(base / folder, Path(a.out).parent)
+        parts.append(globals()[name](s, rel))
+    text = "\n".join(parts)
+    fd, tmp = tempfile.mkstemp(dir=Path(a.out).parent, suffix=".md")
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.replace(tmp, a.out)
+    print(f"wrote {a.out}")
+    return text
+
+
+if __name__ == "__main__":
+    main()
