@@ -41,6 +41,7 @@ import scipy.sparse as sp
 
 from .elements.base import NODE_VECTORS
 from .kernels import ElementInversionError, MeshKernels
+from .material import to_voigt
 from .mesh import Mesh
 
 EXPLICIT_SOLVERS = {getattr(exu.DynamicSolverType, name) for name in
@@ -71,6 +72,7 @@ class PlateBody:
     mesh: Mesh
     kernels: MeshKernels
     gravity_force: np.ndarray
+    mass_matrix: object          # scipy csr (n, n), all mesh coordinates
     q_ref: np.ndarray
     active: np.ndarray
     object_number: int = -1
@@ -109,7 +111,7 @@ class PlateBody:
     def energies(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
         """[kinetic, gravity potential (zero at the reference), strain] [J]."""
         q, v = self.coordinates(configuration), self.velocities(configuration)
-        kinetic = 0.5 * v @ (self.kernels.mass_matrix() @ v)
+        kinetic = 0.5 * v @ (self.mass_matrix @ v)
         return np.array([kinetic, -self.gravity_force @ (q - self.mesh.q0), self.kernels.strain_energy(q)])
 
     def mass_properties(self) -> dict:
@@ -222,10 +224,10 @@ class PlateBody:
                                                         outputVariableType=exu.OutputVariableType.Position))
             except ValueError:
                 pass
-        el, pts = self._locate_points(point, chi, average=False)
+        mp = self.kernels.material_points(*self._locate_points(point, chi, average=False))
 
         def position(mbs, t, sensorNumbers, factors, configuration):
-            return list(self.kernels.position_at(self.coordinates(configuration), el, pts)[0])
+            return list(self.kernels.position_at(self.coordinates(configuration), mp)[0])
         return self._user_sensor(position)
 
     def add_strain_sensor(self, point, chi: float = 0.0, quantity: str = "strain", average: bool = True,
@@ -237,12 +239,11 @@ class PlateBody:
         evaluate in that element only."""
         if quantity not in ("strain", "stress"):
             raise ValueError(f"quantity must be 'strain' or 'stress', got {quantity!r}")
-        el, pts = self._locate_points(point, chi, average, element)
-        from .material import to_voigt
+        mp = self.kernels.material_points(*self._locate_points(point, chi, average, element))
         fn = self.kernels.strain_at if quantity == "strain" else self.kernels.stress_at
 
         def sensor(mbs, t, sensorNumbers, factors, configuration):
-            return list(to_voigt(fn(self.coordinates(configuration), el, pts)).mean(axis=0))
+            return list(to_voigt(fn(self.coordinates(configuration), mp)).mean(axis=0))
         return self._user_sensor(sensor)
 
     def elements_at(self, point) -> list[int]:
@@ -304,7 +305,8 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     for k in pinned_nodes:
         fixed[3 * mesh.offsets[k]: 3 * mesh.offsets[k] + 3] = True
     active = np.flatnonzero(~fixed)
-    body = PlateBody(mbs, mesh, kernels, kernels.body_force(gravity), mesh.q0.copy(), active)
+    M = kernels.mass_matrix()
+    body = PlateBody(mbs, mesh, kernels, kernels.body_force(gravity), M, mesh.q0.copy(), active)
     node_numbers, local = [], {}
     for k, kind in enumerate(mesh.node_kinds):
         sl = mesh.node_coordinates(k)
@@ -327,7 +329,6 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
             body.gradient_nodes.append(None)
     # local index (into nodeNumbers) of every NodePoint, for markers and the drawing
     body._local_point_index = {k: node_numbers.index(body.point_nodes[k]) for k in range(mesh.n_nodes)}
-    M = kernels.mass_matrix()
     if len(active) < n:
         M = M[active][:, active]
     body.object_number = mbs.AddObject(ei.ObjectGenericODE2(

@@ -18,6 +18,8 @@ Sign conventions: ``elastic_force`` is Q_s = -dU/dq (Eq. 45); the tangent
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -74,6 +76,15 @@ def _reference_metric(x0, Gx):
     return J0, det0, G
 
 
+@dataclass(frozen=True)
+class MaterialPoints:
+    """Material points tabulated once (for sensors): element of each point (P,),
+    shape functions N (P, A) and reference gradients G (P, A, 3)."""
+    elements: np.ndarray
+    N: np.ndarray
+    G: np.ndarray
+
+
 class MeshKernels:
     """Mass, body force, elastic force, strain energy, tangent and strain of a mesh.
 
@@ -122,7 +133,10 @@ class MeshKernels:
     # ------------------------------------------------------------ helpers
     def _element_vectors(self, q) -> np.ndarray:
         """Global q (n,) -> element nodal vectors (E, A, 3)."""
-        return np.asarray(q, float)[self.dofs].reshape(self.nE, self.nA, 3)
+        q = np.asarray(q, float)
+        if q.shape != (self.n,):
+            raise ValueError(f"coordinate vector must have shape ({self.n},), got {q.shape}")
+        return q[self.dofs].reshape(self.nE, self.nA, 3)
 
     def _scatter(self, fe: np.ndarray) -> np.ndarray:
         """Element vectors (E, A, 3) -> assembled global vector (n,)."""
@@ -246,42 +260,40 @@ class MeshKernels:
         return self.force_and_tangent(q)[1]
 
     # ------------------------------------------------ strain and stress output
-    def point_gradients(self, elements, points):
-        """N (P, A) and reference gradients G (P, A, 3) at material points.
-
-        elements (P,) element indices; points (P, nvars) parametric (volume)
-        coordinates, e.g. (xi, eta, zeta, chi) for triangles.
-        """
+    def material_points(self, elements, points) -> "MaterialPoints":
+        """Tabulate material points once: elements (P,) and parametric (volume)
+        coordinates points (P, nvars), e.g. (xi, eta, zeta, chi) for triangles."""
         el = np.atleast_1d(np.asarray(elements, int))
         pts = np.atleast_2d(np.asarray(points, float))
         if pts.shape != (len(el), self.element.nvars()):
             raise ValueError(f"points must have shape ({len(el)}, {self.element.nvars()}), got {pts.shape}")
         if np.any((el < 0) | (el >= self.nE)):
             raise ValueError(f"element index out of range 0..{self.nE - 1}: {el.tolist()}")
-        vals, ders = self.element.tabulate(pts)                            # (P, A), (v, P, A)
-        dx = np.einsum("vpb,pvj->pbj", ders, self.D[el])
-        N = np.einsum("pb,pba->pa", vals, self.T[el])
-        Gx = np.einsum("pbj,pba->paj", dx, self.T[el])
-        x0 = self._element_vectors(self.mesh.q0)[el]
-        J0 = np.einsum("pai,paj->pij", x0, Gx)
-        G = np.einsum("pji,paj->pai", np.linalg.inv(J0), Gx)
-        return N, G
+        x0 = self._element_vectors(self.mesh.q0)
+        N, G = [], []
+        for e, p in zip(el, pts):           # setup only: one tabulation per point
+            Ne, Gx = _shape_gradients(self.element, p[None], self.D[e:e + 1], self.T[e:e + 1])
+            N.append(Ne[0, 0])
+            G.append(_reference_metric(x0[e:e + 1], Gx)[2][0, 0])
+        return MaterialPoints(el, np.array(N), np.array(G))
 
-    def position_at(self, q, elements, points) -> np.ndarray:
-        """Positions r = S T p of material points (P, 3) [m]."""
-        N, _ = self.point_gradients(elements, points)
-        x = self._element_vectors(q)[np.atleast_1d(elements)]
-        return np.einsum("pa,pai->pi", N, x)
+    def position_at(self, q, elements, points=None) -> np.ndarray:
+        """Positions r = S T p (P, 3) [m] of material points: ``(elements, points)`` or
+        a :class:`MaterialPoints` from :meth:`material_points`."""
+        mp = self._points(elements, points)
+        return np.einsum("pa,pai->pi", mp.N, self._element_vectors(q)[mp.elements])
 
-    def strain_at(self, q, elements, points) -> np.ndarray:
-        """Green-Lagrange strain (P, 3, 3) at material points (see :meth:`point_gradients`)."""
-        _, G = self.point_gradients(elements, points)
-        x = self._element_vectors(q)[np.atleast_1d(elements)]
-        return green_lagrange(np.einsum("pai,paj->pij", x, G))
+    def strain_at(self, q, elements, points=None) -> np.ndarray:
+        """Green-Lagrange strain (P, 3, 3) at material points (as in :meth:`position_at`)."""
+        mp = self._points(elements, points)
+        return green_lagrange(np.einsum("pai,paj->pij", self._element_vectors(q)[mp.elements], mp.G))
 
-    def stress_at(self, q, elements, points) -> np.ndarray:
+    def stress_at(self, q, elements, points=None) -> np.ndarray:
         """Second Piola-Kirchhoff stress (P, 3, 3) [Pa] at material points."""
         return self.material.stress(self.strain_at(q, elements, points))
+
+    def _points(self, elements, points) -> "MaterialPoints":
+        return elements if isinstance(elements, MaterialPoints) else self.material_points(elements, points)
 
     def nodal_strain(self, q, chi: float = 0.0) -> np.ndarray:
         """Strain (E, n_nodes_per_element, 3, 3) at each element's nodes, layer ``chi``.
@@ -291,9 +303,14 @@ class MeshKernels:
         """
         pts = self.element.node_points().copy()
         pts[:, -1] = chi
-        nn = len(pts)
-        el = np.repeat(np.arange(self.nE), nn)
-        return self.strain_at(q, el, np.tile(pts, (self.nE, 1))).reshape(self.nE, nn, 3, 3)
+        _, Gx = _shape_gradients(self.element, pts, self.D, self.T)        # all elements at once
+        _, _, G = _reference_metric(self._element_vectors(self.mesh.q0), Gx)
+        F = np.matmul(self._element_vectors(q).transpose(0, 2, 1)[:, None], G)
+        return green_lagrange(F)
+
+    def nodal_stress(self, q, chi: float = 0.0) -> np.ndarray:
+        """Second Piola-Kirchhoff stress (E, n_nodes_per_element, 3, 3) [Pa] at each element's nodes."""
+        return self.material.stress(self.nodal_strain(q, chi))
 
     def locate(self, point, chi: float = 0.0) -> list[tuple[int, np.ndarray]]:
         """Elements of the straight mesh containing ``point`` (x, y, z) [m] and its

@@ -109,5 +109,5 @@ def test_bad_generators_and_shapes(steel):
         kern.body_force([0, -9.81])
     with pytest.raises(ValueError, match=r"points must have shape \(1, 4\)"):
         kern.strain_at(kern.mesh.q0, [0], [[0.3, 0.3, 0.4]])
-    with pytest.raises(IndexError):
+    with pytest.raises(ValueError, match=r"coordinate vector must have shape \(\d+,\), got \(5,\)"):
         kern.elastic_force(np.zeros(5))
