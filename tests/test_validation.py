@@ -86,3 +86,30 @@ def test_notebook_executes_headless(study, results, monkeypatch):
         if cell["cell_type"] == "code":
             exec(compile("".join(cell["source"]), f"{study}.ipynb", "exec"), ns)
     assert ns["summary"]["study"] == study
+
+
+def test_interrupted_study_resumes_without_recomputing(results):
+    """Finished cases are kept: delete one, rerun, only that one is computed again."""
+    import rigid_body_motion
+    folder = results / "resume"
+    rigid_body_motion.main(["--quick", "--jobs", "1", "--results", str(folder)])
+    cases = sorted((folder / "cases").glob("*.json"))
+    stamps = {p.name: p.stat().st_mtime_ns for p in cases}
+    cases[0].unlink()
+    rigid_body_motion.main(["--quick", "--jobs", "1", "--results", str(folder)])
+    after = {p.name: p.stat().st_mtime_ns for p in (folder / "cases").glob("*.json")}
+    assert set(after) == set(stamps)
+    changed = [n for n in after if after[n] != stamps[n]]
+    assert changed == [cases[0].name]
+    assert not list((folder / "cases").glob("*.tmp"))
+
+
+def test_dask_scheduler_runs_the_same_code_path(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    import patch_test  # noqa: F401  (a study without cases: check the executor on one case instead)
+    import _study
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cl:
+        args = _study.parser("dask", "").parse_args(["--scheduler", cl.scheduler_address, "--results", str(tmp_path)])
+        params = dict(model="rigid", length=0.1, width=0.1, thickness=0.01, end_time=0.01, step=1e-3)
+        res = _study.run_cases(args, {"rigid": params}, _study.run_pendulum_case, _study.CaseStore(tmp_path))
+    assert len(res["rigid"]["t"]) == 11 and (tmp_path / "cases" / "rigid.json").exists()
