@@ -162,3 +162,25 @@ def test_explicit_with_eliminated_supports_matches_implicit():
     assert r_exp["meta"]["supports"].startswith("eliminated")
     np.testing.assert_allclose(r_exp["B"][-1], r_imp["B"][-1], atol=1e-6)
     assert r_imp["B"][-1][2] < -0.04
+
+
+def test_joint_at_material_point_between_nodes():
+    """A weighted marker joins a point that is not a node; the exact field stays close to it."""
+    import exudyn.itemInterface as ei
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("TN1", 1.0, 1.0, 0.1, nm=1, pattern="asymmetric")
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e7, 0.27, 7860), gravity=[0, 0, -9.81])
+    body.add_spherical_joint([0, 0, 0])
+    point = [0.0, 0.6, 0.0]                          # on the edge A1-A2, not a node
+    body.add_spherical_joint(point)
+    s_marker = mbs.AddSensor(ei.SensorMarker(markerNumber=body.marker(point), storeInternal=True,
+                                             outputVariableType=exu.OutputVariableType.Position))
+    s_exact = body.add_position_sensor(point)        # the element field at that material point
+    mbs.Assemble()
+    solve_dynamic(mbs, default_settings(0.2, 1e-3))
+    marker = np.asarray(mbs.GetSensorStoredData(s_marker))[:, 1:]
+    exact = np.asarray(mbs.GetSensorStoredData(s_exact))[:, 1:]
+    np.testing.assert_allclose(marker, np.tile(point, (len(marker), 1)), atol=1e-10)
+    tip = body.coordinates()[mesh.position_indices[mesh.node_at([1, 0, 0])]]
+    assert tip[2] < -0.1                              # it swung
+    assert np.abs(exact - marker).max() < 1e-2        # linear weights vs cubic field: close, not equal
