@@ -89,7 +89,7 @@ class MeshKernels:
     """Mass, body force, elastic force, strain energy, tangent and strain of a mesh.
 
     mesh:     :class:`~exudyn_ancf_tri.mesh.Mesh`
-    material: a law with ``stress``, ``energy_density``, ``tangent_voigt`` and ``density``
+    material: a law with ``stress(E)``, ``energy_density(E)``, ``tangent_voigt(E)`` and ``density``
     rule:     quadrature :class:`~exudyn_ancf_tri.quadrature.Rule`; default: the element's
 
     Example::
@@ -123,7 +123,6 @@ class MeshKernels:
                              f"in element {e} at quadrature point {p}")
         self.N = N
         self.dV = self.rule.weights[None] * self.volume[:, None] * det0     # (E, Q)
-        self._C = material.tangent_voigt()
         # gradients in the layouts the tangent wants: (E, A, Q, 3) and picked Voigt axes (E, A, Q, 6)
         self._Gt = np.ascontiguousarray(self.G.transpose(0, 2, 1, 3))
         self._GI = np.ascontiguousarray(self._Gt[..., _VI])
@@ -235,7 +234,8 @@ class MeshKernels:
     def force_and_tangent(self, q) -> tuple[np.ndarray, sp.csr_matrix]:
         """(Q_s (n,) [N], K = -dQ_s/dq csr (n, n) [N/m]) sharing one pass."""
         F = self.deformation_gradient(q)                                   # (E, Q, 3, 3)
-        S = self.material.stress(green_lagrange(F))                                         # (E, Q, 3, 3)
+        strain = green_lagrange(F)
+        S = self.material.stress(strain)                                         # (E, Q, 3, 3)
         nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
         # B = dE_voigt/dx_(a,i) (engineering shears), laid out (E, A, i, Q, v) so that
         # (E, 3A, 6Q) is a free reshape: B = (F_iI G_aJ + F_iJ G_aI) * (1/2 on normals)
@@ -247,7 +247,11 @@ class MeshKernels:
         Sv = to_voigt(S) * self.dV[..., None]                               # (E, Q, 6)
         B = B.reshape(nE, 3 * nA, nQ * 6)
         force = -(B @ Sv.reshape(nE, nQ * 6, 1)).reshape(nE, nA, 3)
-        CB = (B.reshape(-1, 6) @ self._C).reshape(nE, 3 * nA, nQ, 6)        # one 2D gemm
+        C = self.material.tangent_voigt(strain)                             # (6, 6) or (E, Q, 6, 6)
+        if C.ndim == 2:                                                     # constant law: one 2D gemm
+            CB = (B.reshape(-1, 6) @ C).reshape(nE, 3 * nA, nQ, 6)
+        else:
+            CB = np.einsum("emqv,eqvw->emqw", B.reshape(nE, 3 * nA, nQ, 6), C)
         CB *= self.dV[:, None, :, None]
         CB = CB.reshape(B.shape)
         Kmat = B @ CB.transpose(0, 2, 1)                                    # (E, 3A, 3A)

@@ -2,8 +2,8 @@
 
 A law maps the Green-Lagrange strain E (..., 3, 3) to the second Piola-Kirchhoff
 stress S (..., 3, 3), gives the strain-energy density psi(E) [J/m^3] and the
-material tangent dS/dE in Voigt form (6 x 6, order xx, yy, zz, yz, xz, xy,
-engineering shear strains). The kernels use only these three methods, so another
+material tangent dS/dE in Voigt form (6 x 6, or one per point for a strain-dependent
+law; order xx, yy, zz, yz, xz, xy, engineering shear strains). The kernels use only these three methods, so another
 hyperelastic law needs only a new class with the same methods.
 """
 from __future__ import annotations
@@ -61,8 +61,9 @@ class SaintVenantKirchhoff:
         tr = np.trace(strain, axis1=-2, axis2=-1)
         return 0.5 * lam * tr**2 + mu * np.einsum("...ij,...ij->...", strain, strain)
 
-    def tangent_voigt(self) -> np.ndarray:
-        """dS/dE as a constant 6 x 6 matrix (engineering shear strains)."""
+    def tangent_voigt(self, strain: np.ndarray | None = None) -> np.ndarray:
+        """dS/dE in Voigt form (engineering shear strains). SVK: a constant 6 x 6 matrix
+        whatever the strain; a strain-dependent law returns (..., 6, 6) for strain (..., 3, 3)."""
         lam, mu = self.lame
         C = np.zeros((6, 6))
         C[:3, :3] = lam

@@ -61,3 +61,20 @@ def test_svk_tangent_is_stress_derivative(steel):
 def test_bad_material_parameters(kwargs, message):
     with pytest.raises(ValueError, match=message):
         SaintVenantKirchhoff(**kwargs)
+
+
+def test_kernel_accepts_a_strain_dependent_tangent(steel):
+    """The kernel's generic path (one 6 x 6 tangent per point) gives the same tangent."""
+    from exudyn_ancf_tri import plate
+    from tests.conftest import large_deformation
+
+    class PerPoint(SaintVenantKirchhoff):
+        def tangent_voigt(self, strain=None):
+            return np.broadcast_to(super().tangent_voigt(), np.shape(strain)[:-2] + (6, 6))
+
+    mesh = plate("TN2", 0.1, 0.1, 0.01, nm=1)
+    q = transform_coordinates(mesh, mesh.q0, *large_deformation(0.1))
+    K_const = MeshKernels(mesh, steel).tangent_stiffness(q)
+    per_point = PerPoint(steel.youngs_modulus, steel.poisson_ratio, steel.density)
+    K_point = MeshKernels(mesh, per_point).tangent_stiffness(q)
+    np.testing.assert_allclose(K_point.toarray(), K_const.toarray(), rtol=1e-12, atol=1e-9 * abs(K_const).max())
