@@ -127,13 +127,22 @@ class PlateBody:
 
         At a mesh node: ``MarkerNodePosition`` on its NodePoint (exact). Elsewhere: a
         ``MarkerSuperElementPosition`` weighting the enclosing element's corner
-        NodePoints with the point's linear (barycentric) coordinates: exact for
-        the reference and for rigid motion, an approximation of the cubic field
-        under deformation; put a node at a point that needs an exact joint.
+        NodePoints with the point's linear (barycentric or bilinear) coordinates:
+        exact for a flat reference and its rigid motions, an approximation of the
+        cubic field under deformation (and of a curved reference); put a node at a
+        point that needs an exact joint.
         """
-        try:
-            node = self.mesh.node_at(point)
+        node, corners, w = self._marker_weights(point)
+        if node is not None:
             return self.mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=self.point_nodes[node]))
+        local = [self._local_point_index[k] for k in corners]
+        return self.mbs.AddMarker(ei.MarkerSuperElementPosition(
+            bodyNumber=self.object_number, meshNodeNumbers=local, weightingFactors=list(w)))
+
+    def _marker_weights(self, point):
+        """(node, None, None) at a node, else (None, corner nodes, linear weights)."""
+        try:
+            return self.mesh.node_at(point), None, None
         except ValueError:
             pass
         e, p = self.kernels.locate(point)[0]
@@ -146,27 +155,25 @@ class PlateBody:
         if any(self.pinned_node(k) for k in corners):
             raise ValueError(f"point {list(point)} lies next to a pinned node; Exudyn's weighted "
                              "markers cannot use ground nodes")
-        local = [self._local_point_index[k] for k in corners]
-        return self.mbs.AddMarker(ei.MarkerSuperElementPosition(
-            bodyNumber=self.object_number, meshNodeNumbers=local, weightingFactors=list(w)))
+        return None, corners, w
+
+    def marker_reference_position(self, point) -> np.ndarray:
+        """Reference position [m] of the marker :meth:`marker` makes for ``point``."""
+        node, corners, w = self._marker_weights(point)
+        X = self.mesh.positions(self.mesh.q0)
+        return X[node] if node is not None else w @ X[corners]
 
     def pinned_node(self, node: int) -> bool:
         return not np.isin(3 * self.mesh.offsets[node], self.active)
 
     # ------------------------------------------------------------ joints
-    def reference_position(self, point) -> np.ndarray:
-        """Where the material point at straight position ``point`` sits in the (possibly
-        curved) reference configuration [m]."""
-        e, p = self.kernels.locate(point)[0]
-        return self.kernels.position_at(self.mesh.q0, [e], [p])[0]
-
     def add_spherical_joint(self, point, body=None, local_position=None) -> int:
-        """Spherical joint between the plate's material point ``point`` (straight mesh
-        coordinates) and ground (``body=None``) or a rigid ``body`` at ``local_position``
-        (default: the point's reference position, in the body frame at its reference).
-        Returns the joint's ObjectIndex."""
+        """Spherical joint between the plate at ``point`` (straight mesh coordinates) and
+        ground (``body=None``) or a rigid ``body`` at ``local_position`` (default: the
+        marker's reference position, in the body frame at its reference, so that the
+        joint starts closed). Returns the joint's ObjectIndex."""
         m_plate = self.marker(point)
-        at = self.reference_position(point)
+        at = self.marker_reference_position(point)
         if body is None:
             g = self.mbs.AddObject(ei.ObjectGround(referencePosition=list(at)))
             m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=g))
