@@ -105,11 +105,15 @@ def main(argv=None):
     timestep = [dict(h=h, vs_smallest_step=errors(res[key("FNMC", p["ts_nm"], h)], ts_ref)) for h in hs[1:]]
     spatial = errors(res[key("FNMC", p["ts_nm"], p["h"])], common_ref) if p["ts_nm"] != finest["FNMC"] else None
 
+    rates = {el: fitted_rates([(r["elements"], r["vs_own"]) for r in rows if "vs_own" in r])
+             for el, rows in tables.items()}
+    paper_rates = {el: fitted_rates([(n, dict(zip(QUANTITIES, v))) for n, v in t.items()])
+                   for el, t in TABLES.items() if t}
     figures = make_figures(out, p, res, finest, tables, timestep, spatial)
     summary = dict(study="convergence", quick=args.quick, plan={k: v for k, v in p.items()},
                    finest=finest, common_reference=f"FNMC N_m = {finest['FNMC']}", tables=tables,
                    paper_tables={e: {str(n): v for n, v in t.items()} for e, t in TABLES.items()},
-                   paper_reference_nm=REFERENCE_NM, timestep=timestep, timestep_nm=p["ts_nm"],
+                   paper_reference_nm=REFERENCE_NM, rates=rates, paper_rates=paper_rates, timestep=timestep, timestep_nm=p["ts_nm"],
                    spatial_error_at_timestep_mesh=spatial, figures=figures,
                    total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
                    setup=dict(solver="GeneralizedAlpha, rho_inf = 0.9, modified Newton, EigenSparse",
@@ -117,6 +121,14 @@ def main(argv=None):
     write_json(out / "summary.json", summary)
     print_tables(summary)
     return summary
+
+
+def fitted_rates(pairs) -> dict:
+    """Slope p of error ~ (number of elements)^-p, least squares in log-log (np.polyfit)."""
+    if len(pairs) < 2:
+        return {}
+    n = np.log([a for a, _ in pairs])
+    return {q: float(-np.polyfit(n, np.log([max(b[q], 1e-300) for _, b in pairs]), 1)[0]) for q in QUANTITIES}
 
 
 def make_figures(out, p, res, finest, tables, timestep, spatial) -> dict:

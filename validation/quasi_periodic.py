@@ -68,6 +68,10 @@ def main(argv=None):
             f, Y = spectrum(t, y)
             axs[j, 1].semilogy(f, Y + 1e-30, lw=0.8, label=e)
             row["peaks"][name] = peaks(f, Y)
+            base = row["peaks"][name][0][0] if row["peaks"][name] else f[1]
+            high = f > 2.5 * base                        # above the swing and its first harmonic
+            row.setdefault("elastic_peaks", {})[name] = peaks(f[high], Y[high], count=3, floor=0.0)
+            row.setdefault("elastic_over_swing", {})[name] = [p_[0] / base for p_ in row["elastic_peaks"][name]]
             axs[j, 0].set(xlabel="t [s]", ylabel=name)
             axs[j, 1].set(xlabel="frequency [Hz]", ylabel="amplitude", xlim=(0, 12))
         rows.append(row)
@@ -93,7 +97,9 @@ def main(argv=None):
     write_json(out / "summary.json", summary)
     for r in rows:
         pk = ", ".join(f"{f:.2f}" for f, _ in r["peaks"]["B_z [m]"])
-        print(f"{r['element']:5s} energy drift {r['relative_energy_drift']:.1e} of max kinetic; B_z peaks at {pk} Hz")
+        el = ", ".join(f"{f:.2f}" for f, _ in r["elastic_peaks"]["eps_xx at C"])
+        print(f"{r['element']:5s} energy drift {r['relative_energy_drift']:.1e} of max kinetic; B_z peaks at {pk} Hz; "
+              f"eps_xx elastic lines at {el} Hz")
     return summary
 
 

@@ -117,6 +117,18 @@ finest mesh: {', '.join(f'{k} N_m = {v}' for k, v in s['finest'].items())}.
                 cells += [e(r["vs_own"][q]), e(p[i]) if p else "-"]
             lines.append(f"| {r['elements']} | {r['coordinates']} | {r['wall_time_s']:.0f} | " + " | ".join(cells) + " |")
         out.append("\n".join(lines))
+    rates = "\n".join(f"| {el} | " + " | ".join(f"{r[q]:.2f}" for q in ["B_z", "eps_xx", "eps_yy", "eps_zz"]) + " | "
+                      + (" | ".join(f"{s['paper_rates'][el][q]:.2f}" for q in ["B_z", "eps_xx", "eps_yy", "eps_zz"])
+                         if el in s.get("paper_rates", {}) else " - | - | - | -") + " |"
+                      for el, r in s.get("rates", {}).items() if r)
+    out.append(f"""
+**Rates.** Slope p of error ~ N_e^-p fitted over the rows above (log-log least squares; the
+row next to the reference mesh exaggerates it, in the paper as here):
+
+| element | B ours | eps_xx ours | eps_yy ours | eps_zz ours | B paper | eps_xx paper | eps_yy paper | eps_zz paper |
+|---|---|---|---|---|---|---|---|---|
+{rates}
+""")
     common = "\n".join(f"| {el} | " + " | ".join(f"{r['elements']}: {e(r['vs_common']['B_z'])}" for r in rows) + " |"
                        for el, rows in s["tables"].items())
     ts = "\n".join(f"| {t['h']:.1e} | " + " | ".join(e(t['vs_smallest_step'][q]) for q in ["B_z", "eps_xx", "eps_yy", "eps_zz"]) + " |"
@@ -189,7 +201,9 @@ gradient, so every element evaluates F there from the same nodal vectors), TNL a
 def quasi_periodic(s, folder):
     rows = "\n".join(f"| {r['element']} | {r['wall_time_s']:.0f} | {e(r['energy_drift_J'])} | {e(r['relative_energy_drift'])} | "
                      + "; ".join(f"{f:.2f}" for f, _ in r["peaks"]["B_z [m]"]) + " | "
-                     + "; ".join(f"{f:.2f}" for f, _ in r["peaks"]["eps_zz at C"]) + " |" for r in s["rows"])
+                     + "; ".join(f"{f:.2f} ({q:.2f})" for (f, _), q in zip(r["elastic_peaks"]["eps_xx at C"],
+                                                                          r["elastic_over_swing"]["eps_xx at C"])) + " |"
+                     for r in s["rows"])
     return f"""## 5. Quasi-periodic motion (Sec. 9.5, Figs. 32-35)
 
 **Paper.** E = 2.1e7 Pa, T = 10 s, 8 FNMC triangles: B displacement and strains at C show the
@@ -197,7 +211,7 @@ expected quasi-periodic motion (figures only); TN1 and TN2 similar.
 
 **Ours.** Histories and spectra (peaks: the largest local maxima of the amplitude spectra):
 
-| element | wall [s] | max energy drift [J] | drift / max kinetic | B_z spectral peaks [Hz] | eps_zz peaks [Hz] |
+| element | wall [s] | max energy drift [J] | drift / max kinetic | B_z spectral peaks [Hz] | strongest eps_xx lines above 2.5 x the B_z line [Hz] (ratio to it) |
 |---|---|---|---|---|---|
 {rows}
 
@@ -205,9 +219,10 @@ expected quasi-periodic motion (figures only); TN1 and TN2 similar.
 
 **Setup.** {s['setup']['mesh']}; {s['setup']['solver']}, h = {s['step']} s, T = {s['end_time']} s.
 
-**Difference.** The paper gives no spectra or energies. The spectra show the pendulum frequency
-with its harmonics (the swing is large) and incommensurate elastic lines, the mark of
-quasi-periodic motion; the energy is kept to the drift shown.
+**Difference.** The paper gives no spectra or energies. B_z repeats at the swing line (B rises
+and falls twice per swing period) and its harmonics; the strains add elastic lines at
+non-integer ratios to it, the mark of quasi-periodic motion. With rho_inf = 1 the energy is kept
+to the drift shown. Resolution of the spectra: 1/T.
 """
 
 
