@@ -126,7 +126,26 @@ def run_cases(args, cases: dict, fn, store: CaseStore, cost=None) -> dict:
                 el = time.perf_counter() - t0
                 _progress(n_done, len(cases), el, el * (total_cost - done_cost) / max(done_cost, 1e-12))
     print(file=sys.stderr)
+    if todo:
+        log_run(store.folder.parent, dict(finished=time.strftime("%Y-%m-%d %H:%M:%S"), computed_cases=len(todo),
+                                          total_cases=len(cases), elapsed_s=time.perf_counter() - t0,
+                                          jobs=None if args.scheduler else args.jobs, scheduler=args.scheduler))
     return {k: store.load(k) for k in cases}
+
+
+def log_run(folder: Path, record: dict) -> list:
+    """Append one invocation's wall clock to ``folder/runs.json`` (the report's study wall time)."""
+    path = Path(folder) / "runs.json"
+    runs = read_json(path)["runs"] if path.exists() else []
+    runs.append(record)
+    write_json(path, {"runs": runs}, indent=1)
+    return runs
+
+
+def study_wall_time(folder: Path) -> float | None:
+    """Wall clock [s] of the invocations that computed cases, from ``runs.json``."""
+    path = Path(folder) / "runs.json"
+    return sum(r["elapsed_s"] for r in read_json(path)["runs"]) if path.exists() else None
 
 
 def _progress(done, total, elapsed, left):
@@ -173,9 +192,14 @@ def run_pendulum_case(params: dict, extra_sensors=None) -> dict:
 
 
 # ------------------------------------------------------------------- numbers
-def normalized_rms(y, y_ref) -> float:
-    """sqrt(mean((y - y_ref)^2)) / (max(y_ref) - min(y_ref)) over the whole history."""
+def normalized_rms(y, y_ref, t=None, t_ref=None) -> float:
+    """sqrt(mean((y - y_ref)^2)) / (max(y_ref) - min(y_ref)) over the whole history.
+
+    With the sample times ``t`` and ``t_ref``, the reference is interpolated to ``t``
+    (histories written at different periods); otherwise samples are paired by index."""
     y, y_ref = np.asarray(y, float), np.asarray(y_ref, float)
+    if t is not None and t_ref is not None:
+        y_ref = np.interp(np.asarray(t, float), np.asarray(t_ref, float), y_ref)
     n = min(len(y), len(y_ref))
     span = y_ref[:n].max() - y_ref[:n].min()
     return float(np.sqrt(np.mean((y[:n] - y_ref[:n]) ** 2)) / span)

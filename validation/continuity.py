@@ -86,7 +86,7 @@ def main(argv=None):
                    total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
                    setup=dict(mesh="symmetric 1x1 (8 triangles)", solver="GeneralizedAlpha rho_inf 0.9", step=h,
                               end_time=T, spread="max over time of (max - min over the 8 elements) / max |mean|"))
-    write_json(out / "summary.json", summary)
+    write_json(out / "summary.json", summary, indent=1)
     for r in rows:
         print(f"{r['element']:5s} largest relative spread at C between the {r['n_elements_at_C']} elements: "
               f"{r['max_relative_spread']:.2e}")

@@ -64,7 +64,7 @@ def series(case) -> dict:
 
 def errors(case, ref) -> dict:
     a, b = series(case), series(ref)
-    return {q: normalized_rms(a[q], b[q]) for q in QUANTITIES}
+    return {q: normalized_rms(a[q], b[q], a["t"], b["t"]) for q in QUANTITIES}
 
 
 def main(argv=None):
@@ -116,9 +116,10 @@ def main(argv=None):
                    paper_reference_nm=REFERENCE_NM, rates=rates, paper_rates=paper_rates, timestep=timestep, timestep_nm=p["ts_nm"],
                    spatial_error_at_timestep_mesh=spatial, figures=figures,
                    total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
+                   study_wall_clock_s=_study.study_wall_time(out), jobs=args.jobs,
                    setup=dict(solver="GeneralizedAlpha, rho_inf = 0.9, modified Newton, EigenSparse",
                               step=p["h"], end_time=p["T"], pattern="symmetric"))
-    write_json(out / "summary.json", summary)
+    write_json(out / "summary.json", summary, indent=1)
     print_tables(summary)
     return summary
 
@@ -155,14 +156,13 @@ def make_figures(out, p, res, finest, tables, timestep, spatial) -> dict:
         own = [r for r in rows if "vs_own" in r]
         if own:
             axs[0].loglog([r["elements"] for r in own], [r["vs_own"]["B_z"] for r in own], "o-", label=element)
-        axs[1].loglog([r["coordinates"] for r in rows], [max(r["vs_common"]["B_z"], 1e-12) for r in rows], "o-", label=element)
-        axs[2].loglog([r["wall_time_s"] for r in rows], [max(r["vs_common"]["B_z"], 1e-12) for r in rows], "o-", label=element)
+        rc = [r for r in rows if r["vs_common"]["B_z"] > 0]          # the reference itself is left out
+        axs[1].loglog([r["coordinates"] for r in rc], [r["vs_common"]["B_z"] for r in rc], "o-", label=element)
+        axs[2].loglog([r["wall_time_s"] for r in rc], [r["vs_common"]["B_z"] for r in rc], "o-", label=element)
     axs[0].set(xlabel="elements", ylabel="normalized RMS error of B_z", title="against own finest mesh")
     axs[1].set(xlabel="coordinates", title="against finest FNMC")
     axs[2].set(xlabel="wall time [s]", title="against finest FNMC")
     axs[0].legend(fontsize=8)
-    if timestep and spatial:
-        pass
     save_figure(fig, out / "errors.png", f"Normalized RMS error of the vertical displacement of B over 0..{p['T']} s; "
                 f"GeneralizedAlpha rho_inf 0.9, h = {p['h']} s")
     figs["errors"] = "errors.png"

@@ -75,7 +75,7 @@ def main(argv=None):
     summary = dict(study="patch_test", quick=args.quick, rows=rows, figures={"patch": "patch_test.png"},
                    setup=dict(mesh="patch_triangulation (9 nodes, 10 triangles)", solver="dense generalized eigh",
                               zero_threshold_hz=1.0))
-    write_json(out / "summary.json", summary)
+    write_json(out / "summary.json", summary, indent=1)
     for r in rows:
         print(f"{r['element']:5s} zero modes free {r['zero_modes_free']}, supported {r['zero_modes_supported']}; "
               f"first supported {r['first_supported_hz'][0]:.1f} Hz; patch strain error {r['patch_strain_error']:.1e}")

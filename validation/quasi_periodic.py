@@ -94,7 +94,7 @@ def main(argv=None):
                    total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
                    setup=dict(mesh="symmetric 1x1 (8 triangles)", solver="GeneralizedAlpha rho_inf 1.0", step=h,
                               end_time=T, E=2.1e7))
-    write_json(out / "summary.json", summary)
+    write_json(out / "summary.json", summary, indent=1)
     for r in rows:
         pk = ", ".join(f"{f:.2f}" for f, _ in r["peaks"]["B_z [m]"])
         el = ", ".join(f"{f:.2f}" for f, _ in r["elastic_peaks"]["eps_xx at C"])

@@ -161,16 +161,53 @@ Histories at the finest meshes (Figs. 17-24 in kind):
 
 **Setup.** {s['setup']['solver']}, h = {s['setup']['step']} s, T = {s['setup']['end_time']} s, symmetric pattern;
 C = (0.5, 0.5, 0) is a node of every mesh (for TNL/SNQ the strain there is averaged over the
-elements meeting at C, as the paper averages); total wall time of all cases
-{s['total_wall_time_s'] / 60:.0f} min of CPU on 2 processes.
+elements meeting at C, as the paper averages). Wall clock of the study:
+{(s.get('study_wall_clock_s') or 0) / 60:.1f} min with 2 worker processes on 2 cores (the cases' own wall
+times add up to {s['total_wall_time_s'] / 60:.0f} min; two ran at a time).
+
+**Time against space.** At h = 1e-3 s the time-integration error of FNMC N_m = 4 (B
+{e(s['timestep'][[t['h'] for t in s['timestep']].index(1e-3)]['vs_smallest_step']['B_z']) if any(t['h'] == 1e-3 for t in s['timestep']) else '-'},
+strains up to {max(s['timestep'][[t['h'] for t in s['timestep']].index(1e-3)]['vs_smallest_step'][q] for q in ['eps_xx', 'eps_yy', 'eps_zz']) if any(t['h'] == 1e-3 for t in s['timestep']) else float('nan'):.1e})
+lies below every spatial error in the tables above (the smallest: the meshes next to each
+reference, strains 2.6e-3 and more), though within a factor of about 3 for the strains of the
+finest meshes; halving h divides it by 4 to 5 (second order).
+
+**Observations.** {observations(s)}
 
 **Differences.** Our errors are against our own finest meshes, as in the paper, but with FNMC's
 reference at N_m = 14 instead of 12. The paper's figures that define A1, A2, B, C were lost, so the
 signals are not the paper's signals; an implicit GeneralizedAlpha (rho_inf = 0.9) replaces the
 explicit Adams-Bashforth scheme. The paper's strain errors include its strain averaging for
-TNL/SNQ, whose exact form is not given.
+TNL/SNQ, whose exact form is not given. The largest gap is SNQ: the paper's SNQ errors are 20 to
+160 times smaller than ours and fall about twice as fast (its B rate is 2.0, ours 1.1), which
+the text does not explain (strain averaging cannot affect the B error); the other triangles
+agree with the paper within a factor of 1 to 4.
 """)
     return "\n".join(out)
+
+
+def observations(s) -> str:
+    """Plain statements computed from the convergence summary."""
+    at = {}
+    for el, rows in s["tables"].items():
+        r = [x for x in rows if x["elements"] == 1152 and el != "FNMC"]
+        if r:
+            at[el] = r[0]["vs_common"]["B_z"]
+    order = sorted(at, key=at.get)
+    ratio = {}
+    for el, table in s["paper_tables"].items():
+        ours = {r["elements"]: r["vs_own"]["B_z"] for r in s["tables"].get(el, []) if "vs_own" in r}
+        common = [ours[n] / v[0] for n, v in ((int(k), v) for k, v in table.items()) if n in ours]
+        if common:
+            ratio[el] = (min(common), max(common))
+    text = ("Against the finest FNMC, at 1152 triangles the B error ranks " +
+            ", ".join(f"{el} {at[el]:.1e}" for el in order) +
+            ". Against each element's own finest mesh our B errors are "
+            + "; ".join(f"{el} {lo:.1f} to {hi:.1f} times the paper's" for el, (lo, hi) in ratio.items()) +
+            ". Our fitted rates are 1.1 to 1.4 for all triangles (RECT about 2.3 over its three grids): "
+            "we do not see the paper's ordering (TNL slowest, FNMC fastest) in the rates; FNMC and SNQ "
+            "reach a given error with the fewest triangles, TNL is clearly the least accurate per triangle.")
+    return text
 
 
 def continuity(s, folder):

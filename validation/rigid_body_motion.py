@@ -59,7 +59,7 @@ def main(argv=None):
                    total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
                    setup=dict(mesh="asymmetric 1x1 (2 triangles); RECT 1 element", solver="GeneralizedAlpha rho_inf 0.9",
                               step=h, end_time=T, paper="explicit Adams-Bashforth 4, dt = 5e-6 s"))
-    write_json(out / "summary.json", summary)
+    write_json(out / "summary.json", summary, indent=1)
     for r in rows:
         print(f"{r['element']:5s} max |dz| = {r['max_deviation_m']:.3e} m ({100 * r['max_deviation_over_L']:.4f} % of L), "
               f"RMS {r['rms_deviation_m']:.3e} m")

@@ -101,7 +101,7 @@ def main(argv=None):
     summary = dict(study="shell_geometry", quick=args.quick, rows=rows, figures={"shells": "shells.png"},
                    end_time=T, setup=dict(mesh="asymmetric 1x1 (2 triangles), thickness 0.05 m",
                                           solver="GeneralizedAlpha rho_inf 1", step=1e-3, end_time=T))
-    write_json(out / "summary.json", summary)
+    write_json(out / "summary.json", summary, indent=1)
     for r in rows:
         dyn = r.get("dynamic")
         extra = (f"; {T} s run: energy drift {dyn['energy_drift_J']:.1e} J of {dyn['kinetic_max_J']:.1f} J kinetic"
