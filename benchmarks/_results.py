@@ -1,10 +1,8 @@
 """Write one named section of benchmarks/RESULTS.md atomically, keeping the others."""
 from __future__ import annotations
 
-import os
 import platform
 import re
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +29,5 @@ def write_section(name: str, body: str, path: Path = RESULTS) -> None:
         text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: block, text, flags=re.S)
     else:
         text = text.rstrip() + "\n\n" + block + "\n"
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
+    from exudyn_ancf_tri.results import write_text
+    write_text(path, text)

@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -23,21 +24,38 @@ def _plain(x):
     return x
 
 
-def write_json(path, data: dict, indent: int | None = None) -> Path:
-    """Write ``data`` (numpy allowed) to ``path`` via a temporary file and rename.
-    Floats keep 12 significant digits; ``indent`` for files meant to be read by eye."""
+@contextmanager
+def atomic_path(path):
+    """Yield a temporary file name beside ``path``; on success it replaces ``path``
+    (with the usual permissions), on error it is removed: never a half-written file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem + ".", suffix=".tmp" + path.suffix)
+    os.close(fd)
     try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(_plain(data), f, indent=indent, separators=(", ", ": ") if indent else (",", ":"))
+        yield tmp
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
-    except BaseException:
+    finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
-        raise
-    return path
+
+
+def write_json(path, data: dict, indent: int | None = None) -> Path:
+    """Write ``data`` (numpy allowed) to ``path`` atomically.
+    Floats keep 12 significant digits; ``indent`` for files meant to be read by eye."""
+    with atomic_path(path) as tmp, open(tmp, "w") as f:
+        json.dump(_plain(data), f, indent=indent, separators=(", ", ": ") if indent else (",", ":"))
+    return Path(path)
+
+
+def write_text(path, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically."""
+    with atomic_path(path) as tmp, open(tmp, "w") as f:
+        f.write(text)
+    return Path(path)
 
 
 def read_json(path) -> dict:

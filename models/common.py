@@ -143,9 +143,7 @@ def plot(results: dict, path: str) -> None:
     fig.suptitle(f"{m.get('model')}: {m.get('element')} {m.get('mesh')}, {m.get('coordinates')} coordinates; "
                  f"{m.get('solver')} h = {m.get('step')} s, wall {m.get('wall_time_s', 0):.1f} s", fontsize=9)
     fig.tight_layout()
-    import os, tempfile
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=110)
+    from exudyn_ancf_tri.results import atomic_path
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
-    os.replace(tmp, path)

@@ -101,7 +101,7 @@ def test_interrupted_study_resumes_without_recomputing(results):
     assert set(after) == set(stamps)
     changed = [n for n in after if after[n] != stamps[n]]
     assert changed == [cases[0].name]
-    assert not list((folder / "cases").glob("*.tmp"))
+    assert not list((folder / "cases").glob("*.tmp*"))
 
 
 def test_dask_scheduler_runs_the_same_code_path(tmp_path):

@@ -208,13 +208,11 @@ def normalized_rms(y, y_ref, t=None, t_ref=None) -> float:
 # -------------------------------------------------------------------- figures
 def save_figure(fig, path: Path, caption: str) -> Path:
     """Save with the setup that made it written under the axes; atomically."""
-    import tempfile
+    from exudyn_ancf_tri.results import atomic_path
     fig.text(0.01, 0.005, caption, fontsize=7, va="bottom", ha="left", wrap=True)
     fig.tight_layout(rect=(0, 0.06, 1, 1))
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     import matplotlib.pyplot as plt
     plt.close(fig)
     return path

@@ -10,12 +10,11 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from exudyn_ancf_tri.results import read_json
+from exudyn_ancf_tri.results import read_json, write_text
 
 HERE = Path(__file__).resolve().parent
 STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry"]
@@ -309,10 +308,7 @@ def main(argv=None):
         rel = os.path.relpath(base / folder, Path(a.out).parent)
         parts.append(globals()[name](s, rel))
     text = "\n".join(parts)
-    fd, tmp = tempfile.mkstemp(dir=Path(a.out).parent, suffix=".md")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, a.out)
+    write_text(a.out, text)
     print(f"wrote {a.out}")
     return text
 
