@@ -99,6 +99,8 @@ def main(argv=None):
     reach = {c: wall_at(target, [r for r in rows if r["code"] == c]) for c in codes}
     peer_rows = [r for r in rows if r["code"].startswith("Object")]
     kirchhoff_vs_continuum = nrms(peer_rows[-1]["z"], ref_z)
+    for r in peer_rows[:-1]:                    # the native plate against its own finest mesh
+        r["error_vs_own_finest"] = nrms(r["z"], peer_rows[-1]["z"])
     write_json(ROOT / "benchmarks" / "time_to_accuracy.json",
                dict(rows=[{k: v for k, v in r.items() if k != "z"} for r in rows], reach_1pct=reach,
                     kirchhoff_vs_continuum=kirchhoff_vs_continuum, end_time=T))
@@ -125,13 +127,19 @@ def main(argv=None):
              "run, one case at a time; GeneralizedAlpha rho_inf = 0.9, modified Newton, h = 1e-3 s, EigenSparse. "
              "Error: normalized RMS of the z_B history against our FNMC N_m = 14 (1568 triangles). "
              "Native plate: ObjectANCFThinPlate, full (5 x 5) integration, corner positions pinned.", "",
-             "| code | mesh | coordinates | wall [s] | error |", "|---|---|---|---|---|"]
-    lines += [f"| {r['code']} | {r['mesh']} | {r['coordinates']} | {r['wall']:.1f} | {r['error']:.2e} |" for r in rows]
+             "| code | mesh | coordinates | wall [s] | error against FNMC N_m = 14 | native: against its own finest |",
+             "|---|---|---|---|---|---|"]
+    lines += [f"| {r['code']} | {r['mesh']} | {r['coordinates']} | {r['wall']:.1f} | {r['error']:.2e} | "
+              + (f"{r['error_vs_own_finest']:.2e}" if "error_vs_own_finest" in r else "") + " |" for r in rows]
     lines += ["", f"Wall time to reach {target:.0%} error (log-log interpolation between meshes; - : not reached): "
               + "; ".join(f"{c}: {'-' if w is None else f'{w:.1f} s'}" for c, w in reach.items()) + ".",
               "", f"Kirchhoff (native, {peer_rows[-1]['mesh']}) against continuum (FNMC N_m = 14): normalized RMS "
-              f"difference {kirchhoff_vs_continuum:.2e} of the z_B history: the two models' converged answers "
-              "differ by about this much (the native plate's own sequence shows how converged it is).",
+              f"difference {kirchhoff_vs_continuum:.2e} of the z_B history. The native sequence against its own "
+              "finest mesh (last column) shows how far it still is from its own converged answer; the two models' "
+              "converged answers differ by about the first number less the native's remaining discretization "
+              "error, so part of the native plate's error in the fifth column is the model difference, not its "
+              "mesh. Our FNMC reference is converged by its own sequence (validation/REPORT.md, Sec. 3: "
+              "1.0e-3 at 1152 triangles against 1568).",
               "", "![time to accuracy](time_to_accuracy.png)"]
     if not a.quick:
         write_section("time_to_accuracy", "\n".join(lines))
