@@ -129,9 +129,9 @@ def main(argv=None):
                      f"{tm.get('ODE2RHS', 0):.0f} / {tm.get('totalJacobian', 0):.0f} | {r['max_rss_mb']:.0f} |")
     lines += ["", f"Wall time per step grows as n^{slope:.2f} over {int(n[0])} ... {int(n[-1])} triangles "
               f"(n log n over the same range: n^{nlogn:.2f}). The force kernel's operation count is "
-              "E Q (36 A + 138) flops (A = 13 vectors, Q = 24 points for FNMC); its throughput is far below "
-              "the cores' floating-point peak (tens of GFLOP/s): the batched small-matrix products are bound "
-              "by memory traffic over the (E, Q, A, 3) gradient array, not by arithmetic.",
+              "E Q (36 A + 138) flops (A = 13 vectors, Q = 24 points for FNMC); at 1.2 to 1.8 GFLOP/s it uses about 4 % of one core's "
+              "double-precision peak (2.6 GHz x 16 flops per cycle with FMA, about 42 GFLOP/s): the batched small-matrix "
+              "products are bound by memory traffic over the (E, Q, A, 3) gradient array, not by arithmetic.",
               "", "![scaling](scaling.png)"]
     if not a.no_write:
         write_section("scaling", "\n".join(lines))
