@@ -40,10 +40,11 @@ def run_case(nm: int, end_time: float, step: float, element: str = "FNMC") -> di
     wall = time.perf_counter() - t0
     steps = s.timeIntegration.numberOfSteps
     tm = body.times
+    hist = mbs.GetSensorStoredData(sB)
     return dict(element=element, nm=nm, elements=mesh.n_elements, coordinates=mesh.n_coordinates,
                 steps=steps, wall=wall, per_sim_s=wall / end_time, per_step_ms=1e3 * wall / steps,
                 force=tm.force, n_force=tm.n_force, jac=tm.jacobian, n_jac=tm.n_jacobian,
-                solver=wall - tm.force - tm.jacobian, zB=float(mbs.GetSensorStoredData(sB)[-1, 3]))
+                solver=wall - tm.force - tm.jacobian, zB=float(hist[-1, 3]), t=hist[:, 0], zB_history=hist[:, 3])
 
 
 def main(argv=None):

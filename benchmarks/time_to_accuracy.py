@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,10 +24,9 @@ import exudyn as exu
 import numpy as np
 
 from _results import machine, write_section
-from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
 from exudyn_ancf_tri.results import read_json, write_json
 from peer_thinplate import run_peer
+from pendulum import run_case
 
 REFERENCE = ROOT / "validation" / "results" / "convergence" / "cases" / "FNMC-nm14-h1.0e-03.json"
 OURS = {"FNMC": [2, 3, 4, 6], "TN2": [2, 4, 6], "TN1": [2, 4, 6], "SNQ": [2, 4, 6], "TNL": [4, 8, 12],
@@ -37,19 +35,10 @@ PEER = [4, 8, 12, 16]
 
 
 def run_ours(element: str, nm: int, end_time: float, step: float = 1e-3) -> dict:
-    """Our pendulum with only a tip sensor; returns t, zB, wall, coordinates, elements."""
-    mbs = exu.SystemContainer().AddSystem()
-    mesh = plate(element, 1.0, 1.0, 0.1, nm=nm, pattern="symmetric")
-    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e6, 0.27, 7860), gravity=[0, 0, -9.81])
-    body.add_revolute_support([0, 0, 0], [0, 1, 0])
-    sB = body.add_position_sensor([1, 0, 0])
-    mbs.Assemble()
-    t0 = time.perf_counter()
-    solve_dynamic(mbs, default_settings(end_time, step, spectral_radius=0.9))
-    wall = time.perf_counter() - t0
-    d = np.asarray(mbs.GetSensorStoredData(sB))
-    return dict(t=d[:, 0], zB=d[:, 3], wall=wall, coordinates=mesh.n_coordinates, elements=mesh.n_elements,
-                force_s=body.times.force, jacobian_s=body.times.jacobian)
+    """Our pendulum (benchmarks/pendulum.py's case) with the z_B history."""
+    r = run_case(nm, end_time, step, element=element)
+    return dict(t=r["t"], zB=r["zB_history"], wall=r["wall"], coordinates=r["coordinates"],
+                elements=r["elements"], force_s=r["force"], jacobian_s=r["jac"])
 
 
 def nrms(y, ref):
@@ -71,7 +60,7 @@ def wall_at(error_target, rows):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--end-time", type=float, default=1.0)
-    ap.add_argument("--quick", action="store_true", help="two meshes per code, 0.2 s (no RESULTS.md)")
+    ap.add_argument("--quick", action="store_true", help="two meshes per code, 0.2 s (files *-quick.*, no RESULTS.md)")
     ap.add_argument("--report-only", action="store_true", help="rewrite the section from time_to_accuracy.json")
     a = ap.parse_args(argv)
     if a.report_only:
@@ -102,7 +91,8 @@ def main(argv=None):
         r["error_vs_own_finest"] = nrms(r["z"], peer_rows[-1]["z"])
     data = dict(rows=[{k: v for k, v in r.items() if k != "z"} for r in rows],
                 kirchhoff_vs_continuum=nrms(peer_rows[-1]["z"], ref_z), end_time=T)
-    write_json(ROOT / "benchmarks" / "time_to_accuracy.json", data, indent=1)
+    data["quick"] = a.quick
+    write_json(ROOT / "benchmarks" / ("time_to_accuracy" + ("-quick" if a.quick else "") + ".json"), data, indent=1)
     return report(data, write=not a.quick)
 
 
@@ -135,7 +125,7 @@ def report(data: dict, write: bool = True) -> list:
     fig.suptitle(f"Sec. 9.3 pendulum against FNMC N_m = 14; GeneralizedAlpha rho_inf 0.9, h = 1e-3 s, EigenSparse; "
                  f"{machine()}", fontsize=8)
     fig.tight_layout()
-    fig.savefig(ROOT / "benchmarks" / "time_to_accuracy.png", dpi=110)
+    fig.savefig(ROOT / "benchmarks" / ("time_to_accuracy" + ("-quick" if data.get("quick") else "") + ".png"), dpi=110)
     lines = ["## Time to accuracy against the native C++ plate (`python benchmarks/time_to_accuracy.py`)", "",
              f"Machine: {machine()}; exudyn {exu.__version__}. Sec. 9.3 pendulum, T = {T} s, both codes in one "
              "run, one case at a time; GeneralizedAlpha rho_inf = 0.9, modified Newton, h = 1e-3 s, EigenSparse. "

@@ -406,6 +406,17 @@ def patch_triangulation(length: float, width: float) -> tuple[np.ndarray, np.nda
     return np.c_[unit * [length, width], np.zeros(len(unit))], tris
 
 
+def patch_mesh(element, length: float, width: float, thickness: float) -> "Mesh":
+    """The patch-test mesh of [0, length] x [0, width]: :func:`patch_triangulation` for
+    triangles; for the rectangle (parallelograms only) an uneven 3 x 3 grid."""
+    etype = element_type(element)
+    if etype.cell == "quad":
+        pts, cells = tensor_quad_grid([0, 0.3 * length, 0.65 * length, length], [0, 0.4 * width, 0.7 * width, width])
+    else:
+        pts, cells = patch_triangulation(length, width)
+    return Mesh.from_arrays(pts, cells, etype, thickness)
+
+
 def tensor_quad_grid(xs, ys) -> tuple[np.ndarray, np.ndarray]:
     """Quads of the tensor grid xs x ys (strictly increasing coordinate arrays)."""
     xs, ys = np.asarray(xs, float), np.asarray(ys, float)

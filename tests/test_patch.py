@@ -1,7 +1,8 @@
 """Patch test (Sec. 9.2) on an irregular 10-triangle mesh, and free / supported modal analysis."""
 import numpy as np
 
-from exudyn_ancf_tri import Mesh, MeshKernels, element, patch_triangulation, tensor_quad_grid, transform_coordinates
+from exudyn_ancf_tri import MeshKernels, patch_triangulation, transform_coordinates
+from exudyn_ancf_tri.mesh import patch_mesh as _patch_mesh
 from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues, patch_test
 from tests.conftest import PLATE_91, affine_map
 
@@ -9,11 +10,7 @@ L, H, W = PLATE_91["length"], PLATE_91["width"], PLATE_91["thickness"]
 
 
 def patch_mesh(name):
-    if element(name).cell == "quad":    # the rectangle: an uneven 3 x 3 grid (parallelograms only)
-        pts, cells = tensor_quad_grid([0, 0.3 * L, 0.65 * L, L], [0, 0.4 * H, 0.7 * H, H])
-    else:
-        pts, cells = patch_triangulation(L, H)
-    return Mesh.from_arrays(pts, cells, name, W)
+    return _patch_mesh(name, L, H, W)
 
 
 def test_patch_mesh_is_irregular():

@@ -20,7 +20,8 @@ import numpy as np
 
 import _study
 from _study import pyplot, results_dir, save_figure
-from exudyn_ancf_tri import Mesh, MeshKernels, SaintVenantKirchhoff, element, patch_triangulation, tensor_quad_grid
+from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, patch_triangulation
+from exudyn_ancf_tri.mesh import patch_mesh as _patch_mesh
 from exudyn_ancf_tri.results import write_json
 from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues, patch_test
 
@@ -30,11 +31,7 @@ W = 0.01
 
 
 def patch_mesh(name):
-    if element(name).cell == "quad":
-        pts, cells = tensor_quad_grid([0, 0.3 * L, 0.65 * L, L], [0, 0.4 * H, 0.7 * H, H])
-    else:
-        pts, cells = patch_triangulation(L, H)
-    return Mesh.from_arrays(pts, cells, name, W)
+    return _patch_mesh(name, L, H, W)
 
 
 def main(argv=None):
