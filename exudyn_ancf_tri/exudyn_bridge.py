@@ -261,6 +261,20 @@ class PlateBody:
         """Sensor of [kinetic, gravity potential, strain] energy [J] of this body."""
         return self._user_sensor(lambda mbs, t, s, f, configuration: list(self.energies(configuration)))
 
+    def add_vtu_output(self, folder, name: str = "plate", period: float = 0.0) -> int:
+        """Write the deformed mesh with strain and stress fields as a VTU series for ParaView
+        (``folder/name.pvd``), at the sensor output steps at least ``period`` [s] apart
+        (0: every output step). Returns the sensor (its value: frames written so far)."""
+        from .fileio import VTUSeries
+        series = VTUSeries(folder, name)
+
+        def frame(mbs, t, sensorNumbers, factors, configuration):
+            if not series.frames or t >= series.frames[-1][0] + period - 1e-9 and t > series.frames[-1][0]:
+                series.write(t, self.mesh, self.coordinates(configuration), self.kernels)
+            return [float(len(series.frames))]
+        self.vtu_series = series
+        return self._user_sensor(frame)
+
     def _user_sensor(self, fn) -> int:
         return self.mbs.AddSensor(ei.SensorUserFunction(sensorNumbers=[], factors=[], sensorUserFunction=fn,
                                                         storeInternal=True, writeToFile=False))

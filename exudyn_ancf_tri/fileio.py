@@ -1,0 +1,129 @@
+"""Mesh files in, ParaView files out (through meshio).
+
+* :func:`read_mesh`: triangles (or quads for the rectangle) from any file meshio reads
+  (gmsh .msh, VTK/VTU, OBJ, ...): unused points dropped, non-manifold edges and mixed
+  orientation rejected, a uniformly clockwise planar mesh turned round. Planar meshes only
+  for now: a curved surface needs nodal gradients from the surface (not done yet).
+* :func:`write_vtu`: one configuration as VTU: corner-node positions, displacement, and the
+  element-averaged nodal Green-Lagrange strain and 2nd Piola-Kirchhoff stress at the mid-surface.
+* :class:`VTUSeries`: numbered VTU frames plus a PVD index that is rewritten (atomically)
+  after every frame, so a stopped run leaves a readable series.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from xml.sax.saxutils import escape
+
+import numpy as np
+
+from .elements import element as element_type
+from .material import to_voigt
+from .mesh import Mesh
+from .results import atomic_path, write_text
+
+
+def read_mesh(path, element, thickness, *, reference=None) -> Mesh:
+    """Read a planar triangle (or quad, for ``"RECT"``) mesh from ``path``.
+
+    6-node triangles are read by their corners (SNQ makes its own straight mid-side nodes).
+    Raises ValueError for a file without such cells, non-manifold edges (an edge in more
+    than two cells) or mixed orientation; other checks as :meth:`Mesh.from_arrays`.
+    """
+    import meshio
+    etype = element_type(element)
+    m = meshio.read(str(path))
+    wanted = ("triangle", "triangle6") if etype.cell == "triangle" else ("quad", "quad8", "quad9")
+    nc = etype.n_corners()
+    blocks = [c.data[:, :nc] for c in m.cells if c.type in wanted]
+    if not blocks:
+        raise ValueError(f"{path}: no {' or '.join(wanted)} cells (found {sorted({c.type for c in m.cells})})")
+    cells = np.vstack(blocks).astype(np.int64)
+    used, cells = np.unique(cells, return_inverse=True)
+    cells = cells.reshape(-1, nc)
+    points = np.asarray(m.points, float)[used]
+    if points.shape[1] == 2:
+        points = np.c_[points, np.zeros(len(points))]
+    _check_manifold(cells, path)
+    if np.ptp(points[:, 2]) == 0.0:
+        v = points[cells]
+        signed = np.cross(v[:, 1] - v[:, 0], v[:, -1] - v[:, 0])[:, 2]
+        if np.all(signed < 0):
+            cells = cells[:, ::-1].copy()                       # a uniformly clockwise file
+        elif np.any(signed < 0):
+            bad = np.flatnonzero(signed < 0)
+            raise ValueError(f"{path}: mixed orientation, cells {bad[:10].tolist()} are clockwise "
+                             f"and {int(np.sum(signed > 0))} counter-clockwise")
+    else:
+        raise ValueError(f"{path}: curved or faceted surfaces need reference gradients from the surface, "
+                         "which read_mesh does not compute yet; planar meshes only")
+    return Mesh.from_arrays(points, cells, etype, thickness, reference=reference)
+
+
+def _check_manifold(cells: np.ndarray, path) -> None:
+    edges = np.sort(np.stack([cells, np.roll(cells, -1, axis=1)], axis=2).reshape(-1, 2), axis=1)
+    uniq, counts = np.unique(edges, axis=0, return_counts=True)
+    if np.any(counts > 2):
+        edge = uniq[counts > 2][0]
+        owners = np.flatnonzero(np.isin(cells, edge).sum(axis=1) == 2)
+        raise ValueError(f"{path}: non-manifold edge {edge.tolist()} is shared by cells {owners.tolist()}")
+
+
+def nodal_fields(kernels, q) -> dict:
+    """Strain and stress (N_corner, 6) at the corner nodes, mid-surface, averaged over the
+    elements meeting there (ANCF elements agree already; TNL/SNQ are averaged)."""
+    mesh = kernels.mesh
+    nc = mesh.element.n_corners()
+    E = kernels.nodal_strain(q)[:, :nc]                            # (E, corners, 3, 3)
+    S = kernels.material.stress(E)
+    nodes = mesh.connectivity[:, :nc].ravel()
+    count = np.bincount(nodes, minlength=mesh.n_corner_nodes)[:, None]
+    out = {}
+    for name, T in (("green_lagrange_strain", E), ("pk2_stress", S)):
+        acc = np.zeros((mesh.n_corner_nodes, 6))
+        np.add.at(acc, nodes, to_voigt(T).reshape(-1, 6))
+        out[name] = acc / count
+    return out
+
+
+def write_vtu(path, mesh: Mesh, q, kernels=None) -> Path:
+    """Write configuration ``q`` (n,) of ``mesh`` as a VTU file (atomically).
+
+    Points: current corner-node positions; point data: ``displacement`` and, with
+    ``kernels``, ``green_lagrange_strain`` and ``pk2_stress`` ([xx, yy, zz, yz, xz, xy]).
+    """
+    import meshio
+    nc = mesh.n_corner_nodes
+    x = mesh.positions(q)[:nc]
+    x0 = mesh.positions(mesh.q0)[:nc]
+    cell_type = "triangle" if mesh.element.cell == "triangle" else "quad"
+    data = {"displacement": x - x0}
+    if kernels is not None:
+        data.update(nodal_fields(kernels, q))
+    out = meshio.Mesh(x, [(cell_type, mesh.connectivity[:, :mesh.element.n_corners()])], point_data=data)
+    with atomic_path(path) as tmp:
+        meshio.write(tmp, out, file_format="vtu")
+    return Path(path)
+
+
+class VTUSeries:
+    """Frames ``folder/name_0000.vtu`` ... and the index ``folder/name.pvd`` for ParaView."""
+
+    def __init__(self, folder, name: str = "plate"):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.name = name
+        self.frames: list[tuple[float, str]] = []
+
+    @property
+    def pvd(self) -> Path:
+        return self.folder / f"{self.name}.pvd"
+
+    def write(self, t: float, mesh: Mesh, q, kernels=None) -> Path:
+        file = f"{self.name}_{len(self.frames):04d}.vtu"
+        write_vtu(self.folder / file, mesh, q, kernels)
+        self.frames.append((float(t), file))
+        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{escape(f)}"/>'
+                         for t, f in self.frames)
+        write_text(self.pvd, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+                   f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
+        return self.folder / file

@@ -1,0 +1,77 @@
+"""Mesh files in (meshio; the gmsh-made plate with a hole), ParaView files out (VTU/PVD)."""
+import numpy as np
+import pytest
+
+meshio = pytest.importorskip("meshio")
+
+from exudyn_ancf_tri import MeshKernels
+from exudyn_ancf_tri.fileio import nodal_fields, read_mesh, write_vtu
+from models import common, plate_with_hole
+
+
+def test_read_gmsh_plate_with_hole():
+    mesh = read_mesh(plate_with_hole.MESH, "FNMC", 0.05)
+    assert mesh.n_elements == 223 and mesh.n_corner_nodes == 138
+    v = mesh.corner_vertices()
+    assert np.all(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])[:, 2] > 0)     # counter-clockwise
+    r = np.linalg.norm(mesh.straight[:mesh.n_corner_nodes, :2] - 0.5, axis=1)
+    assert r.min() == pytest.approx(0.2, abs=1e-9)                              # the hole's rim
+
+
+def _write(tmp_path, points, cells, name="m.vtu"):
+    path = tmp_path / name
+    meshio.write(path, meshio.Mesh(np.asarray(points, float), [("triangle", np.asarray(cells))]))
+    return path
+
+
+def test_bad_files_are_rejected(tmp_path):
+    pts = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [-1, 0.5, 0]]
+    with pytest.raises(ValueError, match=r"non-manifold edge \[1, 2\] is shared by cells \[0, 1, 2\]"):
+        read_mesh(_write(tmp_path, pts, [[0, 1, 2], [1, 3, 2], [1, 2, 4]]), "TN1", 0.01)
+    with pytest.raises(ValueError, match="mixed orientation"):
+        read_mesh(_write(tmp_path, pts[:4], [[0, 1, 2], [1, 2, 3]]), "TN1", 0.01)
+    flipped = read_mesh(_write(tmp_path, pts[:4], [[0, 2, 1], [1, 2, 3]]), "TN1", 0.01)   # all clockwise
+    assert flipped.n_elements == 2
+    with pytest.raises(ValueError, match="no triangle or triangle6 cells"):
+        path = tmp_path / "lines.vtu"
+        meshio.write(path, meshio.Mesh(np.asarray(pts, float), [("line", np.array([[0, 1]]))]))
+        read_mesh(path, "TN1", 0.01)
+
+
+def test_plate_with_hole_runs_and_writes_paraview_files(tmp_path):
+    args = common.parser("t", element="TN2").parse_args(["--end-time", "0.04", "--step", "1e-3"])
+    args.mesh, args.vtk, args.vtk_period = str(plate_with_hole.MESH), str(tmp_path / "vtu"), 0.02
+    run = plate_with_hole.build(args)
+    res = common.simulate(run, args)
+    assert res["B"][-1][2] < -0.005                                             # it swings
+    pvd = (tmp_path / "vtu" / "plate_with_hole.pvd").read_text()
+    assert pvd.count("<DataSet") == 3                                           # t = 0, 0.02, 0.04
+    last = meshio.read(tmp_path / "vtu" / "plate_with_hole_0002.vtu")
+    body = run.body
+    q = body.coordinates()
+    np.testing.assert_allclose(last.points, body.mesh.positions(q)[:body.mesh.n_corner_nodes], atol=1e-12)
+    fields = nodal_fields(body.kernels, q)
+    np.testing.assert_allclose(last.point_data["pk2_stress"], fields["pk2_stress"], rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(last.point_data["displacement"][:, 2].min(), q[body.mesh.position_indices[:, 2]].min(),
+                               atol=1e-12)
+
+
+def test_write_vtu_round_trip_rectangle(tmp_path, steel):
+    from exudyn_ancf_tri import plate
+    mesh = plate("RECT", 1, 1, 0.1, nm=3)
+    kern = MeshKernels(mesh, steel)
+    q = mesh.q0.copy()
+    q[mesh.position_indices[:, 2]] += 0.01 * mesh.straight[:, 0] ** 2
+    write_vtu(tmp_path / "r.vtu", mesh, q, kern)
+    back = meshio.read(tmp_path / "r.vtu")
+    assert back.cells[0].type == "quad" and len(back.cells[0].data) == 9
+    np.testing.assert_allclose(back.point_data["displacement"][:, 2], 0.01 * mesh.straight[:16, 0] ** 2, atol=1e-15)
+
+
+def test_gmsh_makes_the_mesh(tmp_path):
+    pytest.importorskip("gmsh")
+    from models.make_plate_with_hole import make
+    mesh = read_mesh(make(tmp_path / "hole.msh", size=0.2), "TN1", 0.05)
+    assert mesh.n_elements > 30
+    assert MeshKernels(mesh, __import__("exudyn_ancf_tri").SaintVenantKirchhoff(2.1e6, 0.27, 7860)).dV.sum() == \
+        pytest.approx((1 - np.pi * 0.2**2) * 0.05, rel=2e-2)          # polygonal hole: area within 2 %
