@@ -18,7 +18,8 @@ def solve_static(kernels: MeshKernels, q_start, fixed, load=None, *, tol: float 
     q_start: (n,) initial guess; fixed coordinates keep their values from it.
     fixed:   indices of prescribed coordinates.
     load:    (n,) external generalized force (e.g. ``kernels.body_force(g)``), optional.
-    tol:     on the free residual norm, relative to the load (or first residual) norm.
+    tol:     on the free residual norm, relative to the load (or first residual) norm; Newton
+             also stops when its correction falls to round-off (the residual's floor).
     load_steps: apply the load in this many equal increments.
     Returns (q, total Newton iterations). Raises RuntimeError if it does not converge.
     """
@@ -36,8 +37,11 @@ def solve_static(kernels: MeshKernels, q_start, fixed, load=None, *, tol: float 
             r0 = r0 or max(np.linalg.norm(fs[free]), np.linalg.norm(res), 1e-300)
             if np.linalg.norm(res) <= tol * r0:
                 break
-            q[free] += spla.spsolve(K[free][:, free].tocsc(), res)
+            dq = spla.spsolve(K[free][:, free].tocsc(), res)
+            q[free] += dq
             its += 1
+            if np.linalg.norm(dq) <= 1e-13 * max(1.0, np.linalg.norm(q[free])):
+                break                                  # correction at round-off: residual floor reached
         else:
             raise RuntimeError(f"Newton did not converge in {max_iterations} iterations "
                                f"(load step {step}/{load_steps}, residual {np.linalg.norm(res):.3e})")

@@ -61,6 +61,12 @@ def test_shell_geometry(results):
     assert all(r["dynamic"]["energy_drift_J"] < 1e-4 * r["dynamic"]["kinetic_max_J"] for r in s["rows"] if "dynamic" in r)
 
 
+def test_sze_cantilever(results):
+    s = run("sze_cantilever", results)
+    fnmc = [r for r in s["rows"] if r["element"] == "FNMC"][0]
+    assert abs(fnmc["P1.0"]["error_w"]) < 0.01 and abs(fnmc["P0.5"]["error_w"]) < 0.01   # Sze et al. w
+
+
 def test_report_is_generated_from_summaries(results, tmp_path):
     import report
     for study in report.STUDIES:
@@ -73,7 +79,7 @@ def test_report_is_generated_from_summaries(results, tmp_path):
 
 
 @pytest.mark.parametrize("study", ["rigid_body_motion", "patch_test", "convergence", "continuity",
-                                   "quasi_periodic", "shell_geometry"])
+                                   "quasi_periodic", "shell_geometry", "sze_cantilever"])
 def test_notebook_executes_headless(study, results, monkeypatch):
     """Run the notebook's code cells in order (quick mode; the stored cases are reused)."""
     nb = json.loads((VALIDATION / f"{study}.ipynb").read_text())

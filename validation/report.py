@@ -17,7 +17,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from exudyn_ancf_tri.results import read_json, write_text
 
 HERE = Path(__file__).resolve().parent
-STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry"]
+STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry",
+           "sze_cantilever"]
 
 
 def e(x):
@@ -284,6 +285,33 @@ h = {s['setup']['step']} s (FNMC).
 
 **Difference.** None in kind. The volume of a strongly curved single element is off by the
 in-plane linear interpolation of r_z (it converges as h^2, tests/test_mesh.py).
+"""
+
+
+def sze_cantilever(s, folder):
+    rows = "\n".join(f"| {r['element']} | {r['elements']} | {r['coordinates']} | {r['P0.5']['minus_u']:.3f} | {r['P0.5']['w']:.3f} | "
+                     f"{r['P1.0']['minus_u']:.3f} | {r['P1.0']['w']:.3f} | {100 * r['P1.0']['error_w']:+.1f} % | {r['wall_time_s']:.1f} |"
+                     for r in s["rows"])
+    return f"""## 7. Nonlinear static shell benchmark: cantilever under end shear (Sze, Liu and Lo 2004, 3.1)
+
+Not in the paper (its Sec. 1.3 motivates triangles for real geometry): L = 10, b = 1, h = 0.1,
+E = 1.2e6, nu = 0, clamped, end shear P_max = 4. Reference tip displacements: P/P_max = 0.5:
+-u = 1.604, w = 4.933; 1.0: -u = 3.286, w = 6.698.
+
+| element | triangles | coordinates | -u (0.5) | w (0.5) | -u (1.0) | w (1.0) | w error (1.0) | wall [s] |
+|---|---|---|---|---|---|---|---|---|
+{rows}
+
+{fig(folder, s['figures']['curves'], 'load-displacement curves')}
+
+**Setup.** {s['setup']['mesh']}; {s['setup']['solver']} (Exudyn), dead load on the end nodes with
+trapezoidal weights; all coordinates of the clamped nodes fixed (CoordinateConstraints).
+
+**Observations.** Error of w at P_max by mesh: {'; '.join(f"{el}: " + ", ".join(f"{100 * r['P1.0']['error_w']:+.1f} %" for r in s['rows'] if r['element'] == el) for el in dict.fromkeys(r['element'] for r in s['rows']))}.
+FNMC and SNQ match the reference to about 0.1 % from 160 triangles on; TN1 and TN2 are too
+stiff on coarse meshes (transverse shear locking: their incomplete cubic mid-surface against a
+linear in-plane transverse gradient) and catch up by 320 triangles; TNL, with constant
+curvature per element, locks worst.
 """
 
 
