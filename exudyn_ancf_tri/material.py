@@ -70,3 +70,44 @@ class SaintVenantKirchhoff:
         C[np.arange(3), np.arange(3)] += 2 * mu
         C[np.arange(3, 6), np.arange(3, 6)] = mu
         return C
+
+
+def _voigt_strain(strain: np.ndarray) -> np.ndarray:
+    """Green-Lagrange strain (..., 3, 3) -> Voigt (..., 6) with engineering shears."""
+    return to_voigt(strain) * np.array([1, 1, 1, 2, 2, 2])
+
+
+def _from_voigt_stress(Sv: np.ndarray) -> np.ndarray:
+    """Voigt stress (..., 6) -> symmetric tensor (..., 3, 3)."""
+    S = np.empty(Sv.shape[:-1] + (3, 3))
+    for k, (i, j) in enumerate(VOIGT):
+        S[..., i, j] = S[..., j, i] = Sv[..., k]
+    return S
+
+
+@dataclass(frozen=True)
+class PlaneStressCorrectedSVK(SaintVenantKirchhoff):
+    """SVK with the in-plane/transverse normal coupling removed, against Poisson thickness
+    locking of fully parameterized plates (transverse gradient linear in the thickness).
+
+    In-plane normal stresses use the plane-stress moduli, S_xx = E/(1 - nu^2) (E_xx + nu E_yy),
+    the transverse normal stress is uncoupled, S_zz = E E_zz, shears are 2 mu E_ij. The
+    thickness direction is the reference z axis: meant for plates in the xy plane.
+    Still hyperelastic (psi = E_v . C E_v / 2), frame indifferent and with a constant tangent.
+    """
+
+    def tangent_voigt(self, strain: np.ndarray | None = None) -> np.ndarray:
+        E, nu = self.youngs_modulus, self.poisson_ratio
+        mu = E / (2 * (1 + nu))
+        C = np.zeros((6, 6))
+        C[:2, :2] = E / (1 - nu**2) * np.array([[1, nu], [nu, 1]])
+        C[2, 2] = E
+        C[np.arange(3, 6), np.arange(3, 6)] = mu
+        return C
+
+    def stress(self, strain: np.ndarray) -> np.ndarray:
+        return _from_voigt_stress(_voigt_strain(strain) @ self.tangent_voigt())
+
+    def energy_density(self, strain: np.ndarray) -> np.ndarray:
+        Ev = _voigt_strain(strain)
+        return 0.5 * np.einsum("...i,ij,...j->...", Ev, self.tangent_voigt(), Ev)

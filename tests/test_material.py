@@ -78,3 +78,32 @@ def test_kernel_accepts_a_strain_dependent_tangent(steel):
     per_point = PerPoint(steel.youngs_modulus, steel.poisson_ratio, steel.density)
     K_point = MeshKernels(mesh, per_point).tangent_stiffness(q)
     np.testing.assert_allclose(K_point.toarray(), K_const.toarray(), rtol=1e-12, atol=1e-9 * abs(K_const).max())
+
+
+def test_plane_stress_corrected_law_is_consistent():
+    """The locking remedy: tangent = dS/dE, S = dpsi/dE, and the kernel's FD checks hold."""
+    from exudyn_ancf_tri import plate
+    from exudyn_ancf_tri.material import PlaneStressCorrectedSVK
+    from tests.conftest import large_deformation
+    law = PlaneStressCorrectedSVK(2.1e9, 0.3, 7860)
+    rng = np.random.default_rng(5)
+    E = rng.standard_normal((3, 3)) * 0.05
+    E = 0.5 * (E + E.T)
+    dE = rng.standard_normal((3, 3))
+    dE = 0.5 * (dE + dE.T)
+    h = 1e-6
+    dS = (law.stress(E + h * dE) - law.stress(E - h * dE)) / (2 * h)
+    np.testing.assert_allclose(to_voigt(dS), law.tangent_voigt() @ (to_voigt(dE) * [1, 1, 1, 2, 2, 2]), rtol=1e-8)
+    dpsi = (law.energy_density(E + h * dE) - law.energy_density(E - h * dE)) / (2 * h)
+    assert dpsi == pytest.approx(np.sum(law.stress(E) * dE), rel=1e-8)
+    # uniaxial in-plane stress state of a plate: S_xx = E/(1-nu^2) E_xx when E_yy = E_zz = 0
+    Exx = np.zeros((3, 3)); Exx[0, 0] = 1e-3
+    assert law.stress(Exx)[0, 0] == pytest.approx(2.1e9 / (1 - 0.09) * 1e-3)
+    assert law.stress(Exx)[2, 2] == 0.0
+    mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=1)
+    kern = MeshKernels(mesh, law)
+    q = transform_coordinates(mesh, mesh.q0, *large_deformation(0.1))
+    Q, K = kern.force_and_tangent(q)
+    d = rng.standard_normal(q.shape)
+    dQ = (kern.elastic_force(q + 1e-9 * d) - kern.elastic_force(q - 1e-9 * d)) / 2e-9
+    np.testing.assert_allclose(K @ d, -dQ, atol=1e-6 * np.abs(dQ).max())

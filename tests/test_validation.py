@@ -67,6 +67,14 @@ def test_sze_cantilever(results):
     assert abs(fnmc["P1.0"]["error_w"]) < 0.01 and abs(fnmc["P0.5"]["error_w"]) < 0.01   # Sze et al. w
 
 
+def test_locking(results):
+    s = run("locking", results)
+    r = {(x["element"], x["slenderness"], x["law"], x["nu"]): x["ratio"] for x in s["rows"]}
+    assert r[("FNMC", 1000, "svk", 0.0)] == pytest.approx(1.0, abs=0.01)           # no shear locking
+    assert r[("FNMC", 100, "svk", 0.3)] < 0.9                                       # Poisson thickness locking
+    assert 0.91 < r[("FNMC", 100, "corrected", 0.3)] < 1.0                          # the remedy's effect
+
+
 def test_report_is_generated_from_summaries(results, tmp_path):
     import report
     for study in report.STUDIES:
@@ -79,7 +87,7 @@ def test_report_is_generated_from_summaries(results, tmp_path):
 
 
 @pytest.mark.parametrize("study", ["rigid_body_motion", "patch_test", "convergence", "continuity",
-                                   "quasi_periodic", "shell_geometry", "sze_cantilever"])
+                                   "quasi_periodic", "shell_geometry", "sze_cantilever", "locking"])
 def test_notebook_executes_headless(study, results, monkeypatch):
     """Run the notebook's code cells in order (quick mode; the stored cases are reused)."""
     nb = json.loads((VALIDATION / f"{study}.ipynb").read_text())

@@ -18,7 +18,7 @@ from exudyn_ancf_tri.results import read_json, write_text
 
 HERE = Path(__file__).resolve().parent
 STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry",
-           "sze_cantilever"]
+           "sze_cantilever", "locking"]
 
 
 def e(x):
@@ -312,6 +312,38 @@ FNMC and SNQ match the reference to about 0.1 % from 160 triangles on; TN1 and T
 stiff on coarse meshes (transverse shear locking: their incomplete cubic mid-surface against a
 linear in-plane transverse gradient) and catch up by 320 triangles; TNL, with constant
 curvature per element, locks worst.
+"""
+
+
+def locking(s, folder):
+    elements = list(dict.fromkeys(r["element"] for r in s["rows"]))
+    cols = sorted({(r["slenderness"], r["law"], r["nu"]) for r in s["rows"]})
+    head = " | ".join(f"L/h {sl}, {law}, nu {nu}" for sl, law, nu in cols)
+    lines = [f"| element | {head} |", "|---|" + "---|" * len(cols)]
+    for el in elements:
+        vals = {(r["slenderness"], r["law"], r["nu"]): r["ratio"] for r in s["rows"] if r["element"] == el}
+        lines.append(f"| {el} | " + " | ".join(f"{vals[c]:.3f}" for c in cols) + " |")
+    table = "\n".join(lines)
+    return f"""## 8. Locking and its remedy (beyond the paper)
+
+Tip deflection of a clamped strip (L = 10, b = 1, small end shear, linear regime) against
+beam theory, w / w_beam; for nu = 0.3 the strip lies between the narrow beam (1) and the wide
+plate (1 - nu^2 = 0.91). "svk": Saint Venant-Kirchhoff; "corrected":
+`PlaneStressCorrectedSVK` (in-plane plane-stress moduli, transverse normal stress uncoupled).
+
+{table}
+
+{fig(folder, s['figures']['locking'], 'locking')}
+
+**Setup.** {s['setup']['mesh']}; {s['setup']['solver']}.
+
+**Observations.** Shear locking: FNMC and SNQ show none (1.000 at nu = 0 up to L/h = 1000); TN1 and
+TN2 lose stiffness accuracy as the strip thins (0.90/0.92 at L/h = 100 down to 0.67/0.75 at
+1000 on 160 triangles); TNL locks completely. Poisson thickness locking: with SVK and nu = 0.3,
+FNMC and SNQ give 0.88, below the wide-plate bound 0.91 (too stiff: the linear transverse
+gradient cannot carry the Poisson contraction's variation through the thickness); the
+corrected law restores 0.98, inside the physical range, for every thickness. It leaves shear
+locking alone (TN1/TN2/TNL).
 """
 
 
