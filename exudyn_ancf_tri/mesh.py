@@ -129,8 +129,8 @@ class Mesh:
 
     # ------------------------------------------------------------ building
     @classmethod
-    def from_arrays(cls, points, cells, element, thickness, *,
-                    reference: Callable | None = None, check_orientation: bool = True) -> "Mesh":
+    def from_arrays(cls, points, cells, element, thickness, *, reference: Callable | None = None,
+                    check_orientation: bool = True, allow_coincident: bool = False) -> "Mesh":
         """Mesh from node coordinates and corner connectivity.
 
         points:    (N, 3) corner-node positions [m] (a (N, 2) array means z = 0);
@@ -140,7 +140,8 @@ class Mesh:
                    ``"TNL"``, ``"SNQ"``, ``"RECT"``);
         thickness: scalar or (E,) [m];
         reference: optional surface map for a curved stress-free reference,
-                   see :func:`map_reference`.
+                   see :func:`map_reference`;
+        allow_coincident: accept distinct nodes at the same place (a slit or crack).
         SNQ mid-side nodes and FNMC centre nodes are added (after the corners).
         """
         etype = element_type(element)
@@ -152,7 +153,8 @@ class Mesh:
         if bad.size:
             raise ValueError(f"thickness must be positive; element(s) {bad[:10].tolist()} "
                              f"have {W[bad[:10]].tolist()}")
-        _check_duplicates(pts)
+        if not allow_coincident:
+            _check_duplicates(pts)
         _check_cell_geometry(pts, cells, check_orientation)
         if etype.cell == "quad":
             quad_frame(pts[cells], W)          # raises unless every cell is a parallelogram

@@ -67,6 +67,13 @@ def test_sze_cantilever(results):
     assert abs(fnmc["P1.0"]["error_w"]) < 0.01 and abs(fnmc["P0.5"]["error_w"]) < 0.01   # Sze et al. w
 
 
+def test_sze_annular(results):
+    s = run("sze_annular", results)
+    r = s["rows"][0]
+    assert r["status"] == "completed" and r["load_reached"] == pytest.approx(1.0)
+    assert 5 < r["wA"] < r["wB"]                    # large lift, the outer corner rises more
+
+
 def test_locking(results):
     s = run("locking", results)
     r = {(x["element"], x["slenderness"], x["law"], x["nu"]): x["ratio"] for x in s["rows"]}
@@ -87,7 +94,8 @@ def test_report_is_generated_from_summaries(results, tmp_path):
 
 
 @pytest.mark.parametrize("study", ["rigid_body_motion", "patch_test", "convergence", "continuity",
-                                   "quasi_periodic", "shell_geometry", "sze_cantilever", "locking"])
+                                   "quasi_periodic", "shell_geometry", "sze_cantilever", "sze_annular",
+                                   "locking"])
 def test_notebook_executes_headless(study, results, monkeypatch):
     """Run the notebook's code cells in order (quick mode; the stored cases are reused)."""
     nb = json.loads((VALIDATION / f"{study}.ipynb").read_text())

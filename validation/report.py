@@ -18,7 +18,7 @@ from exudyn_ancf_tri.results import read_json, write_text
 
 HERE = Path(__file__).resolve().parent
 STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry",
-           "sze_cantilever", "locking"]
+           "sze_cantilever", "sze_annular", "locking"]
 
 
 def e(x):
@@ -312,6 +312,31 @@ FNMC and SNQ match the reference to about 0.1 % from 160 triangles on; TN1 and T
 stiff on coarse meshes (transverse shear locking: their incomplete cubic mid-surface against a
 linear in-plane transverse gradient) and catch up by 320 triangles; TNL, with constant
 curvature per element, locks worst.
+"""
+
+
+def sze_annular(s, folder):
+    rows = "\n".join(f"| {r['element']} | {r['mesh']} | {r['elements']} | {r['coordinates']} | {r['wA_half']:.3f} | "
+                     f"{r['wB_half']:.3f} | {r['wA']:.3f} | {r['wB']:.3f} | {r['load_reached']:.3f} | {r['wall_time_s']:.0f} | "
+                     f"{r['status']} |" for r in s["rows"])
+    return f"""## 7b. Slit annular plate under a lifting line force (Sze, Liu and Lo 2004, 3.3)
+
+R_i = 6, R_o = 10, h = 0.03, E = 21e6, nu = 0; one slit edge clamped, a transverse line force of
+up to 0.8 per unit length on the other. w at the inner (A) and outer (B) corners of the loaded
+edge. No reference values are given in the issue or the paper text; compare the curves with
+Sze et al.'s figure.
+
+| element | mesh (r x theta macro) | triangles | coordinates | w_A (0.5) | w_B (0.5) | w_A (P reached) | w_B (P reached) | P/P_max reached | wall [s] | status |
+|---|---|---|---|---|---|---|---|---|---|---|
+{rows}
+
+{fig(folder, s['figures']['curves'], 'slit annular plate')}
+
+**Setup.** {s['setup']['mesh']}; {s['setup']['solver']} (Exudyn), dead load.
+
+**Observations.** FNMC moves from 2 x 24 to 3 x 36 macro-elements by about 6 % at P_max and SNQ lies
+close to it; TN1 and TN2 are locked (w far smaller) on this thin plate (R/h = 200 to 333, see
+section 8); TNL's SolveStatic failed in its first load step (status column) and is left so.
 """
 
 

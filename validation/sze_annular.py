@@ -1,0 +1,118 @@
+"""Nonlinear static shell benchmark 3.3 of Sze, Liu and Lo (2004): slit annular plate under a
+lifting line force.
+
+Annulus R_i = 6, R_o = 10, h = 0.03, E = 21e6, nu = 0, slit along the positive x axis: the
+radial edge at theta = 0 is clamped (all coordinates of its nodes), the edge at theta = 2 pi
+carries a transverse line force of up to 0.8 per unit length (trapezoidal weights on its
+nodes, dead load). Mesh: the (r, theta) rectangle [6, 10] x [0, 2 pi] in symmetric
+macro-elements mapped to the annulus (straight chords; the two slit edges are distinct,
+coincident nodes). Exudyn's SolveStatic with 80 equal load steps. Output: transverse
+displacement w of the inner (A, r = 6) and outer (B, r = 10) corners of the loaded edge
+against P / P_max. (The issue and the paper give no reference values; none are claimed here.)
+
+    python validation/sze_annular.py [--quick]
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np
+
+import _study
+from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from exudyn_ancf_tri.results import write_json
+
+
+def annulus_mesh(element, nr, nt, thickness=0.03):
+    from exudyn_ancf_tri import Mesh, rectangle_triangulation
+    pts, tris = rectangle_triangulation(4.0, 2 * np.pi, nr, nt, "symmetric")
+    r, th = 6.0 + pts[:, 0], pts[:, 1]
+    mesh = Mesh.from_arrays(np.c_[r * np.cos(th), r * np.sin(th), 0 * r], tris, element, thickness,
+                            allow_coincident=True)
+    return mesh, r, th
+
+
+def run_case(p: dict) -> dict:
+    import exudyn as exu
+    import exudyn.itemInterface as ei
+    from exudyn_ancf_tri import SaintVenantKirchhoff
+    from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_static
+    mesh, r, th = annulus_mesh(p["element"], p["nr"], p["nt"])
+    mbs = exu.SystemContainer().AddSystem()
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(21e6, 0.0, 1.0))
+    nc = mesh.n_corner_nodes
+    clamped = set(np.flatnonzero(np.isclose(th, 0.0)).tolist())
+    if "midside" in mesh.element.node_roles:          # SNQ: mid-side nodes of clamped edges too
+        corners = mesh.connectivity[:, :3]
+        for k, (a, b) in enumerate([(0, 1), (1, 2), (2, 0)]):
+            on = np.isin(corners[:, a], list(clamped)) & np.isin(corners[:, b], list(clamped))
+            clamped |= set(mesh.connectivity[on, 3 + k].tolist())
+    body.fix_coordinates(np.concatenate([np.arange(mesh.n_coordinates)[mesh.node_coordinates(k)] for k in clamped]))
+    loaded = np.flatnonzero(np.isclose(th, 2 * np.pi))
+    loaded = loaded[np.argsort(r[loaded])]
+    w = np.zeros(len(loaded))
+    dr = np.diff(r[loaded])
+    w[:-1] += dr / 2
+    w[1:] += dr / 2
+    for k, wk in zip(loaded, w):
+        marker = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=body.point_nodes[k]))
+        mbs.AddLoad(ei.LoadForceVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.8 * wk]))
+    sA, sB = (mbs.AddSensor(ei.SensorNode(nodeNumber=body.point_nodes[k], storeInternal=True,
+                                          outputVariableType=exu.OutputVariableType.Displacement))
+              for k in (loaded[0], loaded[-1]))
+    mbs.Assemble()
+    steps = p["load_steps"]
+    s = default_settings(1.0, 1.0, write_period=1.0 / steps / 2)
+    s.staticSolver.numberOfLoadSteps = steps
+    t0 = time.perf_counter()
+    status = "completed"
+    try:
+        solve_static(mbs, s)
+    except Exception as exc:                         # keep the load steps that converged
+        status = f"failed: {str(exc).splitlines()[0][:200]}"
+    dA, dB = (np.asarray(mbs.GetSensorStoredData(x)) for x in (sA, sB))
+    return dict(params=p, load_factor=dA[:, 0], wA=dA[:, 3], wB=dB[:, 3], elements=mesh.n_elements,
+                coordinates=mesh.n_coordinates, wall_time_s=time.perf_counter() - t0, status=status)
+
+
+def main(argv=None):
+    args = _study.parser("sze_annular", __doc__.split("\n")[0]).parse_args(argv)
+    out = results_dir(args)
+    if args.quick:
+        plan = [("FNMC", 1, 12)]
+    else:
+        plan = [(e, 2, 24) for e in ("FNMC", "TN1", "TN2", "SNQ", "TNL")] + [("FNMC", 3, 36)]
+    cases = {f"{e}-nr{nr}-nt{nt}": dict(element=e, nr=nr, nt=nt, load_steps=80) for e, nr, nt in plan}
+    res = run_cases(args, cases, run_case, CaseStore(out), {k: p["nr"] * p["nt"] for k, p in cases.items()})
+    rows = [dict(element=c["params"]["element"], mesh=f"{c['params']['nr']} x {c['params']['nt']}",
+                 elements=c["elements"], coordinates=c["coordinates"], wA=float(c["wA"][-1]), wB=float(c["wB"][-1]),
+                 wA_half=float(np.interp(0.5, c["load_factor"], c["wA"])),
+                 wB_half=float(np.interp(0.5, c["load_factor"], c["wB"])), wall_time_s=c["wall_time_s"],
+                 status=c["status"], load_reached=float(c["load_factor"][-1]))
+            for c in res.values()]
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.3))
+    for k, c in res.items():
+        line, = ax.plot(c["wA"], c["load_factor"], "-", label=f"{k}: A")
+        ax.plot(c["wB"], c["load_factor"], "--", color=line.get_color(), label=f"{k}: B")
+    ax.set(xlabel="transverse displacement w", ylabel="P / P_max", title="Sze 3.3 slit annular plate")
+    ax.legend(fontsize=6, ncol=2)
+    save_figure(fig, out / "load_displacement.png", "R_i = 6, R_o = 10, h = 0.03, E = 21e6, nu = 0; line force 0.8; "
+                "Exudyn SolveStatic, 80 load steps; solid: inner corner A, dashed: outer corner B")
+    summary = dict(study="sze_annular", quick=args.quick, rows=rows, figures={"curves": "load_displacement.png"},
+                   total_wall_time_s=sum(c["wall_time_s"] for c in res.values()),
+                   setup=dict(mesh="(r, theta) rectangle in symmetric macro-elements (nr x nt), mapped",
+                              solver="SolveStatic, 80 load steps"))
+    write_json(out / "summary.json", summary, indent=1)
+    for r in rows:
+        print(f"{r['element']:5s} {r['mesh']:8s} {r['elements']:4d} triangles: w_A {r['wA']:.3f}, w_B {r['wB']:.3f} "
+              f"at P/P_max = {r['load_reached']:.3f} ({r['status']}, {r['wall_time_s']:.0f} s)")
+    return summary
+
+
+if __name__ == "__main__":
+    main()
