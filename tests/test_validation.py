@@ -84,13 +84,18 @@ def test_locking(results):
 
 def test_report_is_generated_from_summaries(results, tmp_path):
     import report
+    present = []
     for study in report.STUDIES:
         (results / f"{study}-quick").mkdir(exist_ok=True)
         src = results / study / "summary.json"
         if src.exists():
             (results / f"{study}-quick" / "summary.json").write_text(src.read_text())
+            present.append(study)
+    assert present, "no study ran before the report test"
     text = report.main(["--results", str(results), "--quick", "--out", str(tmp_path / "REPORT.md")])
-    assert "## 3. Convergence" in text and "Not run yet" not in text
+    for study in present:
+        assert f"Not run yet: `python validation/{study}.py`" not in text, study
+    assert text.count("\n## ") == len(report.STUDIES)
 
 
 @pytest.mark.parametrize("study", ["rigid_body_motion", "patch_test", "convergence", "continuity",
