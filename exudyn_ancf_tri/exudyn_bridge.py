@@ -32,6 +32,7 @@ Example::
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import exudyn as exu
@@ -281,7 +282,6 @@ class PlateBody:
 
     # ------------------------------------------------------------ callbacks
     def _force(self, mbs, t, itemNumber, q, q_t):
-        import time
         t0 = time.perf_counter()
         q_abs = self.full_coordinates(q)
         try:
@@ -297,7 +297,6 @@ class PlateBody:
         return f if self.all_active else f[self.active]
 
     def _jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
-        import time
         t0 = time.perf_counter()
         K = self.kernels.tangent_stiffness(self.full_coordinates(q))
         if not self.all_active:
