@@ -2,8 +2,9 @@
 
 * :func:`read_mesh`: triangles (or quads for the rectangle) from any file meshio reads
   (gmsh .msh, VTK/VTU, OBJ, ...): unused points dropped, non-manifold edges and mixed
-  orientation rejected, a uniformly clockwise planar mesh turned round. Planar meshes only
-  for now: a curved surface needs nodal gradients from the surface (not done yet).
+  orientation rejected, a uniformly clockwise planar mesh turned round. A curved surface
+  that is a graph over its best-fit plane gets nodal gradients from local surface fits
+  (:func:`curved_mesh`).
 * :func:`write_vtu`: one configuration as VTU: corner-node positions, displacement, and the
   element-averaged nodal Green-Lagrange strain and 2nd Piola-Kirchhoff stress at the mid-surface.
 * :class:`VTUSeries`: numbered VTU frames plus a PVD index that is rewritten (atomically)
@@ -18,7 +19,7 @@ import numpy as np
 
 from .elements import element as element_type
 from .material import to_voigt
-from .mesh import Mesh
+from .mesh import Mesh, map_reference
 from .results import atomic_path, write_text
 
 
@@ -54,9 +55,73 @@ def read_mesh(path, element, thickness, *, reference=None) -> Mesh:
             raise ValueError(f"{path}: mixed orientation, cells {bad[:10].tolist()} are clockwise "
                              f"and {int(np.sum(signed > 0))} counter-clockwise")
     else:
-        raise ValueError(f"{path}: curved or faceted surfaces need reference gradients from the surface, "
-                         "which read_mesh does not compute yet; planar meshes only")
+        if reference is not None:
+            raise ValueError("a curved mesh makes its own reference; reference= is for planar meshes")
+        return curved_mesh(points, cells, etype, thickness, source=path)
     return Mesh.from_arrays(points, cells, etype, thickness, reference=reference)
+
+
+def curved_mesh(points, cells, element, thickness, source="mesh") -> Mesh:
+    """A curved triangulated surface that is a graph over its best-fit plane.
+
+    Straight configuration: the nodes projected onto that plane (a flat mesh, frame u, v);
+    reference: the given 3D node positions, nodal gradients r_u, r_v from a quadratic
+    least-squares fit of the height over each corner node's two-ring of neighbours (exact at
+    the node) and r_z = the unit normal; mid-side and centre nodes lie on the nearest corner
+    node's fitted surface. The gradients are nodal, hence the same for all elements at a node.
+    """
+    etype = element_type(element)
+    P = np.asarray(points, float)
+    c = P.mean(axis=0)
+    _, _, Vt = np.linalg.svd(P - c)
+    R = Vt.T                                              # columns e_u, e_v, e_n
+    local = (P - c) @ R
+    uv = np.c_[local[:, :2], np.zeros(len(P))]
+    v = uv[cells]
+    signed = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])[:, 2]
+    if np.all(signed < 0):                                # flip the frame instead of the cells
+        R[:, 1] *= -1
+        R[:, 2] *= -1
+        local = (P - c) @ R
+        uv = np.c_[local[:, :2], np.zeros(len(P))]
+        signed = -signed
+    if np.any(signed <= 0):
+        raise ValueError(f"{source}: the surface is not a graph over its best-fit plane (cells "
+                         f"{np.flatnonzero(signed <= 0)[:10].tolist()} fold over); curved meshes must be")
+    flat = Mesh.from_arrays(uv, cells, etype, thickness)
+    fits = _height_fits(local, cells)                     # (N_corner, 5): h_u, h_v, h_uu, h_uv, h_vv
+    corner_uv = local[:, :2]
+
+    def surface(xy):
+        near = np.argmin(((xy[:, None, :] - corner_uv[None]) ** 2).sum(-1), axis=1)
+        du, dv = (xy - corner_uv[near]).T
+        a = fits[near]
+        h = local[near, 2] + a[:, 0] * du + a[:, 1] * dv + a[:, 2] * du**2 + a[:, 3] * du * dv + a[:, 4] * dv**2
+        hu = a[:, 0] + 2 * a[:, 2] * du + a[:, 3] * dv
+        hv = a[:, 1] + a[:, 3] * du + 2 * a[:, 4] * dv
+        X = c + np.c_[xy, h] @ R.T
+        Xu = np.c_[np.ones_like(hu), np.zeros_like(hu), hu] @ R.T
+        Xv = np.c_[np.zeros_like(hv), np.ones_like(hv), hv] @ R.T
+        return X, Xu, Xv
+    flat.q0 = map_reference(flat, surface)
+    return flat
+
+
+def _height_fits(local: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """Per node, least-squares h - h_k = a . (du, dv, du^2, du dv, dv^2) over its two-ring."""
+    n = len(local)
+    ring = [set() for _ in range(n)]
+    for tri in cells:
+        for a in tri:
+            ring[a].update(tri)
+    out = np.zeros((n, 5))
+    for k in range(n):
+        two = set().union(*(ring[j] for j in ring[k])) - {k}
+        idx = np.fromiter(two, int)
+        d = local[idx] - local[k]
+        A = np.c_[d[:, 0], d[:, 1], d[:, 0] ** 2, d[:, 0] * d[:, 1], d[:, 1] ** 2]
+        out[k] = np.linalg.lstsq(A, d[:, 2], rcond=None)[0]
+    return out
 
 
 def _check_manifold(cells: np.ndarray, path) -> None:

@@ -75,3 +75,40 @@ def test_gmsh_makes_the_mesh(tmp_path):
     assert mesh.n_elements > 30
     assert MeshKernels(mesh, __import__("exudyn_ancf_tri").SaintVenantKirchhoff(2.1e6, 0.27, 7860)).dV.sum() == \
         pytest.approx((1 - np.pi * 0.2**2) * 0.05, rel=2e-2)          # polygonal hole: area within 2 %
+
+
+def _cylinder(nm, angle=np.pi / 2, R=1.0):
+    from exudyn_ancf_tri import rectangle_triangulation
+    pts, tris = rectangle_triangulation(angle * R, 1.0, nm, 2, "symmetric")
+    a = pts[:, 0] / R
+    return np.c_[R * np.sin(a), pts[:, 1], R * (np.cos(a) - 1)], tris
+
+
+def _radius_error(kern, R=1.0):
+    pp = np.array([[1 / 3, 1 / 3, 1 / 3, 0], [.5, .5, 0, 0], [0, .5, .5, 0], [.5, 0, .5, 0]])
+    x = kern.position_at(kern.mesh.q0, np.repeat(np.arange(kern.nE), 4), np.tile(pp, (kern.nE, 1)))
+    return np.abs(np.hypot(x[:, 0], x[:, 2] + R) - R).max()
+
+
+@pytest.mark.parametrize("element", ["FNMC", "TN2", "SNQ"])
+def test_curved_mesh_file_gets_smooth_nodal_gradients(tmp_path, element, steel):
+    """A triangulated quarter cylinder read from a file: stress free, and closer to the
+    cylinder between the nodes than the flat facets, more so on finer meshes."""
+    from exudyn_ancf_tri import Mesh
+    errors = []
+    for nm in (2, 4):
+        pts, tris = _cylinder(nm)
+        mesh = read_mesh(_write(tmp_path, pts, tris, f"cyl{nm}.vtu"), element, 0.02)
+        kern = MeshKernels(mesh, steel)
+        F = kern.deformation_gradient(mesh.q0)
+        np.testing.assert_allclose(F, np.broadcast_to(np.eye(3), F.shape), atol=1e-12)
+        errors.append(_radius_error(kern))
+        faceted = _radius_error(MeshKernels(Mesh.from_arrays(pts, tris, "FNMC", 0.02), steel))
+        assert errors[-1] < 0.6 * faceted
+    assert errors[1] < 0.5 * errors[0]
+
+
+def test_folded_surface_is_rejected(tmp_path):
+    pts, tris = _cylinder(3, angle=1.5 * np.pi)
+    with pytest.raises(ValueError, match="not a graph over its best-fit plane"):
+        read_mesh(_write(tmp_path, pts, tris, "fold.vtu"), "TN1", 0.02)
