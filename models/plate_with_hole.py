@@ -49,10 +49,17 @@ def main(argv=None):
     ap.add_argument("--vtk", default="plate_with_hole_vtu", help="folder for the VTU series ('' for none)")
     ap.add_argument("--vtk-period", type=float, default=0.02, help="time between VTU frames [s]")
     args = ap.parse_args(argv)
+    if args.plot is None:
+        args.plot = "plate_with_hole.png"
     run = build(args)
+    plot, args.plot = args.plot, None            # the common history plot does not fit; draw the mesh
     res = common.simulate(run, args)
+    from exudyn_ancf_tri.fileio import render_png
+    body = run.body
+    render_png(plot, body.mesh, body.coordinates(), body.kernels, title=f"{run.meta['element']} plate with a hole "
+               f"at t = {res['t'][-1]:.2f} s (sigma_xx, PK2)")
     print(f"{run.meta['element']} {run.meta['mesh']}: B at t = {res['t'][-1]:.3f} s: {res['B'][-1].round(4).tolist()}; "
-          f"wall {res['meta']['wall_time_s']:.1f} s; VTU series {args.vtk or '-'}")
+          f"wall {res['meta']['wall_time_s']:.1f} s; VTU series {args.vtk or '-'}; picture {plot}")
     return res
 
 

@@ -56,6 +56,17 @@ def test_plate_with_hole_runs_and_writes_paraview_files(tmp_path):
                                atol=1e-12)
 
 
+def test_render_png_for_docs(tmp_path, steel):
+    from exudyn_ancf_tri import plate
+    from exudyn_ancf_tri.fileio import render_png
+    mesh = plate("RECT", 1, 1, 0.1, nm=2)
+    q = mesh.q0.copy()
+    q[mesh.position_indices[:, 2]] += 0.05 * mesh.straight[:, 0] ** 2
+    path = render_png(tmp_path / "r.png", mesh, q, MeshKernels(mesh, steel))
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 10000
+    render_png(tmp_path / "d.png", mesh, q)          # without kernels: displacement magnitude
+
+
 def test_write_vtu_round_trip_rectangle(tmp_path, steel):
     from exudyn_ancf_tri import plate
     mesh = plate("RECT", 1, 1, 0.1, nm=3)
