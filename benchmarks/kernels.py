@@ -74,7 +74,7 @@ def main(argv=None):
                      1e3 * tf, 1e3 * tk, peak / 2**20, setup, kern.nnz))
         print(f"{name:5s} E={E:5d} n={mesh.n_coordinates:6d} force {1e6*tf/E:6.1f} us/el  "
               f"force+tangent {1e6*tk/E:7.1f} us/el  peak {peak/2**20:6.1f} MiB")
-    lines = [f"## Mesh kernels (`python benchmarks/kernels.py`)", "",
+    lines = ["## Mesh kernels (`python benchmarks/kernels.py`)", "",
              f"Machine: {machine()}. Plate 1 x 1 x 0.1 m, N_m = {a.nm} symmetric macro-elements "
              f"(rectangle: {2*a.nm} x {2*a.nm} grid), bent state, best of {a.repeat}.",
              "Peak memory: numpy allocations during one force-and-tangent call (tracemalloc).", "",

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
+from exudyn_ancf_tri import SaintVenantKirchhoff, plate
 from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic, solve_static
 from exudyn_ancf_tri.statics import solve_static as newton_static
 from models import common, flexible_pendulum, rigid_flexible_pendulum, rigid_pendulum

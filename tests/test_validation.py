@@ -1,6 +1,5 @@
 """Every validation study in --quick mode checks one physical number; the notebooks execute headless."""
 import json
-import os
 import sys
 from pathlib import Path
 

@@ -12,7 +12,6 @@ TN1 and TN2, and TNL/SNQ beside them. GeneralizedAlpha rho_inf 0.9, h = 1e-3 s, 
 from __future__ import annotations
 
 import sys
-from functools import partial
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))

@@ -86,7 +86,7 @@ def main(argv=None):
 
     finest = {e: max(nms) for e, nms in p["meshes"].items()}
     common_ref = res[key("FNMC", finest["FNMC"], p["h"])]
-    tables, vs_common = {}, {}
+    tables = {}
     for element, nms in p["meshes"].items():
         own = res[key(element, finest[element], p["h"])]
         rows = []

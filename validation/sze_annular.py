@@ -44,7 +44,6 @@ def run_case(p: dict) -> dict:
     mesh, r, th = annulus_mesh(p["element"], p["nr"], p["nt"])
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(21e6, 0.0, 1.0))
-    nc = mesh.n_corner_nodes
     clamped = set(np.flatnonzero(np.isclose(th, 0.0)).tolist())
     if "midside" in mesh.element.node_roles:          # SNQ: mid-side nodes of clamped edges too
         corners = mesh.connectivity[:, :3]

@@ -21,7 +21,6 @@ mid-surface (the z axis for a plate in the xy plane).
 """
 from __future__ import annotations
 
-from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
