@@ -1,0 +1,341 @@
+"""Clamps, hinge lines, welds and prescribed motion (exudyn_ancf_tri.connections)."""
+import exudyn as exu
+import exudyn.itemInterface as ei
+import exudyn.rigidBodyUtilities as rbu
+import numpy as np
+import pytest
+from exudyn.utilities import InertiaCuboid, RigidBodyInertia
+
+from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
+from exudyn_ancf_tri.connections import (_Frame, _FrameConnector, add_clamp, add_hinge, add_prescribed_motion,
+                                         add_weld)
+from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic, solve_static
+from exudyn_ancf_tri.mesh import Mesh, map_reference, rectangle_triangulation
+from exudyn_ancf_tri.rotations import rotation, rotation_and_derivative
+
+NODE_TYPES = {"RigidBodyEP": exu.NodeType.RotationEulerParameters,
+              "RigidBodyRotVecLG": exu.NodeType.RotationRotationVector,
+              "RigidBodyRxyz": exu.NodeType.RotationRxyz}
+EXUDYN_R = {"RigidBodyEP": rbu.EulerParameters2RotationMatrix,
+            "RigidBodyRotVecLG": rbu.RotationVector2RotationMatrix,
+            "RigidBodyRxyz": rbu.RotXYZ2RotationMatrix}
+
+
+def _theta(kind, rng):
+    if kind == "RigidBodyEP":
+        e = rng.normal(size=4)
+        return e / np.linalg.norm(e)
+    return rng.normal(size=3)
+
+
+@pytest.mark.parametrize("kind", sorted(NODE_TYPES))
+def test_rotation_parametrizations_match_exudyn_and_differentiate(kind):
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        th = _theta(kind, rng)
+        R, dR = rotation_and_derivative(kind, th)
+        np.testing.assert_allclose(R, EXUDYN_R[kind](th), atol=1e-14)
+        h = 1e-6
+        for k in range(len(th)):
+            e = np.zeros(len(th)); e[k] = h
+            fd = (rotation(kind, th + e) - rotation(kind, th - e)) / (2 * h)
+            np.testing.assert_allclose(dR[k], fd, atol=1e-8)
+    if kind != "RigidBodyEP":          # the rotation vector's series branch at 0
+        R, dR = rotation_and_derivative(kind, np.zeros(3))
+        np.testing.assert_allclose(R, np.eye(3), atol=0)
+        W = [np.cross(np.eye(3)[k], np.eye(3)) for k in range(3)]      # d R / d theta_k = skew(e_k) at 0
+        np.testing.assert_allclose(dR, -np.array(W), atol=1e-14)
+
+
+@pytest.mark.parametrize("kind", sorted(NODE_TYPES))
+def test_frame_connector_jacobian_is_the_derivative(kind):
+    """The constraint's jacobian (frame and node parts) against central differences."""
+    rng = np.random.default_rng(7)
+    mbs = exu.SystemContainer().AddSystem()
+    n = 7 if kind == "RigidBodyEP" else 6
+    frame = _Frame(mbs, kind, n, None, rng.normal(size=3), rotation(kind, _theta(kind, rng)))
+    A = rng.normal(size=(6, 9))
+    conn = _FrameConnector(frame, A, rng.normal(size=(2, 3)), with_position=True)
+    q = np.r_[rng.normal(size=3), _theta(kind, rng), rng.normal(size=9)]
+    J = conn.jacobian(mbs, 0.0, 0, q, q * 0, False)
+    h = 1e-6
+    fd = np.stack([(conn.constraint(mbs, 0, 0, q + h * e, q * 0, False) - conn.constraint(mbs, 0, 0, q - h * e, q * 0, False))
+                   / (2 * h) for e in np.eye(len(q))], axis=1)
+    np.testing.assert_allclose(J, fd, atol=1e-8)
+    assert np.abs(J[:, :3]).max() > 0.5 and np.abs(J[:, 3:n]).max() > 0.1   # both blocks really tested
+
+
+# ------------------------------------------------------------------ hub + plate
+HUB_SIZE, HUB_RHO = [0.2, 0.2, 0.05], 7800.0
+
+
+def _blade(E, nodal=1):
+    mesh = plate("FNMC", 0.3, 0.1, 0.01, nm=nodal, ny=1, pattern="symmetric")
+    mesh.straight[:, 0] += 0.1                       # root at the hub radius 0.1 m
+    mesh.q0[mesh.position_indices[:, 0]] += 0.1
+    return mesh, SaintVenantKirchhoff(E, 0.3, 7800)
+
+
+def _hub_system(node_type, flexible, torque=5.0, E=2.1e12, R0=np.eye(3)):
+    mbs = exu.SystemContainer().AddSystem()
+    mesh, mat = _blade(E)
+    inertia = InertiaCuboid(HUB_RHO, HUB_SIZE)
+    if not flexible:                                 # one rigid body: hub + the blade's inertia
+        mp = MeshKernels(mesh, mat).mass_properties()
+        inertia = inertia + RigidBodyInertia(mass=mp["mass"], inertiaTensor=mp["inertia"],
+                                             com=mp["centre_of_mass"], inertiaTensorAtCOM=True)
+    hub = mbs.CreateRigidBody(inertia=inertia, referencePosition=[0, 0, 0], initialRotationMatrix=R0,
+                              nodeType=node_type, returnDict=True)
+    ground = mbs.AddObject(ei.ObjectGround())
+    mbs.CreateRevoluteJoint(itemNumbers=[ground, hub["bodyNumber"]], position=[0, 0, 0], axis=[0, 0, 1])
+    ramp = lambda t: np.sin(0.5 * np.pi * min(t / 0.05, 1.0)) ** 2     # smooth start: no shock to the blade
+    mbs.CreateTorque(itemNumber=hub["bodyNumber"], loadVector=[0, 0, torque],
+                     loadVectorUserFunction=lambda mbs, t, load: [0, 0, torque * ramp(t)])
+    sensor = mbs.AddSensor(ei.SensorNode(nodeNumber=hub["nodeNumber"], storeInternal=True,
+                                         outputVariableType=exu.OutputVariableType.AngularVelocity))
+    body = None
+    if flexible:
+        body = add_plate(mbs, mesh, mat)
+        add_clamp(body, np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.1)), to=hub["bodyNumber"])
+    mbs.Assemble()
+    return mbs, sensor, hub, body
+
+
+@pytest.mark.parametrize("kind", ["RigidBodyEP", "RigidBodyRotVecLG"])
+def test_stiff_plate_clamped_to_hub_moves_as_one_rigid_body(kind):
+    """Hub + stiff blade driven by a torque: angular velocity history equal to one rigid body
+    with the combined inertia (1e-4 relative), so the clamp transmits the moment."""
+    hist = {}
+    for flexible in (False, True):
+        mbs, sensor, _, _ = _hub_system(NODE_TYPES[kind], flexible)
+        solve_dynamic(mbs, default_settings(0.2, 5e-4, spectral_radius=0.9))
+        hist[flexible] = np.asarray(mbs.GetSensorStoredData(sensor))[:, 3]
+    w_rigid, w_flex = hist[False], hist[True]
+    assert w_rigid[-1] > 1.0                          # it spun up (rad/s)
+    hub_only = 5.0 * (0.2 - 0.025) / InertiaCuboid(HUB_RHO, HUB_SIZE).Inertia()[2, 2]
+    assert w_rigid[-1] < 0.5 * hub_only               # the blade's inertia matters (a lot)
+    assert np.abs(w_flex - w_rigid).max() < 1e-4 * np.abs(w_rigid).max()
+
+
+def test_clamped_nodes_follow_the_hub_exactly():
+    """After a spin-up with a flexible blade: r = p + R x and g = R a at every clamped node, x and a
+    taken in the hub frame at its initial rotation R0 (here not the identity)."""
+    c, s_ = np.cos(0.4), np.sin(0.4)
+    R0 = np.array([[c, -s_, 0], [s_, c, 0], [0, 0, 1.0]])          # about the spin axis: same joint
+    mbs, _, hub, body = _hub_system(NODE_TYPES["RigidBodyEP"], True, torque=20.0, E=2.1e9, R0=R0)
+    solve_dynamic(mbs, default_settings(0.1, 1e-3, spectral_radius=0.9))
+    R = np.asarray(mbs.GetNodeOutput(hub["nodeNumber"], exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
+    p = np.asarray(mbs.GetNodeOutput(hub["nodeNumber"], exu.OutputVariableType.Position))
+    R = R @ R0.T                                      # rotation since the start
+    assert np.arccos(R[0, 0]) > 0.05                  # it turned
+    q, mesh = body.coordinates(), body.mesh
+    root = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.1))
+    tip = mesh.node_at([0.4, 0.0, 0.0])
+    for k in root:
+        ref = mesh.q0[mesh.node_coordinates(k)].reshape(-1, 3)
+        cur = q[mesh.node_coordinates(k)].reshape(-1, 3)
+        np.testing.assert_allclose(cur[0], p + R @ ref[0], atol=1e-10)
+        np.testing.assert_allclose(cur[1:], ref[1:] @ R.T, atol=1e-10)
+    # the blade itself deformed (bent back against the spin-up): the tip is off the rigid motion
+    tip_ref = mesh.q0[mesh.position_indices[tip]]
+    assert np.linalg.norm(q[mesh.position_indices[tip]] - (p + R @ tip_ref)) > 1e-5
+
+
+# ------------------------------------------------------------------ welds
+def _l_shape_points(n=2):
+    """Two 1 x 0.5 panels folded at x = 1: A horizontal, B vertical (z up), (n+1) x 3 nodes each."""
+    xs, ys = np.linspace(0, 1, n + 1), np.linspace(0, 0.5, 3)
+    a = np.array([[x, y, 0.0] for y in ys for x in xs])
+    zs = np.linspace(0, 0.5, n + 1)[1:]
+    b = np.array([[1.0, y, z] for y in ys for z in zs])
+    return a, b, xs, ys, zs
+
+
+def _grid_cells(nx, ny, index):
+    cells = []
+    for j in range(ny):
+        for i in range(nx):
+            p00, p10, p11, p01 = index(i, j), index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)
+            cells += [[p00, p10, p11], [p00, p11, p01]]
+    return np.array(cells)
+
+
+def _static_tip(bodies, clamp_body, tip_body, tip_point):
+    mbs = clamp_body.mbs
+    X = clamp_body.mesh.straight
+    add_clamp(clamp_body, np.flatnonzero(np.isclose(X[:, 0], 0.0)))
+    mbs.Assemble()
+    s = default_settings(1.0, 1.0)
+    s.staticSolver.numberOfLoadSteps = 2
+    assert solve_static(mbs, s)
+    k = tip_body.mesh.node_at(tip_point)
+    return tip_body.coordinates()[tip_body.mesh.position_indices[k]]
+
+
+@pytest.mark.parametrize("mapped", [False, True], ids=["faceted", "mapped-reference"])
+def test_weld_equals_one_mesh_with_shared_fold_nodes(mapped):
+    """An L-shaped fold under gravity, clamped at x = 0: two meshes welded along the fold give
+    the same static answer as one mesh sharing the fold nodes (G = I for a faceted B; G = J0b
+    for B meshed flat and folded by its reference map)."""
+    a, b, xs, ys, zs = _l_shape_points()
+    mat, g = SaintVenantKirchhoff(2.1e8, 0.3, 7800), [0, 0, -9.81]
+    n = len(xs) - 1
+    # one mesh: A's nodes, then B's above the fold
+    pts = np.vstack([a, b])
+    ia = lambda i, j: j * (n + 1) + i
+    ib = lambda i, j: ia(n, j) if i == 0 else len(a) + j * n + (i - 1)
+    cells = np.vstack([_grid_cells(n, 2, ia), _grid_cells(n, 2, lambda i, j: ib(i, j))])
+    one = Mesh.from_arrays(pts, cells, "FNMC", 0.02)
+    mbs1 = exu.SystemContainer().AddSystem()
+    b1 = add_plate(mbs1, one, mat, gravity=g)
+    tip_ref = _static_tip([b1], b1, b1, [1.0, 0.5, 0.5])
+    # two meshes
+    mA = Mesh.from_arrays(a, _grid_cells(n, 2, ia), "FNMC", 0.02)
+    if mapped:      # B flat in 1 <= x <= 1.5, folded up by X(x, y) = (1, y, x - 1)
+        bf = np.array([[1.0 + z, y, 0.0] for y in ys for z in np.r_[0.0, zs]])
+        ibf = lambda i, j: j * (n + 1) + i
+        mB = Mesh.from_arrays(bf, _grid_cells(n, 2, ibf), "FNMC", 0.02)
+        one_ = np.ones(3)
+
+        def fold(xy):
+            x, y = xy[:, 0], xy[:, 1]
+            X = np.stack([np.ones_like(x), y, x - 1.0], axis=-1)
+            return X, np.tile([0.0, 0.0, 1.0], (len(x), 1)), np.tile([0.0, 1.0, 0.0], (len(x), 1))
+        mB.q0 = map_reference(mB, fold)
+        tip_b = [1.5, 0.5, 0.0]
+        del one_
+    else:
+        bb = np.vstack([a[[ia(n, j) for j in range(3)]], b])
+        ibb = lambda i, j: j if i == 0 else 3 + j * n + (i - 1)
+        mB = Mesh.from_arrays(bb, _grid_cells(n, 2, ibb), "FNMC", 0.02)
+        tip_b = [1.0, 0.5, 0.5]
+    mbs2 = exu.SystemContainer().AddSystem()
+    pA, pB = add_plate(mbs2, mA, mat, gravity=g), add_plate(mbs2, mB, mat, gravity=g)
+    fold_nodes = np.flatnonzero(np.isclose(mA.straight[:, 0], 1.0))
+    assert len(add_weld(pA, fold_nodes, pB)) == 2 * len(fold_nodes)
+    tip = _static_tip([pA, pB], pA, pB, tip_b)
+    sag = tip_ref - np.array([1.0, 0.5, 0.5])
+    assert np.linalg.norm(sag) > 1e-3                    # it deformed (m)
+    np.testing.assert_allclose(tip, tip_ref, atol=1e-8 * np.linalg.norm(sag))
+
+
+# ------------------------------------------------------------------ hinges
+def _hinged_plate(E=2.1e11, h=0.01, end_time=0.3):
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("FNMC", 0.4, 0.2, h, nm=1, ny=1, pattern="symmetric")
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(E, 0.3, 7800), gravity=[0, 0, -9.81])
+    edge = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.0))
+    return mbs, mesh, body, edge
+
+
+def test_hinge_to_ground_swings_like_a_rigid_compound_pendulum():
+    """A stiff plate on a hinge line along y at x = 0 falls like the rigid plate on a revolute joint."""
+    mbs, mesh, body, edge = _hinged_plate()
+    add_hinge(body, edge, axis=[0, 1, 0])
+    s_tip = body.add_position_sensor([0.4, 0.0, 0.0])
+    mbs.Assemble()
+    solve_dynamic(mbs, default_settings(0.3, 5e-4, spectral_radius=0.9))
+    tip = np.asarray(mbs.GetSensorStoredData(s_tip))
+    # rigid reference: the same plate as ObjectRigidBody on a revolute joint about the y axis
+    mbs2 = exu.SystemContainer().AddSystem()
+    mp = body.kernels.mass_properties()
+    rb = mbs2.CreateRigidBody(inertia=RigidBodyInertia(mass=mp["mass"], inertiaTensor=mp["inertia"],
+                                                       com=[0, 0, 0], inertiaTensorAtCOM=True),
+                              referencePosition=mp["centre_of_mass"], gravity=[0, 0, -9.81], returnDict=True)
+    mbs2.CreateRevoluteJoint(itemNumbers=[mbs2.AddObject(ei.ObjectGround()), rb["bodyNumber"]],
+                             position=[0, 0, 0], axis=[0, 1, 0])
+    local = np.array([0.4, 0.0, 0.0]) - mp["centre_of_mass"]
+    s2 = mbs2.AddSensor(ei.SensorBody(bodyNumber=rb["bodyNumber"], localPosition=list(local), storeInternal=True,
+                                      outputVariableType=exu.OutputVariableType.Position))
+    mbs2.Assemble()
+    solve_dynamic(mbs2, default_settings(0.3, 5e-4, spectral_radius=0.9))
+    ref = np.asarray(mbs2.GetSensorStoredData(s2))
+    assert ref[-1, 3] < -0.15                         # it fell a long way (m)
+    np.testing.assert_allclose(tip[:, 1:], ref[:, 1:], atol=2e-4 * 0.4)
+    q = body.coordinates()
+    np.testing.assert_allclose(q[mesh.position_indices[edge]], mesh.q0[mesh.position_indices[edge]], atol=1e-10)
+
+
+def test_plate_to_plate_hinge_keeps_the_line_and_lets_the_panels_fold():
+    """Two panels: A hinged to ground at x = 0, B hinged to A along x = 0.4. The hinge nodes stay
+    together and B turns relative to A; energy is conserved (no numerical damping)."""
+    mbs = exu.SystemContainer().AddSystem()
+    mat = SaintVenantKirchhoff(2.1e9, 0.3, 7800)
+    mA = plate("FNMC", 0.4, 0.2, 0.01, nm=1, ny=1, pattern="symmetric")
+    mB = plate("FNMC", 0.4, 0.2, 0.01, nm=1, ny=1, pattern="symmetric")
+    mB.straight[:, 0] += 0.4
+    mB.q0[mB.position_indices[:, 0]] += 0.4
+    A, B = add_plate(mbs, mA, mat, gravity=[0, 0, -9.81]), add_plate(mbs, mB, mat, gravity=[0, 0, -9.81])
+    add_hinge(A, np.flatnonzero(np.isclose(mA.straight[:, 0], 0.0)), axis=[0, 1, 0])
+    line = np.flatnonzero(np.isclose(mA.straight[:, 0], 0.4))
+    add_hinge(A, line, B)
+    eA, eB = A.add_energy_sensor(), B.add_energy_sensor()
+    mbs.Assemble()
+    solve_dynamic(mbs, default_settings(0.3, 5e-4, spectral_radius=1.0))
+    qA, qB = A.coordinates(), B.coordinates()
+    partners = [mB.node_at(mA.straight[k]) for k in line]
+    gap = np.linalg.norm(qA[mA.position_indices[line]] - qB[mB.position_indices[partners]], axis=1)
+    assert gap.max() < 1e-10
+    # relative rotation about the line: angle between the panels' normals at the hinge
+    nA = qA[[mA.coordinate_index(line[0], "r_z", c) for c in "xyz"]]
+    nB = qB[[mB.coordinate_index(partners[0], "r_z", c) for c in "xyz"]]
+    fold = np.arccos(nA @ nB / np.linalg.norm(nA) / np.linalg.norm(nB))
+    assert fold > 0.2                                   # rad: it folded
+    en = np.asarray(mbs.GetSensorStoredData(eA))[:, 1:] + np.asarray(mbs.GetSensorStoredData(eB))[:, 1:]
+    total = en.sum(axis=1)
+    assert en[:, 0].max() > 1.0
+    assert np.abs(total - total[0]).max() < 1e-3 * en[:, 0].max()
+
+
+# ------------------------------------------------------------------ prescribed motion
+def test_prescribed_rotation_drives_the_root_exactly():
+    mbs, mesh, body, edge = _hinged_plate(E=2.1e9)
+    phi = lambda t: 2.0 * t ** 2                      # rad, about the z axis through the origin
+    Rz = lambda a: np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1.0]])
+    add_prescribed_motion(body, edge, lambda t: (np.zeros(3), Rz(phi(t))), centre=[0, 0, 0])
+    mbs.Assemble()
+    solve_dynamic(mbs, default_settings(0.2, 1e-3, spectral_radius=0.9))
+    R, q = Rz(phi(0.2)), body.coordinates()
+    for k in edge:
+        ref = mesh.q0[mesh.node_coordinates(k)].reshape(-1, 3)
+        np.testing.assert_allclose(q[mesh.node_coordinates(k)].reshape(-1, 3), ref @ R.T, atol=1e-10)
+    tip = q[mesh.position_indices[mesh.node_at([0.4, 0.2, 0.0])]]
+    assert np.arctan2(tip[1], tip[0]) > np.arctan2(0.2, 0.4) + 0.05   # the blade went round
+
+
+# ------------------------------------------------------------------ bad input
+def test_connections_refuse_bad_input():
+    mbs, mesh, body, edge = _hinged_plate()
+    with pytest.raises(ValueError, match="empty node set"):
+        add_clamp(body, [])
+    with pytest.raises(ValueError, match=r"node\(s\) \[999\] do not exist"):
+        add_clamp(body, [999])
+    with pytest.raises(ValueError, match="no node at"):
+        add_clamp(body, np.array([[5.0, 5.0, 0.0]]))
+    add_clamp(body, edge[:1])
+    with pytest.raises(ValueError, match=f"node {edge[0]} is already connected by clamp"):
+        add_hinge(body, edge, axis=[0, 1, 0])
+    body.fix_coordinates([mesh.coordinate_index(edge[1], "r", "z")])
+    with pytest.raises(ValueError, match=f"coordinates .* of node {edge[1]} are fixed by fix_coordinates"):
+        add_clamp(body, edge[1:2])
+    other = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.4))
+    corner = [mesh.node_at([0.2, 0.1, 0.0]), mesh.node_at([0.4, 0.0, 0.0])]
+    with pytest.raises(ValueError, match="off the hinge line"):
+        add_hinge(body, corner + [mesh.node_at([0.4, 0.2, 0.0])])
+    with pytest.raises(ValueError, match=r"motion\(0\) must be"):
+        add_prescribed_motion(body, other, lambda t: (np.ones(3), np.eye(3)))
+    with pytest.raises(ValueError, match="must return a finite displacement"):
+        add_prescribed_motion(body, other, lambda t: (np.zeros(2), np.eye(3)))
+    rb2 = mbs.CreateRigidBody2D(referencePosition=[0, 0, 0], inertia=InertiaCuboid(1000, [1, 1, 1]), returnDict=False) \
+        if hasattr(mbs, "CreateRigidBody2D") else None
+    if rb2 is None:
+        n2 = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[0, 0, 0]))
+        rb2 = mbs.AddObject(ei.ObjectRigidBody2D(nodeNumber=n2, physicsMass=1, physicsInertia=1))
+    with pytest.raises(ValueError, match="RigidBody2D"):
+        add_clamp(body, other, to=rb2)
+    mesh2 = plate("FNMC", 0.4, 0.2, 0.01, nm=1, ny=1)
+    mesh2.straight[:, 2] += 1.0
+    mesh2.q0[mesh2.position_indices[:, 2]] += 1.0
+    far = add_plate(mbs, mesh2, SaintVenantKirchhoff(2.1e9, 0.3, 7800))
+    with pytest.raises(ValueError, match="has no node of the other plate at its reference position"):
+        add_weld(body, other, far)
