@@ -507,8 +507,11 @@ def _check_lengths(**values):
 
 
 def plate(element, length: float, width: float, thickness: float, nm: int = 1,
-          pattern: str = "symmetric", ny: int | None = None, reference: Callable | None = None) -> Mesh:
-    """The paper's rectangular plate [0, length] x [0, width], mid-surface z = 0.
+          pattern: str = "symmetric", ny: int | None = None, reference: Callable | None = None,
+          origin=(0.0, 0.0, 0.0)) -> Mesh:
+    """The paper's rectangular plate [0, length] x [0, width], mid-surface z = 0, moved by
+    ``origin`` (3,) [m] (its corner (0, 0, 0) goes there; e.g. a blade root at the hub radius;
+    a ``reference`` map then receives the moved straight coordinates).
 
     Triangles use ``nm`` x ``ny`` (default nm) macro-elements of ``pattern``;
     the rectangle element uses an nm x ny quad grid (``pattern`` is ignored).
@@ -519,7 +522,11 @@ def plate(element, length: float, width: float, thickness: float, nm: int = 1,
         pts, cells = quad_grid(length, width, nm, ny)
     else:
         pts, cells = rectangle_triangulation(length, width, nm, ny, pattern)
-    return Mesh.from_arrays(pts, cells, etype, thickness, reference=reference)
+    o = np.asarray(origin, float)
+    if o.shape != (3,) or not np.all(np.isfinite(o)):
+        raise ValueError(f"origin must be a finite point of shape (3,), got {o.tolist()}")
+    pts = np.c_[pts, np.zeros(len(pts))] if pts.shape[1] == 2 else pts
+    return Mesh.from_arrays(pts + o, cells, etype, thickness, reference=reference)
 
 
 def transform_coordinates(mesh: Mesh, q: np.ndarray, mapping: Callable, jacobian: Callable) -> np.ndarray:

@@ -101,6 +101,19 @@ def test_closed_shells(results):
     assert r[("tube", "FNMC", 4)]["ratio"] == pytest.approx(1.0, abs=0.03)        # Euler-Bernoulli f1
 
 
+def test_rotating_blade(results):
+    """Blade clamped to a driven hub at 30 rad/s: flap frequency and sag against the rotating beam
+    (Omega = 0 quick: flap 1.0013, sag 1.0115 of the beam; plate vs beam), Southwell coefficient
+    from the plate runs within 3 % of the beam's 1.499 (a hinge instead of a clamp, or no
+    centrifugal tension, fails all three)."""
+    s = run("rotating_blade", results)
+    r = {row["omega"]: row for row in s["rows"]}
+    assert r[30.0]["ratio_flap"] == pytest.approx(1.0, abs=0.01)
+    assert r[30.0]["ratio_sag"] == pytest.approx(1.0, abs=0.03)
+    assert r[30.0]["southwell"] == pytest.approx(r[30.0]["beam_southwell"], rel=0.03)
+    assert r[30.0]["stiffening_sag"] < 0.7            # the spin really stiffened it
+
+
 def test_report_is_generated_from_summaries(results, tmp_path):
     import report
     if not (results / "patch_test" / "summary.json").exists():
@@ -121,7 +134,7 @@ def test_report_is_generated_from_summaries(results, tmp_path):
 
 @pytest.mark.parametrize("study", ["rigid_body_motion", "patch_test", "convergence", "continuity",
                                    "quasi_periodic", "shell_geometry", "sze_cantilever", "sze_annular",
-                                   "sze_pullout", "locking", "closed_shells"])
+                                   "sze_pullout", "locking", "closed_shells", "rotating_blade"])
 def test_notebook_executes_headless(study, results, monkeypatch):
     """Run the notebook's code cells in order (quick mode; the stored cases are reused)."""
     nb = json.loads((VALIDATION / f"{study}.ipynb").read_text())

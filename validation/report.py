@@ -18,7 +18,7 @@ from exudyn_ancf_tri.results import read_json, write_text
 
 HERE = Path(__file__).resolve().parent
 STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry",
-           "sze_cantilever", "sze_annular", "sze_pullout", "locking", "closed_shells"]
+           "sze_cantilever", "sze_annular", "sze_pullout", "locking", "closed_shells", "rotating_blade"]
 
 
 def e(x):
@@ -494,6 +494,38 @@ from the coarsest mesh on; SNQ settles at 0.988, near the Timoshenko estimate (a
 this tube), FNMC reaches 0.999 at 8 x 10 with its mass still 1.3 % short (FNMC's mass converges
 as h^2: its transverse gradient is interpolated linearly in-plane; SNQ's is within 1e-3 from 4
 around).
+"""
+
+
+def rotating_blade(s, folder):
+    rows = "\n".join(
+        f"| {r['omega']:g} | {r['flap_frequency']:.3f} | {r['beam_flap_frequency']:.3f} | {r['ratio_flap']:.4f} | "
+        f"{1e3 * r['sag']:.4f} | {1e3 * r['beam_sag']:.4f} | {r['ratio_sag']:.4f} | "
+        f"{r['southwell']:.3f} / {r['beam_southwell']:.3f} |" if "southwell" in r else
+        f"| {r['omega']:g} | {r['flap_frequency']:.3f} | {r['beam_flap_frequency']:.3f} | {r['ratio_flap']:.4f} | "
+        f"{1e3 * r['sag']:.4f} | {1e3 * r['beam_sag']:.4f} | {r['ratio_sag']:.4f} | - |" for r in s["rows"])
+    st = s["setup"]
+    return f"""## 12. A blade clamped to a driven hub: centrifugal stiffening (ours, not in the paper)
+
+**Setup.** `models/spinning_blade.py`: a rigid hub on a revolute joint about z (gravity -z), its speed
+prescribed and ramped smoothly over {st['spin_up']} s; a steel blade 0.5 x 0.2 x 0.002 m clamped to it
+along its root edge at r = 0.1 m (positions and all gradient vectors of the root nodes follow the hub:
+`connections.add_clamp`). {st['element']} {st['mesh']}, {st['law']}; {st['solver']}, h = {st['step']} s,
+T = {st['end_time']} s. The tip's flap frequency and mean gravity sag are fitted over the last
+{st['fit_window']} s. Reference: the rotating Euler-Bernoulli cantilever with the blade's centrifugal
+tension and EI = E h^3 c / (12 (1 - nu^2)) (40 Hermite elements; its Southwell coefficient at r = 0 is
+1.1934, the literature's 1.193). Southwell K = (omega_f^2 - omega_f(0)^2) / Omega^2 from the plate runs
+(independent of EI) against the beam's.
+
+| Omega [rad/s] | flap [rad/s] | beam | ratio | sag [mm] | beam | ratio | Southwell plate / beam |
+|---|---|---|---|---|---|---|---|
+{rows}
+
+{fig(folder, 'stiffening.png', 'flap frequency and sag against hub speed')}
+
+**Observations.** The clamp carries the blade through the spin-up and the centrifugal tension
+stiffens it as the beam theory says: frequency and sag ratios stay within the plate-vs-beam
+difference seen at Omega = 0 (a 0.2 x 0.5 plate is neither a narrow beam nor a wide plate).
 """
 
 

@@ -1,0 +1,124 @@
+"""Centrifugal stiffening of a blade clamped to a driven hub, against rotating-beam theory.
+
+models/spinning_blade.py (steel blade 0.5 x 0.2 x 0.002 m, hub radius 0.1 m, FNMC 5 x 2
+symmetric macro-elements = 80 triangles, PlaneStressCorrectedSVK, prescribed hub speed ramped
+over 0.5 s, GeneralizedAlpha rho_inf 0.9, h = 1e-3 s, 1.5 s) at hub speeds Omega = 0, 15, 30,
+45 rad/s. Per run: the tip's flap frequency omega_f and mean gravity sag, fitted over the last
+1 s. Against the rotating Euler-Bernoulli cantilever (EI = E h^3 c / (12 (1 - nu^2)), the
+centrifugal tension of the spinning blade, 40 Hermite elements: models.spinning_blade.rotating_beam):
+omega_f / beam, sag / beam, and the Southwell coefficient K = (omega_f^2 - omega_f(0)^2) / Omega^2
+measured from the plate runs (it does not depend on EI) against the beam's (1.193 + 1.571 r / L).
+Quick: 3 x 1 macro-elements, Omega = 0 and 30, 0.6 s (spin-up 0.2 s, fit over the last 0.35 s).
+
+    python validation/rotating_blade.py [--quick]
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np
+
+import _study
+from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from exudyn_ancf_tri.results import write_json
+
+
+def case_args(p: dict):
+    from models import spinning_blade
+    return spinning_blade.parser().parse_args(
+        ["--omega", str(p["omega"]), "--nm", str(p["nm"]), "--end-time", str(p["end_time"]),
+         "--spin-up", str(p["spin_up"]), "--fit-window", str(p["window"]), "--step", str(p["step"])])
+
+
+def run_case(p: dict) -> dict:
+    from models import spinning_blade
+    t0 = time.perf_counter()
+    res = spinning_blade.main(["--omega", str(p["omega"]), "--nm", str(p["nm"]), "--end-time", str(p["end_time"]),
+                               "--spin-up", str(p["spin_up"]), "--fit-window", str(p["window"]),
+                               "--step", str(p["step"])])
+    m = res["meta"]
+    return dict(params=p, flap_frequency=m["fit"]["flap_frequency"], sag=m["fit"]["sag"],
+                beam=m.get("beam_theory"), mesh=m["mesh"], elements=m["elements"], status=m["status"],
+                t=np.asarray(res["t"])[::5].tolist(), tip_z=np.asarray(res["tip"])[::5, 2].tolist(),
+                wall_time_s=time.perf_counter() - t0)
+
+
+def cases(quick: bool) -> dict:
+    if quick:
+        base = dict(nm=3, end_time=0.6, spin_up=0.2, window=0.35, step=1e-3)
+        omegas = [0.0, 30.0]
+    else:
+        base = dict(nm=5, end_time=1.5, spin_up=0.5, window=1.0, step=1e-3)
+        omegas = [0.0, 15.0, 30.0, 45.0]
+    return {f"omega{w:g}": dict(base, omega=w) for w in omegas}
+
+
+def summarize(results: dict) -> dict:
+    from models import spinning_blade
+    runs = sorted(results.values(), key=lambda r: r["params"]["omega"])
+    base = runs[0]
+    assert base["params"]["omega"] == 0.0
+    args0 = case_args(base["params"])
+    rows = []
+    for r in runs:
+        w = r["params"]["omega"]
+        beam = spinning_blade.beam_of(args0, omega=w)
+        row = dict(omega=w, flap_frequency=r["flap_frequency"], beam_flap_frequency=beam["flap_frequency"],
+                   ratio_flap=r["flap_frequency"] / beam["flap_frequency"], sag=r["sag"], beam_sag=beam["sag"],
+                   ratio_sag=r["sag"] / beam["sag"], stiffening_sag=r["sag"] / base["sag"],
+                   beam_stiffening_sag=beam["sag"] / spinning_blade.beam_of(args0, omega=0.0)["sag"],
+                   wall_time_s=r["wall_time_s"])
+        if w > 0:
+            row["southwell"] = (r["flap_frequency"] ** 2 - base["flap_frequency"] ** 2) / w ** 2
+            row["beam_southwell"] = beam["southwell"]
+        rows.append(row)
+    return dict(setup=dict(mesh=base["mesh"], elements=base["elements"], element="FNMC",
+                           law="PlaneStressCorrectedSVK", solver="GeneralizedAlpha rho_inf 0.9",
+                           step=base["params"]["step"], end_time=base["params"]["end_time"],
+                           spin_up=base["params"]["spin_up"], fit_window=base["params"]["window"]),
+                rows=rows)
+
+
+def figure(summary: dict, folder: Path) -> None:
+    plt = pyplot()
+    rows = summary["rows"]
+    om = np.array([r["omega"] for r in rows])
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig.subplots_adjust(bottom=0.25, wspace=0.3)
+    ax[0].plot(om, [r["flap_frequency"] for r in rows], "o", label="plate (fit)")
+    ax[0].plot(om, [r["beam_flap_frequency"] for r in rows], "k--", label="rotating beam")
+    ax[0].set(xlabel="hub speed [rad/s]", ylabel="flap frequency [rad/s]")
+    ax[0].legend(fontsize=8)
+    ax[1].plot(om, np.array([r["sag"] for r in rows]) * 1e3, "o", label="plate (mean tip z)")
+    ax[1].plot(om, np.array([r["beam_sag"] for r in rows]) * 1e3, "k--", label="rotating beam")
+    ax[1].set(xlabel="hub speed [rad/s]", ylabel="gravity sag of the tip [mm]")
+    ax[1].legend(fontsize=8)
+    s = summary["setup"]
+    save_figure(fig, folder / "stiffening.png",
+                f"spinning blade: {s['element']} {s['mesh']}, {s['law']}; {s['solver']}, h = {s['step']} s, "
+                f"T = {s['end_time']} s, fit over the last {s['fit_window']} s")
+
+
+def main(argv=None) -> dict:
+    ap = _study.parser("rotating_blade", __doc__.split("\n")[0])
+    args = ap.parse_args(argv)
+    folder = results_dir(args)
+    store = CaseStore(folder)
+    results = run_cases(args, cases(args.quick), run_case, store)
+    summary = summarize(results)
+    summary["figures"] = {"stiffening": "stiffening.png"}
+    write_json(folder / "summary.json", summary)
+    figure(summary, folder)
+    for r in summary["rows"]:
+        k = f", Southwell {r['southwell']:.3f} (beam {r['beam_southwell']:.3f})" if "southwell" in r else ""
+        print(f"Omega {r['omega']:5.1f} rad/s: flap {r['flap_frequency']:.3f} rad/s ({r['ratio_flap']:.4f} of beam), "
+              f"sag {r['sag']:.4e} m ({r['ratio_sag']:.4f} of beam){k}")
+    return summary
+
+
+if __name__ == "__main__":
+    main()
