@@ -23,7 +23,7 @@ from .mesh import Mesh, coincident_pairs, map_reference
 from .results import atomic_path, write_text
 
 
-def read_mesh(path, element, thickness, *, reference=None, uv=None) -> Mesh:
+def read_mesh(path, element, thickness, *, reference=None, uv=None, faceted: bool = False) -> Mesh:
     """Read a planar or curved triangle (or quad, for ``"RECT"``) mesh from ``path``.
 
     Planar meshes are used as they are (``reference``: an optional surface map, see
@@ -31,6 +31,10 @@ def read_mesh(path, element, thickness, *, reference=None, uv=None) -> Mesh:
     best-fit plane is parametrized by the projection (:func:`curved_mesh`); any other
     surface, closed ones included, needs ``uv``: the name of a point-data array (N, 2) in the
     file, or such an array, giving (u, v) surface coordinates (:func:`surface_mesh`).
+    ``faceted=True``: a folded or faceted surface (an L-section, a box) taken as it is, every
+    cell flat, nodes on a fold shared by the cells on both sides: the ANCF nodes' gradients
+    are the global axes there, so the fold is welded (one deformation gradient at the node),
+    as with :meth:`Mesh.from_arrays` and (N, 3) points. Cells must be consistently oriented.
 
     6-node triangles: SNQ takes the file's mid-side nodes as the reference positions of its
     mid-side nodes (curved edges, e.g. on a hole, or points on a curved surface), with the
@@ -66,6 +70,10 @@ def read_mesh(path, element, thickness, *, reference=None, uv=None) -> Mesh:
         if uv.ndim != 2 or uv.shape[0] != len(all_points) or uv.shape[1] < 2:
             raise ValueError(f"{path}: uv must have shape ({len(all_points)}, 2), got {uv.shape}")
         mesh = surface_mesh(points, cells, uv[used, :2], etype, thickness, source=path)
+    elif faceted:
+        if reference is not None:
+            raise ValueError("a faceted mesh is its own reference; reference= is for planar meshes")
+        mesh = Mesh.from_arrays(points, cells, etype, thickness)
     elif np.ptp(points[:, 2]) == 0.0:
         v = points[cells]
         signed = np.cross(v[:, 1] - v[:, 0], v[:, -1] - v[:, 0])[:, 2]
@@ -119,7 +127,8 @@ def curved_mesh(points, cells, element, thickness, source="mesh") -> Mesh:
     if np.any(signed <= 0):
         raise ValueError(f"{source}: the surface is not a graph over its best-fit plane (cells "
                          f"{np.flatnonzero(signed <= 0)[:10].tolist()} fold over); give (u, v) "
-                         "coordinates for such surfaces (read_mesh(..., uv=...))")
+                         "coordinates for such surfaces (read_mesh(..., uv=...)), or read a folded "
+                         "or faceted surface as it is (read_mesh(..., faceted=True))")
     return surface_mesh(P, cells, uv, element, thickness, source=source)
 
 
@@ -205,8 +214,9 @@ def _surface_fits(P, UV, cells, ties, source) -> np.ndarray:
             misfit = np.abs(A @ coef - dX).max()
             if misfit > 0.05 * np.linalg.norm(dX, axis=1).max():
                 raise ValueError(f"{source}: the (u, v) parametrization does not describe the surface "
-                                 f"smoothly around node {k} (fit misfit {misfit:.3g}); a seam must "
-                                 "continue by a translation in (u, v)")
+                                 f"smoothly around node {k} (fit misfit {misfit:.3g}): a seam must "
+                                 "continue by a translation in (u, v); a fold or a kink is no smooth "
+                                 "surface: read it with read_mesh(..., faceted=True)")
             done[key] = coef
         out[k] = done[key]
     return out

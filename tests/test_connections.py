@@ -339,3 +339,27 @@ def test_connections_refuse_bad_input():
     far = add_plate(mbs, mesh2, SaintVenantKirchhoff(2.1e9, 0.3, 7800))
     with pytest.raises(ValueError, match="has no node of the other plate at its reference position"):
         add_weld(body, other, far)
+
+
+def test_fold_read_from_a_file_is_welded_like_shared_nodes(tmp_path):
+    """The same L-fold written to a VTU and read with faceted=True gives the one-mesh answer;
+    without it the file is refused (not a graph over a plane) with a pointer to the option."""
+    import meshio
+    from exudyn_ancf_tri.fileio import read_mesh
+    a, b, xs, ys, zs = _l_shape_points()
+    n = len(xs) - 1
+    ia = lambda i, j: j * (n + 1) + i
+    ib = lambda i, j: ia(n, j) if i == 0 else len(a) + j * n + (i - 1)
+    pts = np.vstack([a, b])
+    cells = np.vstack([_grid_cells(n, 2, ia), _grid_cells(n, 2, ib)])
+    path = tmp_path / "fold.vtu"
+    meshio.write(str(path), meshio.Mesh(pts, [("triangle", cells)]))
+    with pytest.raises(ValueError, match="faceted=True"):
+        read_mesh(path, "FNMC", 0.02)
+    mat, g, tips = SaintVenantKirchhoff(2.1e8, 0.3, 7800), [0, 0, -9.81], []
+    for mesh in (read_mesh(path, "FNMC", 0.02, faceted=True), Mesh.from_arrays(pts, cells, "FNMC", 0.02)):
+        mbs = exu.SystemContainer().AddSystem()
+        body = add_plate(mbs, mesh, mat, gravity=g)
+        tips.append(_static_tip([body], body, body, [1.0, 0.5, 0.5]))
+    assert np.linalg.norm(tips[1] - [1.0, 0.5, 0.5]) > 1e-3
+    np.testing.assert_allclose(tips[0], tips[1], atol=1e-12)
