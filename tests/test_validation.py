@@ -102,14 +102,14 @@ def test_closed_shells(results):
 
 
 def test_rotating_blade(results):
-    """Blade clamped to a driven hub at 30 rad/s: flap frequency and sag against the rotating beam
-    (Omega = 0 quick: flap 1.0013, sag 1.0115 of the beam; plate vs beam), Southwell coefficient
-    from the plate runs within 3 % of the beam's 1.499 (a hinge instead of a clamp, or no
-    centrifugal tension, fails all three)."""
+    """Blade clamped to a driven hub at 30 rad/s (quick: 24 triangles) against the rotating beam
+    calibrated to the plate's own non-rotating flap frequency (measured 0.9978 / 1.0099), and the
+    Southwell coefficient from the plate runs against the beam's 1.499 (measured 1.483). A hinge
+    instead of the clamp, or a missing centrifugal tension, fails every one of these."""
     s = run("rotating_blade", results)
     r = {row["omega"]: row for row in s["rows"]}
-    assert r[30.0]["ratio_flap"] == pytest.approx(1.0, abs=0.01)
-    assert r[30.0]["ratio_sag"] == pytest.approx(1.0, abs=0.03)
+    assert r[30.0]["ratio_flap_calibrated"] == pytest.approx(1.0, abs=0.005)
+    assert r[30.0]["ratio_sag_calibrated"] == pytest.approx(1.0, abs=0.02)
     assert r[30.0]["southwell"] == pytest.approx(r[30.0]["beam_southwell"], rel=0.03)
     assert r[30.0]["stiffening_sag"] < 0.7            # the spin really stiffened it
 

@@ -498,12 +498,12 @@ around).
 
 
 def rotating_blade(s, folder):
-    rows = "\n".join(
-        f"| {r['omega']:g} | {r['flap_frequency']:.3f} | {r['beam_flap_frequency']:.3f} | {r['ratio_flap']:.4f} | "
-        f"{1e3 * r['sag']:.4f} | {1e3 * r['beam_sag']:.4f} | {r['ratio_sag']:.4f} | "
-        f"{r['southwell']:.3f} / {r['beam_southwell']:.3f} |" if "southwell" in r else
-        f"| {r['omega']:g} | {r['flap_frequency']:.3f} | {r['beam_flap_frequency']:.3f} | {r['ratio_flap']:.4f} | "
-        f"{1e3 * r['sag']:.4f} | {1e3 * r['beam_sag']:.4f} | {r['ratio_sag']:.4f} | - |" for r in s["rows"])
+    def row(r):
+        k = f"{r['southwell']:.3f} / {r['beam_southwell']:.3f}" if "southwell" in r else "-"
+        return (f"| {r['omega']:g} | {r['flap_frequency']:.3f} | {r['ratio_flap']:.4f} | {r['ratio_flap_calibrated']:.4f} | "
+                f"{1e3 * r['sag']:.4f} | {r['ratio_sag']:.4f} | {r['ratio_sag_calibrated']:.4f} | {r['stiffening_sag']:.4f} / "
+                f"{r['beam_stiffening_sag']:.4f} | {k} | {r['wall_time_s']:.0f} |")
+    rows = "\n".join(row(r) for r in s["rows"])
     st = s["setup"]
     return f"""## 12. A blade clamped to a driven hub: centrifugal stiffening (ours, not in the paper)
 
@@ -513,19 +513,25 @@ along its root edge at r = 0.1 m (positions and all gradient vectors of the root
 `connections.add_clamp`). {st['element']} {st['mesh']}, {st['law']}; {st['solver']}, h = {st['step']} s,
 T = {st['end_time']} s. The tip's flap frequency and mean gravity sag are fitted over the last
 {st['fit_window']} s. Reference: the rotating Euler-Bernoulli cantilever with the blade's centrifugal
-tension and EI = E h^3 c / (12 (1 - nu^2)) (40 Hermite elements; its Southwell coefficient at r = 0 is
-1.1934, the literature's 1.193). Southwell K = (omega_f^2 - omega_f(0)^2) / Omega^2 from the plate runs
-(independent of EI) against the beam's.
+tension (40 Hermite elements; its Southwell coefficient at r = 0 is 1.1934, the literature's 1.193),
+with EI = D c = E h^3 c / (12 (1 - nu^2)) ("beam") and calibrated to the plate's own non-rotating flap
+frequency ("calibrated": EI = {s['EI_plate_over_Dc']:.4f} D c; a 0.2 x 0.5 plate lies between the wide
+plate, D c, and the narrow beam, 0.91 D c). Southwell K = (omega_f^2 - omega_f(0)^2) / Omega^2 from the
+plate runs (independent of EI) against the beam's; sag stiffening = sag(Omega) / sag(0).
 
-| Omega [rad/s] | flap [rad/s] | beam | ratio | sag [mm] | beam | ratio | Southwell plate / beam |
-|---|---|---|---|---|---|---|---|
+| Omega [rad/s] | flap [rad/s] | / beam | / calibrated | sag [mm] | / beam | / calibrated | sag stiffening plate / beam | Southwell plate / beam | wall [s] |
+|---|---|---|---|---|---|---|---|---|---|
 {rows}
 
 {fig(folder, 'stiffening.png', 'flap frequency and sag against hub speed')}
 
-**Observations.** The clamp carries the blade through the spin-up and the centrifugal tension
-stiffens it as the beam theory says: frequency and sag ratios stay within the plate-vs-beam
-difference seen at Omega = 0 (a 0.2 x 0.5 plate is neither a narrow beam nor a wide plate).
+**Observations.** The clamp carries the blade through the spin-up and its moment reaches the hub; the
+centrifugal tension stiffens the blade as rotating-beam theory says: against the calibrated beam the
+flap frequency is within 0.1 % and the sag within 0.5 % at every speed, and the Southwell coefficient
+measured from the plate runs is within 0.3 % of the beam's (1.49-1.51 with the hub offset r / L = 0.2).
+Against the uncalibrated D c beam the plate is 1.6 % lower in frequency and 3.6 % larger in sag at rest,
+the plate-versus-beam difference, which the tension shrinks as it takes over the stiffness. The wall
+times were measured on a shared 2-core machine (several runs at once).
 """
 
 

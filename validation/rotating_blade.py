@@ -6,7 +6,9 @@ over 0.5 s, GeneralizedAlpha rho_inf 0.9, h = 1e-3 s, 1.5 s) at hub speeds Omega
 45 rad/s. Per run: the tip's flap frequency omega_f and mean gravity sag, fitted over the last
 1 s. Against the rotating Euler-Bernoulli cantilever (EI = E h^3 c / (12 (1 - nu^2)), the
 centrifugal tension of the spinning blade, 40 Hermite elements: models.spinning_blade.rotating_beam):
-omega_f / beam, sag / beam, and the Southwell coefficient K = (omega_f^2 - omega_f(0)^2) / Omega^2
+omega_f / beam, sag / beam, the same against the beam calibrated to the plate's own non-rotating
+flap frequency (EI_eff = D c (omega_f(0) / omega_beam(0))^2: a 0.2 x 0.5 plate lies between the wide
+plate D c and the narrow beam E h^3 c / 12), and the Southwell coefficient K = (omega_f^2 - omega_f(0)^2) / Omega^2
 measured from the plate runs (it does not depend on EI) against the beam's (1.193 + 1.571 r / L).
 Quick: 3 x 1 macro-elements, Omega = 0 and 30, 0.6 s (spin-up 0.2 s, fit over the last 0.35 s).
 
@@ -63,20 +65,31 @@ def summarize(results: dict) -> dict:
     base = runs[0]
     assert base["params"]["omega"] == 0.0
     args0 = case_args(base["params"])
+    beam0 = spinning_blade.beam_of(args0, omega=0.0)
+    # the beam calibrated to the plate's own non-rotating flap frequency: EI_eff = D c (w0 / w0_beam)^2
+    c, h, E, nu = args0.width, args0.thickness, args0.youngs_modulus, args0.poisson
+    EI_eff = E * h**3 * c / (12 * (1 - nu**2)) * (base["flap_frequency"] / beam0["flap_frequency"]) ** 2
     rows = []
     for r in runs:
         w = r["params"]["omega"]
         beam = spinning_blade.beam_of(args0, omega=w)
+        cal = spinning_blade.rotating_beam(args0.length, args0.hub_radius, EI_eff, args0.density * c * h, w)
         row = dict(omega=w, flap_frequency=r["flap_frequency"], beam_flap_frequency=beam["flap_frequency"],
                    ratio_flap=r["flap_frequency"] / beam["flap_frequency"], sag=r["sag"], beam_sag=beam["sag"],
                    ratio_sag=r["sag"] / beam["sag"], stiffening_sag=r["sag"] / base["sag"],
-                   beam_stiffening_sag=beam["sag"] / spinning_blade.beam_of(args0, omega=0.0)["sag"],
+                   beam_stiffening_sag=beam["sag"] / beam0["sag"],
+                   calibrated_flap_frequency=cal["flap_frequency"], ratio_flap_calibrated=r["flap_frequency"] / cal["flap_frequency"],
+                   calibrated_sag=cal["sag"], ratio_sag_calibrated=r["sag"] / cal["sag"],
                    wall_time_s=r["wall_time_s"])
         if w > 0:
             row["southwell"] = (r["flap_frequency"] ** 2 - base["flap_frequency"] ** 2) / w ** 2
             row["beam_southwell"] = beam["southwell"]
         rows.append(row)
-    return dict(setup=dict(mesh=base["mesh"], elements=base["elements"], element="FNMC",
+    EI_Dc = E * h**3 * c / (12 * (1 - nu**2))
+    return dict(EI_plate_over_Dc=EI_eff / EI_Dc,
+                beam=dict(length=args0.length, hub_radius=args0.hub_radius, mass_per_length=args0.density * c * h,
+                          EI_Dc=EI_Dc, EI_calibrated=EI_eff),
+                setup=dict(mesh=base["mesh"], elements=base["elements"], element="FNMC",
                            law="PlaneStressCorrectedSVK", solver="GeneralizedAlpha rho_inf 0.9",
                            step=base["params"]["step"], end_time=base["params"]["end_time"],
                            spin_up=base["params"]["spin_up"], fit_window=base["params"]["window"]),
@@ -84,19 +97,27 @@ def summarize(results: dict) -> dict:
 
 
 def figure(summary: dict, folder: Path) -> None:
+    from models import spinning_blade
     plt = pyplot()
     rows = summary["rows"]
     om = np.array([r["omega"] for r in rows])
+    geo = summary["beam"]
+    grid = np.linspace(0.0, om.max(), 46)
+    curves = {label: [spinning_blade.rotating_beam(geo["length"], geo["hub_radius"], EI, geo["mass_per_length"], w)
+                      for w in grid]
+              for label, EI in (("rotating beam, EI = D c", geo["EI_Dc"]),
+                                ("rotating beam, calibrated EI", geo["EI_calibrated"]))}
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
     fig.subplots_adjust(bottom=0.25, wspace=0.3)
+    for (label, c), ls in zip(curves.items(), ("k--", "k-")):
+        ax[0].plot(grid, [b["flap_frequency"] for b in c], ls, lw=1, label=label)
+        ax[1].plot(grid, [1e3 * b["sag"] for b in c], ls, lw=1, label=label)
     ax[0].plot(om, [r["flap_frequency"] for r in rows], "o", label="plate (fit)")
-    ax[0].plot(om, [r["beam_flap_frequency"] for r in rows], "k--", label="rotating beam")
-    ax[0].set(xlabel="hub speed [rad/s]", ylabel="flap frequency [rad/s]")
-    ax[0].legend(fontsize=8)
     ax[1].plot(om, np.array([r["sag"] for r in rows]) * 1e3, "o", label="plate (mean tip z)")
-    ax[1].plot(om, np.array([r["beam_sag"] for r in rows]) * 1e3, "k--", label="rotating beam")
+    ax[0].set(xlabel="hub speed [rad/s]", ylabel="flap frequency [rad/s]")
     ax[1].set(xlabel="hub speed [rad/s]", ylabel="gravity sag of the tip [mm]")
-    ax[1].legend(fontsize=8)
+    for a in ax:
+        a.legend(fontsize=8)
     s = summary["setup"]
     save_figure(fig, folder / "stiffening.png",
                 f"spinning blade: {s['element']} {s['mesh']}, {s['law']}; {s['solver']}, h = {s['step']} s, "
@@ -116,7 +137,8 @@ def main(argv=None) -> dict:
     for r in summary["rows"]:
         k = f", Southwell {r['southwell']:.3f} (beam {r['beam_southwell']:.3f})" if "southwell" in r else ""
         print(f"Omega {r['omega']:5.1f} rad/s: flap {r['flap_frequency']:.3f} rad/s ({r['ratio_flap']:.4f} of beam), "
-              f"sag {r['sag']:.4e} m ({r['ratio_sag']:.4f} of beam){k}")
+              f"sag {r['sag']:.4e} m ({r['ratio_sag']:.4f} of beam); calibrated beam: flap {r['ratio_flap_calibrated']:.4f}, "
+              f"sag {r['ratio_sag_calibrated']:.4f}{k}")
     return summary
 
 
