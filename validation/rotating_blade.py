@@ -131,7 +131,7 @@ def main(argv=None) -> dict:
     store = CaseStore(folder)
     results = run_cases(args, cases(args.quick), run_case, store)
     summary = summarize(results)
-    summary["figures"] = {"stiffening": "stiffening.png"}
+    summary["study"], summary["figures"] = "rotating_blade", {"stiffening": "stiffening.png"}
     write_json(folder / "summary.json", summary)
     figure(summary, folder)
     for r in summary["rows"]:
