@@ -4,10 +4,16 @@ Each mesh node becomes a ``NodePoint`` (its position r, so that Exudyn's markers
 joints and sensors reach it) followed, for nodes with gradients, by a
 ``NodeGenericODE2`` holding r_x, r_y, r_z (9 coordinates) or the director slope
 r_z (3). One ``ObjectGenericODE2`` per mesh carries the constant sparse mass
-matrix, a force callback (elastic + gravity, one vectorized kernel call) and an
-analytic sparse jacobian callback honouring Exudyn's factors, so that
-GeneralizedAlpha, SolveStatic and ComputeODE2Eigenvalues run without numerical
-differentiation.
+matrix, a force callback (elastic + gravity + optional damping, one vectorized
+kernel call) and an analytic sparse jacobian callback honouring Exudyn's factors
+(fODE2 on -df/dq, fODE2_t on the damping's -df/dq_t), so that GeneralizedAlpha,
+SolveStatic and ComputeODE2Eigenvalues run without numerical differentiation.
+
+Damping: ``add_plate(..., damping=RayleighDamping(alpha, beta))`` or
+``KelvinVoigtDamping(eta)`` (:mod:`exudyn_ancf_tri.damping`). Initial conditions, one
+call each: ``PlateBody.set_rigid_body_velocity``, ``set_initial_velocities`` (a field
+or a vector), ``set_initial_coordinates``, and :func:`start_from_static` (a static
+solution, prestress included, as the start of the dynamics).
 
 Exudyn passes displacements from the reference to the callbacks; the body adds
 its reference coordinates. Nodes listed in ``pinned`` get a ``NodePointGround``
@@ -40,6 +46,8 @@ import exudyn.itemInterface as ei
 import numpy as np
 import scipy.sparse as sp
 
+from . import initial_conditions
+from .damping import KelvinVoigtDamping, RayleighDamping, damping_laws
 from .elements.base import NODE_VECTORS
 from .kernels import ElementInversionError, MeshKernels
 from .material import to_voigt
@@ -67,7 +75,10 @@ class PlateBody:
     Exudyn node of each mesh node's position; a NodePointGround where pinned),
     ``gradient_nodes`` (N, NodeGenericODE2 or None), ``kernels``
     (:class:`~exudyn_ancf_tri.kernels.MeshKernels`), ``active`` (indices of the
-    mesh coordinates Exudyn integrates), ``q_ref`` (n,) reference coordinates.
+    mesh coordinates Exudyn integrates), ``q_ref`` (n,) reference coordinates,
+    ``damping`` (the damping laws given to :func:`add_plate`), ``damping_matrix`` (the
+    Rayleigh matrix alpha M + beta K(q0) on the active coordinates, csr, or None),
+    ``viscosity`` (the Kelvin-Voigt eta [s], 0 without).
     """
     mbs: exu.MainSystem
     mesh: Mesh
@@ -85,6 +96,9 @@ class PlateBody:
     tie_constraints: list = field(default_factory=list)  # CoordinateConstraints of mesh.ties
     _fixed: set = field(default_factory=set)           # mesh coordinates fixed to ground
     _tied: dict = field(default_factory=dict)          # tied mesh coordinate -> its partner
+    damping: tuple = ()                                # damping laws (RayleighDamping, KelvinVoigtDamping)
+    damping_matrix: object = None                      # Rayleigh alpha M + beta K(q0), csr on the active coordinates
+    viscosity: float = 0.0                             # Kelvin-Voigt eta [s]
 
     # ------------------------------------------------------------ state
     @property
@@ -107,6 +121,10 @@ class PlateBody:
         u[self.active] = np.asarray(displacement, float)
         return u
 
+    def full_velocity(self, velocity) -> np.ndarray:
+        """Mesh coordinate velocities (n,) from Exudyn's velocities of the active coordinates."""
+        return self.full_displacement(velocity)
+
     def coordinates(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
         """Current absolute mesh coordinates q (n,) read from the ``mbs`` [m, -]."""
         return self.full_coordinates(self._ode2(self.mbs.systemData.GetODE2Coordinates(configuration)))
@@ -118,9 +136,13 @@ class PlateBody:
         return v
 
     def _ode2(self, values) -> np.ndarray:
+        return np.asarray(values)[self.ode2_indices()]
+
+    def ode2_indices(self) -> np.ndarray:
+        """Exudyn's global ODE2 indices of the active mesh coordinates (after Assemble)."""
         if self._ltg is None:
             self._ltg = np.asarray(self.mbs.systemData.GetObjectLTGODE2(self.object_number), int)
-        return np.asarray(values)[self._ltg]
+        return self._ltg
 
     def energies(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
         """[kinetic, gravity potential (zero at the reference), strain] [J]."""
@@ -131,6 +153,31 @@ class PlateBody:
     def mass_properties(self) -> dict:
         """Mass [kg], centre of mass [m] and inertia about it [kg m^2] of the reference."""
         return self.kernels.mass_properties()
+
+    def momentum(self, configuration=exu.ConfigurationType.Current) -> tuple[np.ndarray, np.ndarray]:
+        """Linear momentum (3,) [kg m/s] and angular momentum about the origin (3,) [kg m^2/s]."""
+        return self.kernels.momentum(self.coordinates(configuration), self.velocities(configuration))
+
+    # ------------------------------------------------------------ initial conditions
+    # (the work is in initial_conditions.py; these are the one-call entry points)
+    def initial_coordinates(self) -> np.ndarray:
+        """Absolute mesh coordinates (n,) the next SolveDynamic starts from."""
+        return initial_conditions.initial_coordinates(self)
+
+    def set_initial_coordinates(self, q) -> None:
+        """Start from the absolute mesh coordinates ``q`` (n,): see
+        :func:`~exudyn_ancf_tri.initial_conditions.set_initial_coordinates`."""
+        initial_conditions.set_initial_coordinates(self, q)
+
+    def set_rigid_body_velocity(self, v0=(0.0, 0.0, 0.0), omega0=(0.0, 0.0, 0.0), about=(0.0, 0.0, 0.0)) -> np.ndarray:
+        """Initial velocities of a rigid-body motion, r_t = v0 + omega0 x (r - about), g_t = omega0 x g:
+        see :func:`~exudyn_ancf_tri.initial_conditions.set_rigid_body_velocity`."""
+        return initial_conditions.set_rigid_body_velocity(self, v0, omega0, about)
+
+    def set_initial_velocities(self, velocities, gradient=None) -> np.ndarray:
+        """Initial velocities from a full vector (n,) or a velocity field v(x): see
+        :func:`~exudyn_ancf_tri.initial_conditions.set_initial_velocities`."""
+        return initial_conditions.set_initial_velocities(self, velocities, gradient)
 
     # ------------------------------------------------------------ markers
     def node_at(self, point) -> int:
@@ -327,11 +374,21 @@ class PlateBody:
     # ------------------------------------------------------------ callbacks
     def _force(self, mbs, t, itemNumber, q, q_t):
         t0 = time.perf_counter()
+        v = np.asarray(q_t, float) if (self.viscosity or self.damping_matrix is not None) else None
         try:
-            f = self.kernels.elastic_force(u=self.full_displacement(q))
+            if self.viscosity and v.any():
+                f = self.kernels.viscoelastic_force(u=self.full_displacement(q), v=self.full_velocity(v),
+                                                    eta=self.viscosity)
+            else:
+                f = self.kernels.elastic_force(u=self.full_displacement(q))
         except ElementInversionError as e:
             raise ElementInversionError(f"at t = {t:.6g} s: {e}", e.element, e.point, e.det) from None
         f += self.gravity_force
+        if self.damping_matrix is not None:                 # Rayleigh: f_d = -D q_t (active coordinates)
+            if self.all_active:
+                f -= self.damping_matrix @ v
+            else:
+                f[self.active] -= self.damping_matrix @ v
         if not np.all(np.isfinite(f)):
             bad = int(np.flatnonzero(~np.isfinite(f))[0])
             raise FloatingPointError(f"at t = {t:.6g} s: non-finite generalized force at mesh coordinate {bad}")
@@ -340,17 +397,31 @@ class PlateBody:
         return f if self.all_active else f[self.active]
 
     def _jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
+        """fODE2 (-df/dq) + fODE2_t (-df/dq_t) (Exudyn's convention, see EXUDYN_NOTES.md)."""
         t0 = time.perf_counter()
-        K = self.kernels.tangent_stiffness(u=self.full_displacement(q))
+        D = None                                              # -df/dq_t of the Kelvin-Voigt stress
+        v = np.asarray(q_t, float) if self.viscosity else None
+        if self.viscosity and (v.any() or fODE2_t):
+            _, K, D = self.kernels.viscoelastic_force_and_tangents(u=self.full_displacement(q),
+                                                                   v=self.full_velocity(v), eta=self.viscosity)
+        else:
+            K = self.kernels.tangent_stiffness(u=self.full_displacement(q))
         if not self.all_active:
             K = K[self.active][:, self.active]
+            D = None if D is None else D[self.active][:, self.active]
+        J = K * fODE2
+        if fODE2_t:
+            if D is not None:
+                J = J + D * fODE2_t
+            if self.damping_matrix is not None:
+                J = J + self.damping_matrix * fODE2_t
         self.times.jacobian += time.perf_counter() - t0
         self.times.n_jacobian += 1
-        return K * fODE2          # fODE2 (-df/dq); no velocity dependence
+        return J
 
 
 def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), rule=None,
-              shear_rule=None, color=(0.2, 0.5, 0.9, 1.0), show_nodes: bool = False) -> PlateBody:
+              shear_rule=None, damping=None, color=(0.2, 0.5, 0.9, 1.0), show_nodes: bool = False) -> PlateBody:
     """Add ``mesh`` to ``mbs`` as Exudyn nodes and one ObjectGenericODE2.
 
     mesh:     :class:`~exudyn_ancf_tri.mesh.Mesh` (any element type)
@@ -361,9 +432,14 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     rule:     quadrature rule, default the element's
     shear_rule: optional reduced rule for the transverse shear energy (see
               :class:`~exudyn_ancf_tri.kernels.MeshKernels`; for TNL against shear locking)
+    damping:  None, :class:`~exudyn_ancf_tri.damping.RayleighDamping` ``(alpha, beta)``
+              (D = alpha M + beta K(q0), computed once), :class:`~exudyn_ancf_tri.damping.KelvinVoigtDamping`
+              ``(eta)`` (viscous stress eta C0 : Edot, frame indifferent) or a list of them;
+              both act in the force callback with their velocity jacobian in the jacobian callback
     The mesh's ``ties`` (seam of a closed surface) become coordinate constraints.
     Returns a :class:`PlateBody` with the node and object numbers.
     """
+    laws = damping_laws(damping)                 # TypeError / ValueError before anything is added
     kernels = MeshKernels(mesh, material, rule, shear_rule)
     n = mesh.n_coordinates
     pinned_nodes = sorted({mesh.node_at(p) for p in pinned})
@@ -395,6 +471,14 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
             body.gradient_nodes.append(None)
     # local index (into nodeNumbers) of every NodePoint, for markers and the drawing
     body._local_point_index = {k: node_numbers.index(body.point_nodes[k]) for k in range(mesh.n_nodes)}
+    body.damping = laws
+    body.viscosity = float(sum(law.eta for law in laws if isinstance(law, KelvinVoigtDamping)))
+    rayleigh = [law for law in laws if isinstance(law, RayleighDamping)]
+    if rayleigh:
+        alpha, beta = sum(law.alpha for law in rayleigh), sum(law.beta for law in rayleigh)
+        K0 = kernels.tangent_stiffness(u=np.zeros(n)) if beta else sp.csr_matrix(M.shape)   # K at the reference
+        D = RayleighDamping(alpha, beta).matrix(M, K0)
+        body.damping_matrix = sp.csr_matrix(D[active][:, active] if len(active) < n else D)
     if len(active) < n:
         M = M[active][:, active]
     body.object_number = mbs.AddObject(ei.ObjectGenericODE2(
@@ -475,6 +559,35 @@ def solve_dynamic(mbs, settings, **kwargs) -> bool:
         if isinstance(cause, (ElementInversionError, FloatingPointError)) and cause is not exc:
             raise cause from None
         raise
+
+
+def start_from_static(mbs, settings, **kwargs) -> None:
+    """Solve static equilibrium and make it the start of the next dynamic solve, in one call.
+
+    Runs :func:`solve_static` (``mbs.SolveStatic`` with ``settings``) and copies the whole
+    static state of the system, every body, rigid bodies and joints included (ODE2 coordinates
+    with zero velocities, ODE1, algebraic: the Lagrange multipliers of joints and coordinate
+    constraints, data), into Exudyn's initial configuration; the nodes' initial coordinates
+    and velocities are set to it too, so that a later ``mbs.Assemble()`` keeps this start.
+    A plate sagging under gravity then stays at rest in SolveDynamic (prestressed start).
+    Raises RuntimeError if SolveStatic does not converge (the initial state is then unchanged).
+    """
+    if not solve_static(mbs, settings, **kwargs):
+        raise RuntimeError("SolveStatic did not converge: the initial state is left unchanged")
+    sd, initial = mbs.systemData, exu.ConfigurationType.Initial
+    state = [np.array(x, float) for x in sd.GetSystemState(exu.ConfigurationType.Current)]
+    state[1][:] = 0.0                                        # ODE2 velocities: at rest
+    sd.SetSystemState([list(x) for x in state], configuration=initial)
+    ode2, ode1 = state[0], state[2]
+    for node in range(sd.NumberOfNodes()):
+        params = mbs.GetNode(node)
+        for ltg, values, vel_keys in ((sd.GetNodeLTGODE2(node), ode2, ("initialVelocities", "initialCoordinates_t")),
+                                      (sd.GetNodeLTGODE1(node), ode1, ())):
+            if len(ltg) and len(np.atleast_1d(params.get("initialCoordinates", []))) == len(ltg):
+                mbs.SetNodeParameter(node, "initialCoordinates", list(values[ltg]))
+                for key in vel_keys:
+                    if key in params:
+                        mbs.SetNodeParameter(node, key, [0.0] * len(ltg))
 
 
 def solve_static(mbs, settings, **kwargs) -> bool:

@@ -15,18 +15,23 @@ Per call: x (E, A, 3) -> F = sum_a x_a G_a^T (E, Q, 3, 3) -> Green-Lagrange
 E = (F^T F - I)/2 -> S from the material law -> forces and tangent. No Python
 loop over elements or points runs per call; sparse patterns are fixed at setup.
 
+Kelvin-Voigt damping adds S_v = eta C0 : Edot (Edot = sym(F^T Fdot), Fdot = sum_a v_a G_a^T)
+to S: ``viscoelastic_force`` and ``viscoelastic_force_and_tangents`` (force, -d/dq, -d/dv).
+
 Sign conventions: ``elastic_force`` is Q_s = -dU/dq (Eq. 45); the tangent
 ``K = -dQ_s/dq = d2U/dq2`` is symmetric. Units: SI (m, kg, s, N, Pa, J).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 
 from .elements import ElementType
-from .material import TRANSVERSE_SHEAR, SaintVenantKirchhoff, VOIGT, VoigtPart, to_voigt
+from .material import (TRANSVERSE_SHEAR, SaintVenantKirchhoff, VOIGT, VoigtPart, _from_voigt_stress,
+                       _voigt_strain, to_voigt)
 from .mesh import Mesh
 from .quadrature import Rule
 
@@ -234,6 +239,18 @@ class MeshKernels:
         return {"mass": float(m), "centre_of_mass": com,
                 "inertia": np.trace(S) * np.eye(3) - S}
 
+    def momentum(self, q, v) -> tuple[np.ndarray, np.ndarray]:
+        """Linear momentum p = int rho v dV (3,) [kg m/s] and angular momentum about the
+        origin L = int rho r x v dV (3,) [kg m^2/s] of the state (q (n,), v (n,)), exact
+        for the interpolated fields (from the scalar mass matrix: M = Ms x I3)."""
+        Ms = self.mass_matrix()[0::3, 0::3]
+        R = np.asarray(q, float).reshape(-1, 3)                # (slots, 3) nodal vectors
+        V = np.asarray(v, float).reshape(-1, 3)
+        MV = Ms @ V                                            # (slots, 3)
+        trans = np.zeros(len(R))
+        trans[self.mesh.offsets[:-1]] = 1.0                    # unit translation: positions only
+        return trans @ MV, np.cross(R, MV).sum(axis=0)
+
     # ------------------------------------------------------------ state
     def deformation_gradient(self, q=None, check: bool = True, *, u=None) -> np.ndarray:
         """F = Je J0^-1 R at every quadrature point (E, Q, 3, 3): dr/dX in the local
@@ -295,26 +312,23 @@ class MeshKernels:
     def elastic_force(self, q=None, *, u=None) -> np.ndarray:
         """Q_s(q) = -dU/dq (Eq. 45), (n,) [N]; q (n,) or the displacement u = q - q0 (n,)."""
         F, E = self._state(q, u)
-        P = (F @ self._law.stress(E)) * self.dV[..., None, None]           # (E, Q, i, J)
+        Q = self._force_from_stress(F, self._law.stress(E))
+        return (Q + self._shear.elastic_force(q, u=u)) if self._shear else Q
+
+    def _force_from_stress(self, F, S) -> np.ndarray:
+        """-sum_e int B^T S dV = -int G (F S) dV, assembled (n,) [N]; F, S (E, Q, 3, 3)."""
+        P = (F @ S) * self.dV[..., None, None]                              # (E, Q, i, J)
         nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
         P2 = P.transpose(0, 2, 1, 3).reshape(nE, 3, nQ * 3)                # (E, i, QJ)
-        Q = -self._scatter(self._Gt.reshape(nE, nA, nQ * 3) @ P2.transpose(0, 2, 1))
-        return (Q + self._shear.elastic_force(q, u=u)) if self._shear else Q
+        return -self._scatter(self._Gt.reshape(nE, nA, nQ * 3) @ P2.transpose(0, 2, 1))
 
     def force_and_tangent(self, q=None, *, u=None) -> tuple[np.ndarray, sp.csr_matrix]:
         """(Q_s (n,) [N], K = -dQ_s/dq csr (n, n) [N/m]) sharing one pass; q or u = q - q0."""
         F, strain = self._state(q, u)                                      # (E, Q, 3, 3) each
         S = self._law.stress(strain)                                       # (E, Q, 3, 3)
         nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
-        # B = dE_voigt/dx_(a,i) (engineering shears), laid out (E, A, i, Q, v) so that
-        # (E, 3A, 6Q) is a free reshape: B = (F_iI G_aJ + F_iJ G_aI) * (1/2 on normals)
-        FI = np.ascontiguousarray((F[..., _VI] * _VHALF).transpose(0, 2, 1, 3))[:, None]   # (E, 1, 3, Q, 6)
-        FJ = np.ascontiguousarray((F[..., _VJ] * _VHALF).transpose(0, 2, 1, 3))[:, None]
-        B = np.empty((nE, nA, 3, nQ, 6))
-        np.multiply(FI, self._GJ[:, :, None], out=B)
-        B += FJ * self._GI[:, :, None]                                      # (E, A, 3, Q, 6)
+        B = self._strain_operator(F)                                        # (E, 3A, 6Q)
         Sv = to_voigt(S) * self.dV[..., None]                               # (E, Q, 6)
-        B = B.reshape(nE, 3 * nA, nQ * 6)
         force = -(B @ Sv.reshape(nE, nQ * 6, 1)).reshape(nE, nA, 3)
         C = self._law.tangent_voigt(strain)                                 # (6, 6) or (E, Q, 6, 6)
         if C.ndim == 2:                                                     # constant law: one 2D gemm
@@ -335,6 +349,86 @@ class MeshKernels:
     def tangent_stiffness(self, q=None, *, u=None) -> sp.csr_matrix:
         """K(q) = -dQ_s/dq, symmetric csr (n, n) with a fixed pattern [N/m]; q or u = q - q0."""
         return self.force_and_tangent(q, u=u)[1]
+
+    def _strain_operator(self, F) -> np.ndarray:
+        """B = dE_voigt/dx (E, 3A, 6Q) for the gradient F (E, Q, 3, 3) (engineering shears),
+        laid out (E, A, i, Q, v) so that (E, 3A, 6Q) is a free reshape:
+        B = (F_iI G_aJ + F_iJ G_aI) * (1/2 on normals). With Fdot in place of F it is
+        d(Edot_voigt)/dx = d^2 E_voigt/dx^2 . x_t (E is quadratic in x)."""
+        nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
+        FI = np.ascontiguousarray((F[..., _VI] * _VHALF).transpose(0, 2, 1, 3))[:, None]   # (E, 1, 3, Q, 6)
+        FJ = np.ascontiguousarray((F[..., _VJ] * _VHALF).transpose(0, 2, 1, 3))[:, None]
+        B = np.empty((nE, nA, 3, nQ, 6))
+        np.multiply(FI, self._GJ[:, :, None], out=B)
+        B += FJ * self._GI[:, :, None]                                      # (E, A, 3, Q, 6)
+        return B.reshape(nE, 3 * nA, nQ * 6)
+
+    # ------------------------------------------------ viscous stress (Kelvin-Voigt)
+    @cached_property
+    def reference_tangent(self) -> np.ndarray:
+        """C0 (6, 6): the law's Voigt tangent dS/dE at the reference (zero strain), the
+        modulus of the Kelvin-Voigt viscous stress S_v = eta C0 : Edot."""
+        C = np.asarray(self._law.tangent_voigt(np.zeros((3, 3))), float)
+        return C.reshape(6, 6)
+
+    def _velocity_gradient(self, v) -> np.ndarray:
+        """Fdot = sum_a v_a G_a^T (E, Q, 3, 3) from coordinate velocities v (n,) [1/s]."""
+        x_t = self._element_vectors(v)                                      # (E, A, 3)
+        return np.matmul(x_t.transpose(0, 2, 1)[:, None], self.G)
+
+    def viscous_stress(self, F, Fdot, eta: float) -> np.ndarray:
+        """Kelvin-Voigt stress S_v = eta C0 : Edot (E, Q, 3, 3) [Pa], Edot = sym(F^T Fdot):
+        zero for any rigid velocity field (Fdot = W F, W skew) at any state F."""
+        FtFd = F.swapaxes(-1, -2) @ Fdot
+        Edot = 0.5 * (FtFd + FtFd.swapaxes(-1, -2))
+        return _from_voigt_stress(eta * (_voigt_strain(Edot) @ self.reference_tangent.T))
+
+    def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
+        """Elastic plus Kelvin-Voigt viscous force -int B(q)^T (S(E) + eta C0 : Edot) dV, (n,) [N];
+        q or the displacement u = q - q0 (n,), coordinate velocities v (n,), eta [s] >= 0."""
+        F, E = self._state(q, u)
+        S = self._law.stress(E) + self.viscous_stress(F, self._velocity_gradient(v), eta)
+        Q = self._force_from_stress(F, S)
+        return (Q + self._shear.viscoelastic_force(q, u=u, v=v, eta=eta)) if self._shear else Q
+
+    def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float
+                                        ) -> tuple[np.ndarray, sp.csr_matrix, sp.csr_matrix]:
+        """(Q, K, D) of the elastic + Kelvin-Voigt force Q(q, v) of :meth:`viscoelastic_force`:
+        K = -dQ/dq (csr, not symmetric when v != 0) and D = -dQ/dv (symmetric csr), same
+        fixed pattern as :meth:`force_and_tangent`, one pass.
+
+        With B(F) = dE_v/dq and Bdot = B(Fdot) = d(Edot_v)/dq, S_v = eta C0 Edot_v:
+        D = eta int B^T C0 B dV (the material part of the tangent with the reference modulus),
+        K = K_elastic + int G (S_v) G^T dV (x I3, geometric part of S_v) + eta int B^T C0 Bdot dV.
+        """
+        F, strain = self._state(q, u)
+        Fdot = self._velocity_gradient(v)
+        nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
+        B = self._strain_operator(F)                                        # (E, 3A, 6Q)
+        Bdot = self._strain_operator(Fdot)
+        S = self._law.stress(strain) + self.viscous_stress(F, Fdot, eta)   # (E, Q, 3, 3) total
+        force = -(B @ (to_voigt(S) * self.dV[..., None]).reshape(nE, nQ * 6, 1)).reshape(nE, nA, 3)
+        C0 = self.reference_tangent
+        C0B = (B.reshape(-1, 6) @ C0).reshape(nE, 3 * nA, nQ, 6) * self.dV[:, None, :, None]
+        C0B = C0B.reshape(B.shape)                                          # (E, 3A, 6Q): B C0 dV
+        Kv = B @ C0B.transpose(0, 2, 1)                                     # int B C0 B^T dV
+        C = self._law.tangent_voigt(strain)
+        if C.ndim == 2 and np.array_equal(C, C0):                           # SVK-type law: K_mat = Kv
+            Kmat = Kv
+        else:
+            CB = np.einsum("emqv,eqvw->emqw", B.reshape(nE, 3 * nA, nQ, 6),
+                           np.broadcast_to(C, (nE, nQ, 6, 6))) * self.dV[:, None, :, None]
+            Kmat = B @ CB.reshape(B.shape).transpose(0, 2, 1)
+        SG = ((S * self.dV[..., None, None])[:, None] @ self._Gt[..., None])[..., 0]   # (E, A, Q, 3)
+        Kgeo = self._Gt.reshape(nE, nA, nQ * 3) @ SG.reshape(nE, nA, nQ * 3).transpose(0, 2, 1)
+        Kvel = eta * (C0B @ Bdot.transpose(0, 2, 1))                        # eta int B^T C0 Bdot dV
+        Q = self._scatter(force)
+        K = self._assemble(Kmat + Kvel + self._expand(Kgeo))
+        D = self._assemble(eta * Kv)
+        if self._shear:
+            Qs, Ks, Ds = self._shear.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
+            Q, K, D = Q + Qs, K + Ks, D + Ds
+        return Q, K, D
 
     # ------------------------------------------------ strain and stress output
     def material_points(self, elements, points) -> "MaterialPoints":
