@@ -75,29 +75,49 @@ def _shape_gradients(etype: type[ElementType], points, D, T):
     return N, G
 
 
-def shell_frame(J0: np.ndarray) -> np.ndarray:
-    """Local orthonormal shell frame R (..., 3, 3) of the reference, columns (t1, t2, n):
-    t1 along dr0/dx, n normal to the mid-surface tangents dr0/dx x dr0/dy, t2 = n x t1.
-    For a plate in the xy plane (J0 = I) R is the identity exactly."""
-    t1 = J0[..., :, 0] / np.linalg.norm(J0[..., :, 0], axis=-1, keepdims=True)
-    n = np.cross(J0[..., :, 0], J0[..., :, 1])
+def shell_frame(J0: np.ndarray, director: np.ndarray | None = None) -> np.ndarray:
+    """Local orthonormal shell frame R (..., 3, 3) of the reference, columns (t1, t2, n).
+
+    The straight element lies in the plane normal to its ``director`` w (E, 3) (default: z,
+    a plate in the xy plane); its in-plane axes are e1 = x projected into that plane (y where
+    the plane is nearly normal to x) and e2 = w x e1. On the reference: t1 along J0 e1, n normal
+    to the mid-surface tangents J0 e1 x J0 e2, t2 = n x t1. For the xy plane e1, e2 = x, y:
+    t1 along dr0/dx, n along dr0/dx x dr0/dy, and for J0 = I the identity exactly. A faceted
+    element in any other plane (a fold of a mesh given in 3D) gets its own normal as n."""
+    if director is None:
+        a1, a2 = J0[..., :, 0], J0[..., :, 1]
+    else:
+        w = np.asarray(director, float)
+        w = w / np.linalg.norm(w, axis=-1, keepdims=True)                    # (E, 3)
+        x, y = np.eye(3)[0], np.eye(3)[1]
+        e1 = x - w[:, :1] * w                                                # x minus its normal part
+        weak = np.linalg.norm(e1, axis=-1) < 0.5
+        e1[weak] = (y - w[:, 1:2] * w)[weak]
+        e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
+        e2 = np.cross(w, e1)
+        shape = (len(w),) + (1,) * (J0.ndim - 3) + (3,)
+        a1 = np.einsum("...ij,...j->...i", J0, e1.reshape(shape))
+        a2 = np.einsum("...ij,...j->...i", J0, e2.reshape(shape))
+    t1 = a1 / np.linalg.norm(a1, axis=-1, keepdims=True)
+    n = np.cross(a1, a2)
     n /= np.linalg.norm(n, axis=-1, keepdims=True)
     return np.stack([t1, np.cross(n, t1), n], axis=-1)
 
 
-def _reference_metric(x0, Gx):
+def _reference_metric(x0, Gx, director=None):
     """J0 = dr0/dx (E, P, 3, 3), its determinant, the shape-function gradients w.r.t.
     the local shell frame of the reference, G = R^T J0^-T dN/dx (E, P, A, 3), and R.
 
     With these G, F = sum_a x_a G_a^T = (dr/dX) R maps the local frame (t1, t2, n) of
-    :func:`shell_frame`, so strains and stresses come out in that frame: the third axis
-    is the reference normal (what a plane-stress-type law needs on a curved shell), and
-    for a plate in the xy plane the frame is the global x, y, z.
+    :func:`shell_frame` (``director``: the straight elements' normals (E, 3)), so strains and
+    stresses come out in that frame: the third axis is the reference normal (what a
+    plane-stress-type law needs on a curved or folded shell), and for a plate in the xy
+    plane the frame is the global x, y, z.
     """
     J0 = np.einsum("eai,epaj->epij", x0, Gx)
     det0 = np.linalg.det(J0)
     G = np.einsum("epji,epaj->epai", np.linalg.inv(J0), Gx)   # J0^-T dN/dx = dN/dX
-    R = shell_frame(J0)
+    R = shell_frame(J0, director)
     # a frame within round-off of the global axes is the global axes (flat plates in the xy
     # plane then take the kernels' cheaper R = I path, and report in exactly x, y, z)
     R[np.abs(R - np.eye(3)).max(axis=(-1, -2)) < 1e-12] = np.eye(3)
@@ -156,7 +176,7 @@ class MeshKernels:
         N, Gx = _shape_gradients(etype, self.rule.points, self.D, self.T)
         x0 = self._element_vectors(mesh.q0)
         # F0 = R: the reference deformation gradient in the local frame, exactly orthonormal
-        self.J0, det0, self.G, self.F0 = _reference_metric(x0, Gx)
+        self.J0, det0, self.G, self.F0 = _reference_metric(x0, Gx, self.director)
         self._flat = bool(np.all(self.F0 == np.eye(3)))
         self._F0T = np.ascontiguousarray(self.F0.swapaxes(-1, -2))
         self._GT = np.ascontiguousarray(self.G.transpose(0, 1, 3, 2))            # (E, Q, 3, A)
@@ -445,7 +465,7 @@ class MeshKernels:
         for e, p in zip(el, pts):           # setup only: one tabulation per point
             Ne, Gx = _shape_gradients(self.element, p[None], self.D[e:e + 1], self.T[e:e + 1])
             N.append(Ne[0, 0])
-            G.append(_reference_metric(x0[e:e + 1], Gx)[2][0, 0])   # (A, 3)
+            G.append(_reference_metric(x0[e:e + 1], Gx, self.director[e:e + 1])[2][0, 0])   # (A, 3)
         return MaterialPoints(el, np.array(N), np.array(G))
 
     def position_at(self, q, elements, points=None) -> np.ndarray:
@@ -477,7 +497,7 @@ class MeshKernels:
         pts = self.element.node_points().copy()
         pts[:, -1] = chi
         _, Gx = _shape_gradients(self.element, pts, self.D, self.T)        # all elements at once
-        G = _reference_metric(self._element_vectors(self.mesh.q0), Gx)[2]
+        G = _reference_metric(self._element_vectors(self.mesh.q0), Gx, self.director)[2]
         F = np.matmul(self._element_vectors(q).transpose(0, 2, 1)[:, None], G)
         return green_lagrange(F)
 

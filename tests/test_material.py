@@ -128,3 +128,27 @@ def test_plane_stress_correction_follows_the_shell_normal(name):
     U_turned = MeshKernels(turned, law).strain_energy(transform_coordinates(mesh, q, *turn))
     assert U > 0
     assert U_turned == pytest.approx(U, rel=1e-10)
+
+
+@pytest.mark.parametrize("name", ["FNMC", "TNL", "RECT"])
+def test_plane_stress_correction_on_a_plate_meshed_out_of_the_xy_plane(name):
+    """A plate given in 3D (Mesh.from_arrays with points in a tilted plane: straight = reference,
+    J0 = I, as for a fold read with faceted=True) is the same plate as in the xy plane: the
+    corrected law takes the element's own normal as its thickness axis, so the deformed
+    states rotated together store the same energy (before the fix the law used global z)."""
+    from exudyn_ancf_tri import Mesh, plate
+    from exudyn_ancf_tri.material import PlaneStressCorrectedSVK
+    from tests.conftest import large_deformation, rotation
+    law = PlaneStressCorrectedSVK(2.1e9, 0.3, 7860)
+    flat = plate(name, 0.1, 0.1, 0.01, nm=1)
+    Q = rotation([1.0, -2.0, 0.5], 1.1)
+    cells = flat.connectivity[:, :flat.element.n_corners()]
+    tilted = Mesh.from_arrays(flat.straight[:flat.n_corner_nodes] @ Q.T, cells, name, 0.01)
+    q = transform_coordinates(flat, flat.q0, *large_deformation(0.1))
+    U = MeshKernels(flat, law).strain_energy(q)
+    # the tilted mesh's coordinates: the flat state turned, gradients w.r.t. the tilted straight axes
+    phi, dphi = large_deformation(0.1)
+    turned = transform_coordinates(tilted, tilted.q0, lambda X: phi(X @ Q) @ Q.T,
+                                   lambda X: Q @ dphi(X @ Q) @ Q.T)
+    assert U > 0
+    assert MeshKernels(tilted, law).strain_energy(turned) == pytest.approx(U, rel=1e-10)
