@@ -230,20 +230,40 @@ class PlateBody:
     # ------------------------------------------------------------ joints
     def add_spherical_joint(self, point, body=None, local_position=None) -> int:
         """Spherical joint between the plate at ``point`` (straight mesh coordinates) and
-        ground (``body=None``) or a rigid ``body`` at ``local_position`` (default: the
-        marker's reference position, in the body frame at its reference, so that the
-        joint starts closed). Returns the joint's ObjectIndex."""
+        ground (``body=None`` or an ObjectGround), a rigid ``body`` at ``local_position``
+        (default: the marker's reference position in the body frame at the body's initial
+        position and rotation, so that the joint starts closed), or another PlateBody at its
+        straight-mesh point ``local_position`` (default: the same point). Returns the joint's
+        ObjectIndex. (A clamp or hinge line: :mod:`exudyn_ancf_tri.connections`.)"""
         m_plate = self.marker(point)
         at = self.marker_reference_position(point)
         if body is None:
             g = self.mbs.AddObject(ei.ObjectGround(referencePosition=list(at)))
             m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=g))
+        elif isinstance(body, PlateBody):
+            other = np.asarray(at if local_position is None else local_position, float)
+            if local_position is None and np.linalg.norm(body.marker_reference_position(other) - at) > 1e-9:
+                raise ValueError(f"point {np.round(at, 9).tolist()} of the other plate is not where this plate's is; "
+                                 "give local_position (a straight-mesh point of the other plate)")
+            m_other = body.marker(other)
         else:
-            if local_position is None:
-                node = self.mbs.GetObject(body)["nodeNumber"]
-                ref = np.asarray(self.mbs.GetNodeParameter(node, "referenceCoordinates"))[:3]
-                local_position = at - ref   # body frame = global at the reference
-            m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body, localPosition=list(local_position)))
+            obj = self.mbs.GetObject(body)
+            if str(obj["objectType"]) == "Ground":
+                local = at - np.asarray(obj["referencePosition"], float)
+            elif "nodeNumber" not in obj:
+                raise ValueError(f"object {int(body)} ({obj['objectType']}) is neither ground, a rigid body "
+                                 "nor a PlateBody")
+            elif local_position is None:
+                from .rotations import rotation
+                node = obj["nodeNumber"]
+                c = (np.asarray(self.mbs.GetNodeParameter(node, "referenceCoordinates"), float)
+                     + np.asarray(self.mbs.GetNodeParameter(node, "initialCoordinates"), float))
+                kind = str(self.mbs.GetNode(node)["nodeType"])
+                R0 = rotation(kind, c[3:]) if len(c) > 3 else np.eye(3)
+                local = R0.T @ (at - c[:3])
+            else:
+                local = np.asarray(local_position, float)
+            m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body, localPosition=list(local)))
         return self.mbs.AddObject(ei.ObjectJointSpherical(markerNumbers=[m_other, m_plate]))
 
     def fix_coordinates(self, coordinates) -> list[int]:

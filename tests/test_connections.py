@@ -363,3 +363,34 @@ def test_fold_read_from_a_file_is_welded_like_shared_nodes(tmp_path):
         tips.append(_static_tip([body], body, body, [1.0, 0.5, 0.5]))
     assert np.linalg.norm(tips[1] - [1.0, 0.5, 0.5]) > 1e-3
     np.testing.assert_allclose(tips[0], tips[1], atol=1e-12)
+
+
+def test_spherical_joint_to_another_plate_and_to_a_rotated_rigid_body():
+    """body= takes a PlateBody (was KeyError 'nodeNumber') and a rigid body whose initial rotation
+    is not the identity (the joint starts closed, in the body frame)."""
+    mbs = exu.SystemContainer().AddSystem()
+    mat = SaintVenantKirchhoff(2.1e8, 0.3, 7800)
+    A = add_plate(mbs, plate("FNMC", 0.4, 0.2, 0.01, nm=1, ny=1), mat, gravity=[0, 0, -9.81])
+    B = add_plate(mbs, plate("FNMC", 0.4, 0.2, 0.01, nm=1, ny=1, origin=(0.4, 0, 0)), mat, gravity=[0, 0, -9.81])
+    c, s_ = np.cos(0.7), np.sin(0.7)
+    link = mbs.CreateRigidBody(inertia=InertiaCuboid(7800, [0.1, 0.1, 0.1]), referencePosition=[-0.1, 0.0, 0.0],
+                               initialRotationMatrix=np.array([[c, 0, s_], [0, 1.0, 0], [-s_, 0, c]]),
+                               gravity=[0, 0, -9.81])          # turned about the joint axis y
+    mbs.CreateRevoluteJoint(itemNumbers=[mbs.CreateGround(), link], position=[-0.1, 0, 0], axis=[0, 1, 0])
+    A.add_spherical_joint([0, 0, 0], body=link)
+    A.add_spherical_joint([0, 0.2, 0], body=link)
+    joints = [A.add_spherical_joint([0.4, 0.0, 0.0], body=B), A.add_spherical_joint([0.4, 0.2, 0.0], body=B)]
+    with pytest.raises(ValueError, match="lies in no element of the straight mesh"):
+        A.add_spherical_joint([0.2, 0.1, 0.0], body=B)
+    mbs.Assemble()
+    solve_dynamic(mbs, default_settings(0.2, 1e-3, spectral_radius=0.9))
+    qA, qB = A.coordinates(), B.coordinates()
+    for p in ([0.4, 0.0, 0.0], [0.4, 0.2, 0.0]):
+        rA = qA[A.mesh.position_indices[A.mesh.node_at(p)]]
+        rB = qB[B.mesh.position_indices[B.mesh.node_at(p)]]
+        assert np.linalg.norm(rA - rB) < 1e-10
+    assert qB[B.mesh.position_indices[B.mesh.node_at([0.8, 0, 0])]][2] < -0.1     # it swung down
+    rA0 = qA[A.mesh.position_indices[A.mesh.node_at([0, 0, 0])]]
+    r_link = np.asarray(mbs.GetObjectOutputBody(link, exu.OutputVariableType.Position,
+                                                list(np.array([[c, 0, -s_], [0, 1.0, 0], [s_, 0, c]]) @ [0.1, 0, 0])))
+    assert np.linalg.norm(rA0 - r_link) < 1e-10 and len(joints) == 2
