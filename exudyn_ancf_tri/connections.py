@@ -70,9 +70,19 @@ class _Frame:
         self.p0, self.R0 = np.asarray(p0, float), np.asarray(R0, float)
         self.motion, self.centre = motion, centre
         self._cache_key, self._cache = None, None
-        if node is None:                          # connectors need a marker on both sides
-            node = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-        self.marker = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=node))
+        self._mbs, self._marker = mbs, None
+
+    @property
+    def marker(self) -> int:
+        """Coordinates marker of the frame's node (a ground node for ground and prescribed
+        frames: connectors need a marker on both sides); made on first use, so that a refused
+        connection adds nothing to the mbs."""
+        if self._marker is None:
+            node = self.node
+            if node is None:
+                node = self._mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+            self._marker = self._mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=node))
+        return self._marker
 
     def local(self, X) -> np.ndarray:
         """Reference position X (3,) -> frame coordinates x with X = p0 + R0 x."""
@@ -154,14 +164,18 @@ def _registry(plate) -> dict:
     return plate.__dict__.setdefault("_connections", {})
 
 
-def _claim(plate, nodes, label: str) -> None:
-    """Refuse a connection that would be redundant with an earlier one on the same node."""
+def _check_free(plate, nodes, label: str, *, pinned_only: bool = False) -> None:
+    """Refuse a connection that would be redundant with an earlier one on the same node
+    (``pinned_only``: only refuse nodes without coordinates, for the leading side of a
+    plate-to-plate pair, whose node may be held otherwise)."""
     reg = _registry(plate)
     tied = getattr(plate, "_tied", {})
     for k in nodes:
         k = int(k)
         if plate.pinned_node(k):
             raise ValueError(f"{label}: node {k} is pinned (add_plate(..., pinned=...)); it is already held")
+        if pinned_only:
+            continue
         if k in reg:
             raise ValueError(f"{label}: node {k} is already connected by {reg[k]} (redundant constraint)")
         sl = plate.mesh.node_coordinates(k)
@@ -175,6 +189,10 @@ def _claim(plate, nodes, label: str) -> None:
             if j in reg or j in nodes:
                 raise ValueError(f"{label}: node {k} is tied to node {j}, which is connected too "
                                  f"({reg.get(j, label)}): redundant constraint; connect one of the two")
+
+
+def _record(plate, nodes, label: str) -> None:
+    reg = _registry(plate)
     for k in nodes:
         reg[int(k)] = label
 
@@ -223,36 +241,33 @@ class _FrameConnector:
             constraintUserFunction=self.constraint, jacobianUserFunction=self.jacobian))
 
 
-def _node_markers(plate, k):
-    mbs = plate.mbs
-    mP = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=plate.point_nodes[k]))
-    g = plate.gradient_nodes[k]
-    mG = None if g is None else mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=g))
-    return mP, mG
+def _node_marker(plate, k, part: str) -> int:
+    """MarkerNodeCoordinates of node k's NodePoint (part "position") or gradient node ("gradients")."""
+    node = plate.point_nodes[k] if part == "position" else plate.gradient_nodes[k]
+    return plate.mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=node))
 
 
 def _connect_to_frame(plate, nodes, frame, label, line_direction=None) -> list[int]:
-    """Clamp (line_direction None) or hinge each node to ``frame``; returns connector numbers."""
-    out = []
+    """Clamp (line_direction None) or hinge each node to ``frame``; returns connector numbers.
+    Every equation is set up (and can fail) before anything is added to the mbs."""
+    specs = []                                                      # (node, part, A, local, with_position)
     for k in nodes:
         names, ref = _node_vectors(plate, k)
-        mP, mG = _node_markers(plate, k)
-        pos = _FrameConnector(frame, np.eye(3), frame.local(ref[0])[None], with_position=True)
-        out.append(pos.add(plate.mbs, mP, f"{label}: node {k} position"))
-        if mG is None:
+        specs.append((k, "position", np.eye(3), frame.local(ref[0])[None], True))
+        if plate.gradient_nodes[k] is None:
             continue
         grads = ref[1:]                                             # (m, 3) reference gradient vectors
         if line_direction is None:                                  # clamp: every gradient vector
-            A = np.eye(3 * len(grads))
-            local = grads @ frame.R0                                # R0^T g0, row-wise
+            specs.append((k, "gradients", np.eye(3 * len(grads)), grads @ frame.R0, False))   # R0^T g0
         else:                                                       # hinge: the tangent along the line
             c = _line_coefficients(names, grads, line_direction, k)
-            if c is None:
-                continue                                            # director node: positions carry the line
-            A = np.kron(c[None], np.eye(3))                          # (3, 3m)
-            local = (frame.R0.T @ (c @ grads))[None]
-        out.append(_FrameConnector(frame, A, local, with_position=False).add(
-            plate.mbs, mG, f"{label}: node {k} gradients"))
+            if c is not None:                                       # director node: positions carry the line
+                specs.append((k, "gradients", np.kron(c[None], np.eye(3)), (frame.R0.T @ (c @ grads))[None], False))
+    _record(plate, nodes, label)
+    out = []
+    for k, part, A, local, with_position in specs:
+        out.append(_FrameConnector(frame, A, local, with_position).add(
+            plate.mbs, _node_marker(plate, k, part), f"{label}: node {k} {part}"))
     return out
 
 
@@ -292,11 +307,12 @@ def add_clamp(plate, nodes, to=None, *, name: str = "clamp") -> list[int]:
     idx = _node_list(plate, nodes)
     frame = _frame_of(plate.mbs, to)
     if frame.kind == "ground":
-        _claim(plate, idx, f"{name} (ground)")
+        _check_free(plate, idx, f"{name} (ground)")
+        _record(plate, idx, f"{name} (ground)")
         coords = np.concatenate([np.arange(plate.mesh.n_coordinates)[plate.mesh.node_coordinates(k)] for k in idx])
         return plate.fix_coordinates(coords)
-    _claim(plate, idx, f"{name} (to object {int(to)})")
-    return _connect_to_frame(plate, idx, frame, name)
+    _check_free(plate, idx, f"{name} (to object {int(to)})")
+    return _connect_to_frame(plate, idx, frame, f"{name} (to object {int(to)})")
 
 
 def add_hinge(plate, nodes, to=None, *, axis=None, name: str = "hinge") -> list[int]:
@@ -311,8 +327,9 @@ def add_hinge(plate, nodes, to=None, *, axis=None, name: str = "hinge") -> list[
     if _is_plate(to):
         return _plate_pairs(plate, idx, to, name, s)
     frame = _frame_of(plate.mbs, to)
-    _claim(plate, idx, f"{name} (to {'ground' if frame.kind == 'ground' else f'object {int(to)}'})")
-    return _connect_to_frame(plate, idx, frame, name, line_direction=s)
+    label = f"{name} (to {'ground' if frame.kind == 'ground' else f'object {int(to)}'})"
+    _check_free(plate, idx, label)
+    return _connect_to_frame(plate, idx, frame, label, line_direction=s)
 
 
 def add_prescribed_motion(plate, nodes, motion: Callable, *, centre=None, name: str = "driven") -> list[int]:
@@ -333,9 +350,9 @@ def add_prescribed_motion(plate, nodes, motion: Callable, *, centre=None, name: 
     if np.linalg.norm(d0) > 1e-12 * max(1.0, np.abs(X).max()) or not np.allclose(R0, np.eye(3), atol=1e-12):
         raise ValueError(f"{name}: motion(0) must be (0, I) (the nodes start at their reference), got "
                          f"d = {np.round(d0, 9).tolist()}, R = {np.round(R0, 9).tolist()}")
-    _claim(plate, idx, f"{name} (prescribed motion)")
+    _check_free(plate, idx, f"{name} (prescribed motion)")
     frame = _Frame(plate.mbs, "prescribed", 0, None, np.zeros(3), np.eye(3), motion=motion, centre=c)
-    return _connect_to_frame(plate, idx, frame, name)
+    return _connect_to_frame(plate, idx, frame, f"{name} (prescribed motion)")
 
 
 def add_weld(plate, nodes, other, *, name: str = "weld", atol: float = 1e-9) -> list[int]:
@@ -374,20 +391,22 @@ def _partner_nodes(plate, idx, other, name, atol):
 
 
 def _plate_pairs(plate, idx, other, name, line_direction, atol=1e-9) -> list[int]:
-    """Linear weld (line_direction None) or hinge between node pairs of two plates."""
+    """Linear weld (line_direction None) or hinge between node pairs of two plates: each node of
+    ``other`` follows its partner in ``plate``. The partners in ``other`` must be free; the nodes
+    of ``plate`` may be held otherwise (a corner on a root hinge and on a panel hinge). Every
+    equation is set up (and can fail) before anything is added to the mbs."""
     jdx = _partner_nodes(plate, idx, other, name, atol)
-    what = "weld" if line_direction is None else "hinge"
-    _claim(plate, idx, f"{name} ({what} to another plate)")
-    _claim(other, jdx, f"{name} ({what} to another plate)")
-    mbs, out = plate.mbs, []
+    label = f"{name} ({'weld' if line_direction is None else 'hinge'} to another plate)"
+    _check_free(plate, idx, label, pinned_only=True)
+    _check_free(other, jdx, label)
+    specs = []                                                      # (a, b, part, S0, S1, ref a, ref b)
     for a, b in zip(idx, jdx):
         na, ra = _node_vectors(plate, a)
         nb, rb = _node_vectors(other, b)
-        mPa, mGa = _node_markers(plate, a)
-        mPb, mGb = _node_markers(other, b)
-        out.append(_linear(mbs, mPa, mPb, -np.eye(3), np.eye(3), ra[0], rb[0], f"{name}: node {a} / {b} position"))
-        if mGa is None or mGb is None:
-            if (mGa is None) != (mGb is None) and line_direction is None:
+        specs.append((a, b, "position", -np.eye(3), np.eye(3), ra[0], rb[0]))
+        ga, gb = plate.gradient_nodes[a] is not None, other.gradient_nodes[b] is not None
+        if not (ga and gb):
+            if ga != gb and line_direction is None:
                 raise ValueError(f"{name}: node {a} ({plate.mesh.node_kinds[a]}) and node {b} "
                                  f"({other.mesh.node_kinds[b]}): one carries gradients, the other none")
             continue
@@ -399,7 +418,12 @@ def _plate_pairs(plate, idx, other, name, line_direction, atol=1e-9) -> list[int
             S0, S1 = -np.kron(ca[None], np.eye(3)), np.kron(cb[None], np.eye(3))
         else:
             S0, S1 = _weld_gradient_maps(plate, a, na, ra[1:], other, b, nb, rb[1:], name)
-        out.append(_linear(mbs, mGa, mGb, S0, S1, ra[1:].ravel(), rb[1:].ravel(), f"{name}: node {a} / {b} gradients"))
+        specs.append((a, b, "gradients", S0, S1, ra[1:].ravel(), rb[1:].ravel()))
+    _record(other, jdx, label)
+    mbs, out = plate.mbs, []
+    for a, b, part, S0, S1, qa, qb in specs:
+        out.append(_linear(mbs, _node_marker(plate, a, part), _node_marker(other, b, part), S0, S1, qa, qb,
+                           f"{name}: node {a} / {b} {part}"))
     return out
 
 

@@ -394,3 +394,32 @@ def test_spherical_joint_to_another_plate_and_to_a_rotated_rigid_body():
     r_link = np.asarray(mbs.GetObjectOutputBody(link, exu.OutputVariableType.Position,
                                                 list(np.array([[c, 0, -s_], [0, 1.0, 0], [s_, 0, c]]) @ [0.1, 0, 0])))
     assert np.linalg.norm(rA0 - r_link) < 1e-10 and len(joints) == 2
+
+
+def test_a_held_corner_can_also_lead_a_plate_to_plate_hinge_and_refusals_leave_nothing_behind():
+    """A's corner on the root hinge may lead the panel hinge to B (only B's partner must be free);
+    a refused weld adds no items and leaves no claim, so the corrected call goes through."""
+    mbs = exu.SystemContainer().AddSystem()
+    mat = SaintVenantKirchhoff(2.1e9, 0.3, 7800)
+    A = add_plate(mbs, plate("FNMC", 0.4, 0.2, 0.01, nm=1, ny=1), mat, gravity=[0, 0, -9.81])
+    B = add_plate(mbs, plate("FNMC", 0.4, 0.2, 0.01, nm=1, ny=1, origin=(0, 0.2, 0)), mat, gravity=[0, 0, -9.81])
+    root = np.flatnonzero(np.isclose(A.mesh.straight[:, 0], 0.0))
+    line = np.flatnonzero(np.isclose(A.mesh.straight[:, 1], 0.2))
+    add_hinge(A, root, axis=[0, 1, 0])
+    corner_B = B.mesh.node_at([0.4, 0.2, 0.0])
+    add_clamp(B, [corner_B])
+    count = lambda: (mbs.systemData.NumberOfObjects(), mbs.systemData.NumberOfNodes(), mbs.systemData.NumberOfMarkers())
+    before = count()
+    with pytest.raises(ValueError, match=f"node {corner_B} is already connected by clamp"):
+        add_weld(A, line, B)
+    with pytest.raises(ValueError, match="off the hinge line"):
+        add_hinge(A, [A.mesh.node_at([0.2, 0.1, 0.0]), A.mesh.node_at([0.4, 0.0, 0.0]), A.mesh.node_at([0.4, 0.2, 0.0])])
+    assert count() == before
+    keep = [k for k in line if not np.allclose(A.mesh.straight[k], [0.4, 0.2, 0.0])]
+    add_hinge(A, keep, B, axis=[1, 0, 0])               # includes the corner (0, 0.2) on the root hinge
+    mbs.Assemble()
+    solve_dynamic(mbs, default_settings(0.1, 1e-3, spectral_radius=0.9))
+    qA, qB = A.coordinates(), B.coordinates()
+    for k in keep:
+        j = B.mesh.node_at(A.mesh.straight[k])
+        assert np.linalg.norm(qA[A.mesh.position_indices[k]] - qB[B.mesh.position_indices[j]]) < 1e-10
