@@ -91,8 +91,8 @@ def _hub_system(node_type, flexible, torque=5.0, E=2.1e12, R0=np.eye(3)):
     ramp = lambda t: np.sin(0.5 * np.pi * min(t / 0.05, 1.0)) ** 2     # smooth start: no shock to the blade
     mbs.CreateTorque(itemNumber=hub["bodyNumber"], loadVector=[0, 0, torque],
                      loadVectorUserFunction=lambda mbs, t, load: [0, 0, torque * ramp(t)])
-    sensor = mbs.AddSensor(ei.SensorNode(nodeNumber=hub["nodeNumber"], storeInternal=True,
-                                         outputVariableType=exu.OutputVariableType.AngularVelocity))
+    sensor = [mbs.AddSensor(ei.SensorNode(nodeNumber=hub["nodeNumber"], storeInternal=True, outputVariableType=v))
+              for v in (exu.OutputVariableType.AngularVelocity, exu.OutputVariableType.Rotation)]
     body = None
     if flexible:
         body = add_plate(mbs, mesh, mat)
@@ -103,14 +103,16 @@ def _hub_system(node_type, flexible, torque=5.0, E=2.1e12, R0=np.eye(3)):
 
 @pytest.mark.parametrize("kind", ["RigidBodyEP", "RigidBodyRotVecLG"])
 def test_stiff_plate_clamped_to_hub_moves_as_one_rigid_body(kind):
-    """Hub + stiff blade driven by a torque: angular velocity history equal to one rigid body
-    with the combined inertia (1e-4 relative), so the clamp transmits the moment."""
+    """Hub + stiff blade driven by a torque: angular velocity and angle histories equal to one
+    rigid body with the combined inertia (1e-4 relative), so the clamp transmits the moment."""
     hist = {}
     for flexible in (False, True):
         mbs, sensor, _, _ = _hub_system(NODE_TYPES[kind], flexible)
         solve_dynamic(mbs, default_settings(0.2, 5e-4, spectral_radius=0.9))
-        hist[flexible] = np.asarray(mbs.GetSensorStoredData(sensor))[:, 3]
-    w_rigid, w_flex = hist[False], hist[True]
+        hist[flexible] = [np.asarray(mbs.GetSensorStoredData(s))[:, 3] for s in sensor]
+    (w_rigid, a_rigid), (w_flex, a_flex) = hist[False], hist[True]
+    assert a_rigid[-1] > 0.1                          # rad
+    assert np.abs(a_flex - a_rigid).max() < 1e-4 * np.abs(a_rigid).max()
     assert w_rigid[-1] > 1.0                          # it spun up (rad/s)
     hub_only = 5.0 * (0.2 - 0.025) / InertiaCuboid(HUB_RHO, HUB_SIZE).Inertia()[2, 2]
     assert w_rigid[-1] < 0.5 * hub_only               # the blade's inertia matters (a lot)
