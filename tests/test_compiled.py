@@ -1,0 +1,179 @@
+"""Compiled element kernels (exudyn_ancf_tri.compiled) against the numpy path, the reference:
+every registered element, flat and curved references, both SVK laws, with and without a
+reduced shear rule, to 1e-12 of the largest entry; the same inversion error; the fallback."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from exudyn_ancf_tri import ELEMENTS, ElementInversionError, MeshKernels, cylindrical_panel, plate, transform_coordinates
+from exudyn_ancf_tri import compiled
+from exudyn_ancf_tri.material import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+from exudyn_ancf_tri.quadrature import quad_rule, triangle_prism_rule
+from tests.conftest import ALL_ELEMENTS, PLATE_91, STEEL_91, affine_map, large_deformation
+
+needs_numba = pytest.mark.skipif(not compiled.available(), reason="numba is not installed")
+
+LAWS = {"SVK": SaintVenantKirchhoff(**STEEL_91), "PSC": PlaneStressCorrectedSVK(**STEEL_91)}
+
+
+def _kernels(name, reference, law, shear, nm=1):
+    mesh = plate(name, **PLATE_91, nm=nm, reference=cylindrical_panel(0.2) if reference == "curved" else None)
+    rule = None
+    if shear:
+        rule = triangle_prism_rule(1, 2) if ELEMENTS[name].cell == "triangle" else quad_rule(1, 2)
+    return MeshKernels(mesh, LAWS[law], shear_rule=rule)
+
+
+def _displacement(mesh, seed=3):
+    """u = q - q0 of the strongly bent, stretched, twisted and rotated state, plus noise."""
+    q = transform_coordinates(mesh, mesh.q0, *large_deformation(0.1))
+    return q - mesh.q0 + 1e-5 * np.random.default_rng(seed).standard_normal(q.shape)
+
+
+def _close(actual, expected, rel=1e-12):
+    np.testing.assert_allclose(actual, expected, rtol=0, atol=rel * np.abs(expected).max())
+
+
+@needs_numba
+@pytest.mark.parametrize("shear", [False, True], ids=["full", "shear-rule"])
+@pytest.mark.parametrize("law", sorted(LAWS))
+@pytest.mark.parametrize("reference", ["flat", "curved"])
+@pytest.mark.parametrize("name", ALL_ELEMENTS)
+def test_compiled_equals_numpy(name, reference, law, shear):
+    kern = _kernels(name, reference, law, shear)
+    assert kern._flat == (reference == "flat")            # both paths of the kernel are covered
+    assert (kern._shear is not None) == shear
+    u = _displacement(kern.mesh)
+    Q, K = kern.force_and_tangent(u=u)
+    _close(compiled.compiled_elastic_force(kern, u), kern.elastic_force(u=u))
+    Qc, Kc = compiled.compiled_force_and_tangent(kern, u)
+    _close(Qc, Q)
+    np.testing.assert_array_equal(Kc.indptr, K.indptr)    # exactly the kernels' fixed pattern
+    np.testing.assert_array_equal(Kc.indices, K.indices)
+    _close(Kc.data, K.data)
+
+
+@needs_numba
+@pytest.mark.parametrize("scatter", compiled.SCATTERS)
+@pytest.mark.parametrize("threads", [1, None])
+def test_scatter_and_thread_count_do_not_change_the_result(scatter, threads):
+    import numba
+    kern = MeshKernels(plate("FNMC", **PLATE_91, nm=2, reference=cylindrical_panel(0.2)), LAWS["SVK"],
+                       shear_rule=triangle_prism_rule(1, 2))
+    u = _displacement(kern.mesh)
+    Q, K = kern.force_and_tangent(u=u)
+    before = numba.get_num_threads()
+    numba.set_num_threads(threads or before)
+    try:
+        _close(compiled.compiled_elastic_force(kern, u, scatter=scatter), Q)
+        Qc, Kc = compiled.compiled_force_and_tangent(kern, u, scatter=scatter)
+    finally:
+        numba.set_num_threads(before)
+    _close(Qc, Q)
+    _close(Kc.data, K.data)
+    Kd = Kc.toarray()
+    np.testing.assert_array_equal(Kd, Kd.T)                 # one triangle computed, mirrored
+    assert compiled.plan(kern).n_colours > 1
+
+
+@needs_numba
+def test_repeated_calls_reuse_the_plan_and_return_fresh_arrays():
+    kern = _kernels("TN2", "flat", "SVK", False)
+    u = _displacement(kern.mesh)
+    Q1, K1 = compiled.compiled_force_and_tangent(kern, u)
+    p = compiled.plan(kern)
+    K1.data[:] = 0.0                                        # a caller editing its matrix in place
+    K1.indices[:] = 0
+    Q2, K2 = compiled.compiled_force_and_tangent(kern, 2 * u)
+    assert compiled.plan(kern) is p
+    assert not np.shares_memory(Q1, Q2) and not np.shares_memory(K1.data, K2.data)
+    Qn, Kn = kern.force_and_tangent(u=2 * u)
+    _close(K2.data, Kn.data)
+    np.testing.assert_array_equal(K2.indices, Kn.indices)
+
+
+def _inversion(kern, fn):
+    with pytest.raises(ElementInversionError) as info:
+        fn()
+    return info.value
+
+
+@needs_numba
+@pytest.mark.parametrize("shear", [False, True], ids=["full", "shear-rule"])
+@pytest.mark.parametrize("name", ["FNMC", "TNL", "RECT"])
+def test_inversion_names_the_same_element_and_point(name, shear):
+    kern = _kernels(name, "flat", "SVK", shear)
+    mesh = kern.mesh
+    # mirrored through z: every point inverted, det F = -1
+    u = transform_coordinates(mesh, mesh.q0, *affine_map(np.diag([1, 1, -1.0]), [0, 0, 0])) - mesh.q0
+    ref = _inversion(kern, lambda: kern.elastic_force(u=u))
+    for fn in (compiled.compiled_elastic_force, compiled.compiled_force_and_tangent):
+        err = _inversion(kern, lambda: fn(kern, u))
+        assert (str(err), err.element, err.point) == (str(ref), ref.element, ref.point)
+    # a local one: the last element's coordinates that the first half of the mesh does not use,
+    # scrambled, so the first inverted element is not element 0
+    kern = _kernels(name, "flat", "SVK", shear, nm=2)
+    u = np.zeros(kern.n)
+    last = np.setdiff1d(kern.dofs[-1], kern.dofs[:kern.nE // 2])
+    u[last] = 0.05 * np.random.default_rng(1).standard_normal(len(last))
+    ref = _inversion(kern, lambda: kern.force_and_tangent(u=u))
+    assert ref.element > 0
+    err = _inversion(kern, lambda: compiled.compiled_force_and_tangent(kern, u))
+    assert (str(err), err.element, err.point, err.det) == (str(ref), ref.element, ref.point, ref.det)
+    # non-finite input
+    u[last[0]] = np.nan
+    ref = _inversion(kern, lambda: kern.elastic_force(u=u))
+    err = _inversion(kern, lambda: compiled.compiled_elastic_force(kern, u))
+    assert "non-finite" in str(err)
+    assert (str(err), err.element, err.point) == (str(ref), ref.element, ref.point)
+
+
+@needs_numba
+def test_own_inversion_message_matches_the_numpy_one(monkeypatch):
+    """Where the numpy check would not raise (its det differing in the last bit at det F ~ 0),
+    the compiled path raises its own finding in the same words."""
+    kern = _kernels("TN1", "flat", "SVK", False)
+    u = np.zeros(kern.n)
+    last = kern.dofs[-1]
+    u[last] = 0.05 * np.random.default_rng(1).standard_normal(len(last))
+    ref = _inversion(kern, lambda: kern.elastic_force(u=u))
+    monkeypatch.setattr(kern, "_check", lambda F: None)
+    err = _inversion(kern, lambda: compiled.compiled_elastic_force(kern, u))
+    assert (str(err), err.element, err.point) == (str(ref), ref.element, ref.point)
+    assert err.det == pytest.approx(ref.det, rel=1e-12)
+
+
+@needs_numba
+def test_laws_outside_s_equals_c_e_are_refused():
+    class Doubled(SaintVenantKirchhoff):              # stress no longer C E_v
+        def stress(self, strain):
+            return 2 * super().stress(strain)
+
+    kern = MeshKernels(plate("TNL", **PLATE_91, nm=1), Doubled(**STEEL_91))
+    with pytest.raises(TypeError, match="S = C E"):
+        compiled.compiled_elastic_force(kern, np.zeros(kern.n))
+    with pytest.raises(ValueError, match="shape"):
+        compiled.compiled_elastic_force(_kernels("TNL", "flat", "SVK", False), np.zeros(3))
+
+
+def test_without_numba_the_numpy_path_still_works(tmp_path):
+    """numba made unimportable: available() is False, the compiled calls say why, numpy runs."""
+    script = (
+        "import sys; sys.modules['numba'] = None\n"
+        "import numpy as np\n"
+        "from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate, compiled\n"
+        "assert not compiled.available()\n"
+        "k = MeshKernels(plate('TNL', 0.1, 0.1, 0.01, nm=1), SaintVenantKirchhoff(2.1e9, 0.27, 7860))\n"
+        "Q, K = k.force_and_tangent(u=np.full(k.n, 1e-4))\n"
+        "try:\n"
+        "    compiled.compiled_elastic_force(k, np.zeros(k.n))\n"
+        "except RuntimeError as e:\n"
+        "    assert 'numba is not installed' in str(e)\n"
+        "else:\n"
+        "    raise AssertionError('no error without numba')\n"
+        "print('ok')\n")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "ok"
