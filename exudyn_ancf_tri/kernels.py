@@ -124,6 +124,11 @@ def _reference_metric(x0, Gx, director=None):
     return J0, det0, G @ R, R                                  # dN/dX_local
 
 
+#: force / tangent implementations: "auto" (compiled where numba and the law allow, else numpy),
+#: "numpy" (the reference), "compiled" (numba, :mod:`exudyn_ancf_tri.compiled`)
+BACKENDS = ("auto", "numpy", "compiled")
+
+
 @dataclass(frozen=True)
 class MaterialPoints:
     """Material points tabulated once (for sensors): element of each point (P,),
@@ -141,7 +146,11 @@ class MeshKernels:
     rule:     quadrature :class:`~exudyn_ancf_tri.quadrature.Rule`; default: the element's
     shear_rule: optional rule for the transverse shear energy (E_yz, E_xz in the local
               shell frame; selective reduced integration against shear locking), the rest
-              on ``rule``. Needs a law with a constant tangent that does not couple shear
+              on ``rule``.
+    backend:  "auto" (default: the compiled kernels of :mod:`exudyn_ancf_tri.compiled` where
+              numba is installed and the law has a constant Voigt tangent, e.g. SVK and
+              PlaneStressCorrectedSVK; else numpy), "numpy" (the reference implementation the
+              compiled one is tested against) or "compiled". Needs a law with a constant tangent that does not couple shear
               to the other strains (SVK, PlaneStressCorrectedSVK). Measured: TNL with a
               1-point shear rule, ``triangle_prism_rule(1, 2)``, no longer locks
               (validation/locking.py); it gives TN1/TN2 spurious zero modes.
@@ -156,14 +165,18 @@ class MeshKernels:
     """
 
     def __init__(self, mesh: Mesh, material: SaintVenantKirchhoff, rule: Rule | None = None,
-                 shear_rule: Rule | None = None):
+                 shear_rule: Rule | None = None, backend: str = "auto"):
+        if backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+        self.backend = backend
+        self._compiled_ok = None                 # decided on first use (see _use_compiled)
         self.mesh = mesh
         self.material = material                 # the whole law: stress output
         self._law = material                     # the part integrated with self.rule
         self._shear = None                       # kernels of the shear part on shear_rule
         if shear_rule is not None:
             self._law = VoigtPart(material, tuple(1 - TRANSVERSE_SHEAR))
-            self._shear = MeshKernels(mesh, VoigtPart(material, tuple(TRANSVERSE_SHEAR)), shear_rule)
+            self._shear = MeshKernels(mesh, VoigtPart(material, tuple(TRANSVERSE_SHEAR)), shear_rule, backend=backend)
         self.element = etype = mesh.element
         self.rule = rule or etype.default_rule()
         if self.rule.cell != etype.cell:
@@ -329,8 +342,41 @@ class MeshKernels:
         U = float(np.sum(self.dV * self._law.energy_density(E)))
         return U + (self._shear.strain_energy(q, u=u) if self._shear else 0.0)
 
+    # ------------------------------------------------------------ backend
+    def _use_compiled(self) -> bool:
+        """Whether force and tangent take the compiled path (:mod:`exudyn_ancf_tri.compiled`):
+        backend "compiled" always (an error if numba is missing or the law is not supported),
+        "auto" where numba imports and the law has a constant Voigt tangent, "numpy" never."""
+        if self._compiled_ok is None:
+            if self.backend == "numpy":
+                self._compiled_ok = False
+            else:
+                from . import compiled
+                try:
+                    compiled.plan(self)                              # checks the law(s), sets up buffers
+                    self._compiled_ok = True
+                except (RuntimeError, TypeError):
+                    if self.backend == "compiled":
+                        raise
+                    self._compiled_ok = False
+        return self._compiled_ok
+
+    def _displacement(self, q, u) -> np.ndarray:
+        """u (n,) from the displacement or from q - q0 (shape-checked)."""
+        if u is None:
+            if q is None:
+                raise TypeError("give the coordinates q or the displacement u")
+            q = np.asarray(q, float)
+            if q.shape != (self.n,):
+                raise ValueError(f"coordinate vector must have shape ({self.n},), got {q.shape}")
+            return q - self.mesh.q0
+        return u
+
     def elastic_force(self, q=None, *, u=None) -> np.ndarray:
         """Q_s(q) = -dU/dq (Eq. 45), (n,) [N]; q (n,) or the displacement u = q - q0 (n,)."""
+        if self._use_compiled():
+            from .compiled import compiled_elastic_force
+            return compiled_elastic_force(self, self._displacement(q, u))
         F, E = self._state(q, u)
         Q = self._force_from_stress(F, self._law.stress(E))
         return (Q + self._shear.elastic_force(q, u=u)) if self._shear else Q
@@ -344,6 +390,9 @@ class MeshKernels:
 
     def force_and_tangent(self, q=None, *, u=None) -> tuple[np.ndarray, sp.csr_matrix]:
         """(Q_s (n,) [N], K = -dQ_s/dq csr (n, n) [N/m]) sharing one pass; q or u = q - q0."""
+        if self._use_compiled():
+            from .compiled import compiled_force_and_tangent
+            return compiled_force_and_tangent(self, self._displacement(q, u))
         F, strain = self._state(q, u)                                      # (E, Q, 3, 3) each
         S = self._law.stress(strain)                                       # (E, Q, 3, 3)
         nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]

@@ -23,7 +23,7 @@ def _kernels(name, reference, law, shear, nm=1):
     rule = None
     if shear:
         rule = triangle_prism_rule(1, 2) if ELEMENTS[name].cell == "triangle" else quad_rule(1, 2)
-    return MeshKernels(mesh, LAWS[law], shear_rule=rule)
+    return MeshKernels(mesh, LAWS[law], shear_rule=rule, backend="numpy")   # the reference
 
 
 def _displacement(mesh, seed=3):
@@ -61,7 +61,7 @@ def test_compiled_equals_numpy(name, reference, law, shear):
 def test_scatter_and_thread_count_do_not_change_the_result(scatter, threads):
     import numba
     kern = MeshKernels(plate("FNMC", **PLATE_91, nm=2, reference=cylindrical_panel(0.2)), LAWS["SVK"],
-                       shear_rule=triangle_prism_rule(1, 2))
+                       shear_rule=triangle_prism_rule(1, 2), backend="numpy")
     u = _displacement(kern.mesh)
     Q, K = kern.force_and_tangent(u=u)
     before = numba.get_num_threads()
@@ -177,3 +177,26 @@ def test_without_numba_the_numpy_path_still_works(tmp_path):
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"
+
+
+@needs_numba
+def test_backend_is_chosen_at_one_place():
+    """MeshKernels(backend="auto") takes the compiled path for a constant-C law (same result as
+    "numpy"), falls back to numpy for other laws; "compiled" refuses them; a bad name is an error."""
+    class Doubled(SaintVenantKirchhoff):
+        def stress(self, strain):
+            return 2 * super().stress(strain)
+
+    mesh = plate("FNMC", **PLATE_91, nm=1)
+    u = _displacement(mesh)
+    auto, ref = MeshKernels(mesh, LAWS["PSC"]), MeshKernels(mesh, LAWS["PSC"], backend="numpy")
+    _close(auto.elastic_force(u=u), ref.elastic_force(u=u))
+    _close(auto.force_and_tangent(mesh.q0 + u)[1].data, ref.force_and_tangent(u=u)[1].data)
+    assert auto._use_compiled() and not ref._use_compiled()
+    other = MeshKernels(mesh, Doubled(**STEEL_91))
+    assert not other._use_compiled()
+    _close(other.elastic_force(u=u), 2 * MeshKernels(mesh, LAWS["SVK"], backend="numpy").elastic_force(u=u))
+    with pytest.raises(TypeError, match="S = C E"):
+        MeshKernels(mesh, Doubled(**STEEL_91), backend="compiled").elastic_force(u=u)
+    with pytest.raises(ValueError, match="backend must be one of"):
+        MeshKernels(mesh, LAWS["SVK"], backend="fortran")

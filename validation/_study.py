@@ -91,6 +91,14 @@ class _DaskExecutor:
 
 
 class _LocalExecutor(ProcessPoolExecutor):
+    """Worker processes started fresh ("spawn"), not forked: a process that has run the compiled
+    kernels holds numba's OpenMP threads, and a forked child of it dies (seen: BrokenProcessPool
+    in every study run from a pytest session that had used them)."""
+
+    def __init__(self, max_workers):
+        import multiprocessing
+        super().__init__(max_workers=max_workers, mp_context=multiprocessing.get_context("spawn"))
+
     def as_completed(self, futures):
         return as_completed(futures)
 
