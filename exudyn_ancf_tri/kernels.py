@@ -23,6 +23,7 @@ Sign conventions: ``elastic_force`` is Q_s = -dU/dq (Eq. 45); the tangent
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -147,7 +148,7 @@ class MeshKernels:
     shear_rule: optional rule for the transverse shear energy (E_yz, E_xz in the local
               shell frame; selective reduced integration against shear locking), the rest
               on ``rule``.
-    backend:  "auto" (default: the compiled kernels of :mod:`exudyn_ancf_tri.compiled` where
+    backend:  "auto" (default, or the environment variable EXUDYN_ANCF_TRI_BACKEND: the compiled kernels of :mod:`exudyn_ancf_tri.compiled` where
               numba is installed and the law has a constant Voigt tangent, e.g. SVK and
               PlaneStressCorrectedSVK; else numpy), "numpy" (the reference implementation the
               compiled one is tested against) or "compiled". Needs a law with a constant tangent that does not couple shear
@@ -165,7 +166,9 @@ class MeshKernels:
     """
 
     def __init__(self, mesh: Mesh, material: SaintVenantKirchhoff, rule: Rule | None = None,
-                 shear_rule: Rule | None = None, backend: str = "auto"):
+                 shear_rule: Rule | None = None, backend: str | None = None):
+        if backend is None:
+            backend = os.environ.get("EXUDYN_ANCF_TRI_BACKEND", "auto")
         if backend not in BACKENDS:
             raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
         self.backend = backend
