@@ -46,3 +46,25 @@ def solve_static(kernels: MeshKernels, q_start, fixed, load=None, *, tol: float 
             raise RuntimeError(f"Newton did not converge in {max_iterations} iterations "
                                f"(load step {step}/{load_steps}, residual {np.linalg.norm(res):.3e})")
     return q, its
+
+
+def solve_linear(kernels: MeshKernels, fixed, load, q_ref=None) -> np.ndarray:
+    """Linear static displacement u (n,) of K(q_ref) u = f on the free coordinates.
+
+    kernels: any object with ``tangent_stiffness(q)`` and ``mesh`` (the plain kernels or a
+             remedy built on them); q_ref: the state of the tangent, default the reference q0.
+    fixed:   indices of coordinates held at u = 0; load: (n,) generalized force [N].
+    The sparse LU uses the fill-reducing MMD ordering of A^T + A, no pivoting and the
+    symmetric mode (SuperLU's default COLAMD with partial pivoting was 10x slower on shell
+    meshes of ~20 k coordinates, once 490 s).
+    """
+    q_ref = kernels.mesh.q0 if q_ref is None else np.asarray(q_ref, float)
+    K = kernels.tangent_stiffness(q_ref)
+    n = K.shape[0]
+    free = np.setdiff1d(np.arange(n), np.asarray(fixed, int))
+    f = np.asarray(load, float)
+    lu = spla.splu(K[free][:, free].tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                   options={"SymmetricMode": True})
+    u = np.zeros(n)
+    u[free] = lu.solve(f[free])
+    return u

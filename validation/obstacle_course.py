@@ -1,0 +1,218 @@
+"""Shell obstacle course (MacNeal and Harder 1985; Belytschko et al. 1985): linear curved-shell
+benchmarks on the symmetric part, n x n symmetric macro-elements (8 n^2 triangles), curved
+reference exact from a surface map, K(q0) u = f solved with the kernels alone (no Exudyn).
+
+Scordelis-Lo roof: cylinder R = 25 about the y axis, length 50, opening 2 x 40 deg, h = 0.25,
+    E = 4.32e8, nu = 0, self weight 90 per unit (reference) area downwards. Quarter modelled:
+    straight x = arc length from the crown (0 ... 25 * 40 deg), y from midspan (0) to the end
+    (25). Crown line x = 0 and midspan y = 0 are symmetry planes; the end y = 25 is a rigid
+    diaphragm (u_x = u_z = 0 along it and in the end curve's plane, axial u_y free); the
+    longitudinal edge is free. Reference: vertical displacement of the free edge at midspan
+    0.3024 (MacNeal-Harder; deep-shell value 0.3006).
+Pinched cylinder with rigid end diaphragms: R = 300, L = 600, h = 3, E = 3e6, nu = 0.3, two
+    diametrically opposite radial loads P = 1 at midspan. Octant: arc 0 ... 90 deg from the
+    loaded crown, y from midspan (0) to the diaphragm (300); symmetry planes x = 0 (crown
+    line), z = -R (the quarter point's plane) and y = 0; diaphragm at y = 300; load P / 4.
+    Reference: radial displacement under the load 1.8248e-5 (Belytschko et al.).
+Pinched hemisphere with an 18 deg hole: R = 10, h = 0.04, E = 6.825e7, nu = 0.3, four
+    alternating radial loads P = 2 on the equator (outward along x, inward along y).
+    Quadrant: polar angle 18 ... 90 deg, azimuth 0 ... 90 deg, surface map of the straight
+    rectangle x = R (theta - 18 deg), y = R phi (:func:`hemisphere_map`); symmetry planes y = 0
+    and x = 0 (each load lies on one: P / 2 = 1 applied), hole and equator free, u_z of one
+    equator node fixed (the one rigid mode the planes leave). Reference: radial displacement
+    under the load 0.094 (MacNeal-Harder).
+
+Elements FNMC, TN1Q, SNQ; laws SVK and PlaneStressCorrectedSVK (the roof has nu = 0, where they
+coincide: SVK only); meshes 4 x 4 and 8 x 8 (16 x 16 without --quick's limit via --sizes);
+quick: FNMC at 4 x 4. Each case checks the solve (relative residual of K u = f) and that
+the fixed set removes every rigid mode (the free K is factored without pivoting: a singular
+one shows as a huge or non-finite displacement).
+
+    python validation/obstacle_course.py [--quick] [--sizes 4 8 16]
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np
+
+import _study
+from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from exudyn_ancf_tri.results import write_json
+
+ROOF = dict(R=25.0, half_length=25.0, angle_deg=40.0, h=0.25, E=4.32e8, nu=0.0, weight=90.0, reference=0.3024,
+            deep_reference=0.3006)
+CYLINDER = dict(R=300.0, half_length=300.0, h=3.0, E=3e6, nu=0.3, P=1.0, reference=1.8248e-5)
+HEMISPHERE = dict(R=10.0, hole_deg=18.0, h=0.04, E=6.825e7, nu=0.3, P=2.0, reference=0.094)
+BENCHMARKS = {"roof": ROOF, "cylinder": CYLINDER, "hemisphere": HEMISPHERE}
+ELEMENTS = ["FNMC", "TN1Q", "SNQ"]
+#: the issue's table (issue 12), value / reference at 4 x 4 and 8 x 8: the baseline a remedy must beat
+ISSUE_TABLE = {("roof", "svk", "FNMC"): (0.950, 0.991),
+               ("cylinder", "corrected", "FNMC"): (0.41, 0.82), ("cylinder", "corrected", "SNQ"): (0.51, 0.87),
+               ("hemisphere", "corrected", "FNMC"): (0.08, 0.57), ("hemisphere", "corrected", "SNQ"): (0.17, 0.74),
+               ("hemisphere", "corrected", "TN1Q"): (0.08, 0.55)}
+
+
+def hemisphere_map(radius: float, theta0: float):
+    """Map the straight (x, y) -> sphere of ``radius`` about the origin: polar angle
+    theta = theta0 + x / radius (from +z), azimuth phi = y / radius (from +x); x is the
+    meridian arc length, y the arc length on the equator. Valid up to the equator and past it
+    (unlike :func:`~exudyn_ancf_tri.mesh.spherical_cap`, a graph over a plane); the normal
+    X_x x X_y points outwards."""
+    def surface(xy):
+        th, ph = theta0 + xy[:, 0] / radius, xy[:, 1] / radius
+        st, ct, sp, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
+        X = radius * np.c_[st * cp, st * sp, ct]
+        Xx = np.c_[ct * cp, ct * sp, -st]
+        Xy = np.c_[-st * sp, st * cp, 0 * st]
+        return X, Xx, Xy
+    return surface
+
+
+def build(benchmark: str, element: str, n: int):
+    """(mesh, fixed coordinates, load (n,), law parameters, probe(u) -> displacement, reference)."""
+    from exudyn_ancf_tri import plate
+    from exudyn_ancf_tri.mesh import cylindrical_panel
+    from exudyn_ancf_tri.supports import nodes_on_segment, rigid_diaphragm_coordinates
+    b = BENCHMARKS[benchmark]
+    if benchmark in ("roof", "cylinder"):
+        R, Ly = b["R"], b["half_length"]
+        s = R * np.radians(b["angle_deg"]) if benchmark == "roof" else R * np.pi / 2
+        mesh = plate(element, s, Ly, b["h"], nm=n, pattern="symmetric", reference=cylindrical_panel(R))
+        on = lambda a, c: nodes_on_segment(mesh, a, c)
+        fixed = [mesh.symmetry_coordinates(on((0, 0, 0), (0, Ly, 0)), "x"),            # crown line
+                 mesh.symmetry_coordinates(on((0, 0, 0), (s, 0, 0)), "y"),             # midspan
+                 rigid_diaphragm_coordinates(mesh, on((0, Ly, 0), (s, Ly, 0)), "y")]  # end diaphragm
+        f = np.zeros(mesh.n_coordinates)
+        if benchmark == "roof":
+            probe_node, sign = mesh.node_at((s, 0, 0)), -1.0                            # free edge, midspan
+        else:
+            fixed.append(mesh.symmetry_coordinates(on((s, 0, 0), (s, Ly, 0)), "z"))    # quarter point's plane
+            probe_node, sign = mesh.node_at((0, 0, 0)), -1.0
+            f[mesh.position_indices[probe_node, 2]] = -b["P"] / 4
+        probe = lambda u: sign * u[mesh.position_indices[probe_node, 2]]
+    else:
+        R, th0 = b["R"], np.radians(b["hole_deg"])
+        sx, sy = R * (np.pi / 2 - th0), R * np.pi / 2
+        mesh = plate(element, sx, sy, b["h"], nm=n, pattern="symmetric", reference=hemisphere_map(R, th0))
+        on = lambda a, c: nodes_on_segment(mesh, a, c)
+        a, c = mesh.node_at((sx, 0, 0)), mesh.node_at((sx, sy, 0))                   # equator on x, on y
+        fixed = [mesh.symmetry_coordinates(on((0, 0, 0), (sx, 0, 0)), "y"),
+                 mesh.symmetry_coordinates(on((0, sy, 0), (sx, sy, 0)), "x"),
+                 [mesh.position_indices[a, 2]]]                                         # axial rigid motion
+        f = np.zeros(mesh.n_coordinates)
+        f[mesh.position_indices[a, 0]] = b["P"] / 2                                    # outward on x
+        f[mesh.position_indices[c, 1]] = -b["P"] / 2                                   # inward on y
+        probe = lambda u: u[mesh.position_indices[a, 0]]
+    fixed = np.unique(np.concatenate([np.asarray(x, int) for x in fixed]))
+    return mesh, fixed, f, probe, b["reference"]
+
+
+def law_of(benchmark: str, law: str):
+    from exudyn_ancf_tri.material import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+    b = BENCHMARKS[benchmark]
+    density = b["weight"] / b["h"] if benchmark == "roof" else 1.0          # self weight = rho h g, g = 1
+    return (PlaneStressCorrectedSVK if law == "corrected" else SaintVenantKirchhoff)(b["E"], b["nu"], density)
+
+
+def make_kernels(mesh, law, remedy: str | None = None):
+    """The plain kernels, or those of a remedy (see :mod:`exudyn_ancf_tri.assumed_strain`)."""
+    from exudyn_ancf_tri import MeshKernels
+    if not remedy:
+        return MeshKernels(mesh, law)
+    from exudyn_ancf_tri.assumed_strain import remedy_kernels
+    return remedy_kernels(mesh, law, remedy)
+
+
+def run_case(p: dict) -> dict:
+    from exudyn_ancf_tri.statics import solve_linear
+    mesh, fixed, f, probe, ref = build(p["benchmark"], p["element"], p["n"])
+    law = law_of(p["benchmark"], p["law"])
+    t0 = time.perf_counter()
+    kern = make_kernels(mesh, law, p.get("remedy"))
+    if p["benchmark"] == "roof":
+        f = f + kern.body_force([0.0, 0.0, -1.0])
+    t1 = time.perf_counter()
+    K = kern.tangent_stiffness(mesh.q0)
+    t2 = time.perf_counter()
+    u = solve_linear(kern, fixed, f)
+    t3 = time.perf_counter()
+    free = np.setdiff1d(np.arange(mesh.n_coordinates), fixed)
+    residual = np.linalg.norm((K @ u - f)[free]) / np.linalg.norm(f[free])
+    value = float(probe(u))
+    return dict(params=p, value=value, reference=ref, ratio=value / ref, residual=float(residual),
+                elements=mesh.n_elements, coordinates=mesh.n_coordinates, free=int(len(free)),
+                setup_s=t1 - t0, tangent_s=t2 - t1, solve_s=t3 - t2,
+                tangent_us_per_element=1e6 * (t2 - t1) / mesh.n_elements)
+
+
+def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
+    elements = ["FNMC"] if quick else ELEMENTS
+    sizes = [4] if quick else sizes
+    cases = {}
+    for bench in BENCHMARKS:
+        for law in (["svk"] if bench == "roof" else ["svk", "corrected"]):
+            for e in elements:
+                for n in sizes:
+                    for rem in remedies:
+                        key = f"{bench}-{law}-{e}-n{n}" + (f"-{rem}" if rem else "")
+                        cases[key] = dict(benchmark=bench, law=law, element=e, n=n, remedy=rem)
+    return cases
+
+
+def table(rows) -> str:
+    """Markdown table: benchmark, law, element (+ remedy), value / reference per mesh."""
+    sizes = sorted({r["n"] for r in rows})
+    head = "| benchmark | law | element | " + " | ".join(f"{n}x{n} ({8 * n * n} tri)" for n in sizes) + " | issue 4x4 / 8x8 |"
+    lines = [head, "|" + "---|" * (len(sizes) + 4)]
+    keys = dict.fromkeys((r["benchmark"], r["law"], r["element"], r["remedy"]) for r in rows)
+    for b, law, e, rem in keys:
+        vals = {r["n"]: r["ratio"] for r in rows if (r["benchmark"], r["law"], r["element"], r["remedy"]) == (b, law, e, rem)}
+        issue = ISSUE_TABLE.get((b, law, e)) if not rem else None
+        lines.append(f"| {b} | {law} | {e}{' + ' + rem if rem else ''} | "
+                     + " | ".join(f"{vals[n]:.3f}" if n in vals else "" for n in sizes)
+                     + f" | {' / '.join(map(str, issue)) if issue else ''} |")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    ap = _study.parser("obstacle_course", __doc__.split("\n")[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[4, 8], help="macro-elements per side")
+    ap.add_argument("--remedies", nargs="*", default=[], help="remedy names of exudyn_ancf_tri.assumed_strain")
+    args = ap.parse_args(argv)
+    out = results_dir(args)
+    cases = cases_for(args.quick, args.sizes, [None] + list(args.remedies))
+    cost = {k: p["n"] ** 2 for k, p in cases.items()}
+    res = run_cases(args, cases, run_case, CaseStore(out), cost)
+    rows = [dict(benchmark=c["params"]["benchmark"], law=c["params"]["law"], element=c["params"]["element"],
+                 remedy=c["params"].get("remedy"), n=c["params"]["n"], elements=c["elements"], ratio=c["ratio"],
+                 value=c["value"], reference=c["reference"], residual=c["residual"],
+                 tangent_us_per_element=c["tangent_us_per_element"], solve_s=c["solve_s"]) for c in res.values()]
+    plt = pyplot()
+    fig, axs = plt.subplots(1, 3, figsize=(13, 4.2), sharey=True)
+    for ax, bench in zip(axs, BENCHMARKS):
+        for key in dict.fromkeys((r["law"], r["element"], r["remedy"]) for r in rows if r["benchmark"] == bench):
+            rr = sorted((r for r in rows if r["benchmark"] == bench and (r["law"], r["element"], r["remedy"]) == key),
+                        key=lambda r: r["n"])
+            ax.semilogx([r["elements"] for r in rr], [r["ratio"] for r in rr], "o-" if not key[2] else "s--",
+                        label=f"{key[1]}{' + ' + key[2] if key[2] else ''} {key[0]}")
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set(title=f"{bench} (ref. {BENCHMARKS[bench]['reference']:g})", xlabel="triangles (symmetric part)")
+        ax.legend(fontsize=6)
+    axs[0].set(ylabel="displacement / reference", ylim=(0, 1.15))
+    save_figure(fig, out / "obstacle_course.png", "linear K(q0) u = f on the symmetric part; n x n symmetric "
+                "macro-elements (8 n^2 triangles); roof 0.3024, pinched cylinder 1.8248e-5, hemisphere 0.094")
+    summary = dict(study="obstacle_course", quick=args.quick, rows=rows, table=table(rows),
+                   figures={"obstacle_course": "obstacle_course.png"},
+                   setup=dict(benchmarks=BENCHMARKS, solver="statics.solve_linear (K(q0) u = f, MMD-ordered LU)"))
+    write_json(out / "summary.json", summary, indent=1)
+    print(summary["table"])
+    return summary
+
+
+if __name__ == "__main__":
+    main()
