@@ -328,11 +328,8 @@ def test_connections_refuse_bad_input():
         add_prescribed_motion(body, other, lambda t: (np.ones(3), np.eye(3)))
     with pytest.raises(ValueError, match="must return a finite displacement"):
         add_prescribed_motion(body, other, lambda t: (np.zeros(2), np.eye(3)))
-    rb2 = mbs.CreateRigidBody2D(referencePosition=[0, 0, 0], inertia=InertiaCuboid(1000, [1, 1, 1]), returnDict=False) \
-        if hasattr(mbs, "CreateRigidBody2D") else None
-    if rb2 is None:
-        n2 = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[0, 0, 0]))
-        rb2 = mbs.AddObject(ei.ObjectRigidBody2D(nodeNumber=n2, physicsMass=1, physicsInertia=1))
+    n2 = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[0, 0, 0]))
+    rb2 = mbs.AddObject(ei.ObjectRigidBody2D(nodeNumber=n2, mass=1.0, inertia=1.0))
     with pytest.raises(ValueError, match="RigidBody2D"):
         add_clamp(body, other, to=rb2)
     mesh2 = plate("FNMC", 0.4, 0.2, 0.01, nm=1, ny=1)
