@@ -1,0 +1,170 @@
+"""Assumed strains against the locking of the curved ANCF triangles (issue 12).
+
+Measured first (validation/obstacle_course.py, energy split of the plain solutions): on the
+pinched hemisphere at 4 x 4, 88 % of FNMC's strain energy is in the thickness strain E_zz
+(curvature thickness locking: the fibre r_z is interpolated linearly between nodal fibres of a
+curved reference, so a pure rotation of the nodal fibres stretches the fibre between the
+nodes), while 80 % of SNQ's is in the membrane strain (membrane locking). Two assumed-strain
+fields, each a fixed linear map of compatible Green-Lagrange strains, used alone or together:
+
+* ``thickness_tying`` (ANS, Bischoff-Ramm / Betsch-Stein): E_zz at a point is the linear
+  interpolation (barycentric L_a) of E_zz at the three corner nodes, tied separately on each
+  thickness layer chi = +-c of the rule: E*_zz(p, c) = sum_a L_a(p) E_zz(corner a, c).
+* ``membrane_degree`` d (a Hu-Washizu membrane strain, discontinuous polynomial of degree d
+  per element, condensed): on the rule's in-plane points p x two layers +-c,
+  E_m(p) = (E(p, +c) + E(p, -c)) / 2 (thickness mean), E_b(p) = (E(p, +c) - E(p, -c)) / 2,
+  E*(p, +-c) = (P_e E_m)(p) +- E_b(p) on xx, yy, xy (and the shears yz, xz with
+  ``project_shear``), P_e = Phi (Phi^T W Phi)^-1 Phi^T W the L2 projection onto the monomials
+  of degree <= d with the weights W_e(p) = dV(p, +c) + dV(p, -c). d = 0 gives spurious modes.
+
+Kept: E* = M E(points + tying points) with a fixed M per element, so a rigid motion (E = 0
+everywhere) gives E* = 0 and zero force exactly under any finite rotation; U = sum dV psi(E*)
+is frame indifferent; mass matrix and nodal coordinates are untouched; force and tangent are
+the exact derivatives of U (B and S~ on the extended point set):
+
+    Q = -sum_k B_k^T S~_k,   S~_k = sum_q M[q, k] dV_q S(E*_q)        (per Voigt component)
+    K = sum_q B*_q^T (dV_q C) B*_q + sum_k S~_k : d2E_k/dx2,  B*_q = sum_k M[q, k] B_k
+
+Laws with a constant Voigt tangent only (SVK, PlaneStressCorrectedSVK); numpy only. Strain and
+stress outputs (strain_at, nodal_strain, ...) stay the compatible ones.
+
+Example::
+
+    kern = AssumedStrainKernels(mesh, PlaneStressCorrectedSVK(E, nu, rho), thickness_tying=True)
+    u = solve_linear(kern, fixed, f)
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .kernels import MeshKernels, _VHALF, _VI, _VJ, _reference_metric, _shape_gradients
+from .material import _from_voigt_stress, _voigt_strain
+
+#: Voigt components (xx, yy, zz, yz, xz, xy)
+MEMBRANE, SHEAR, THICKNESS = (0, 1, 5), (3, 4), 2
+
+
+def _monomials(points: np.ndarray, degree: int) -> np.ndarray:
+    """Phi (P, m): monomials xi^i eta^j, i + j <= degree, at parametric points (P, >= 2)."""
+    xi, eta = points[:, 0], points[:, 1]
+    return np.stack([xi**i * eta**j for i in range(degree + 1) for j in range(degree + 1 - i)], axis=1)
+
+
+class AssumedStrainKernels(MeshKernels):
+    """:class:`~exudyn_ancf_tri.kernels.MeshKernels` with the assumed strains above.
+
+    membrane_degree: degree of the assumed membrane strain per element (None: compatible)
+    project_shear:   project the transverse shears with the membrane strain
+    thickness_tying: E_zz tied at the corner nodes (ANS)
+    Other arguments as MeshKernels (``rule``: a triangle rule of in-plane points x two
+    symmetric thickness points, default the element's, Table 2). With neither option the
+    plain element comes back exactly.
+    """
+
+    def __init__(self, mesh, material, rule=None, *, membrane_degree: int | None = None,
+                 project_shear: bool = False, thickness_tying: bool = False):
+        super().__init__(mesh, material, rule, backend="numpy")
+        C = np.asarray(self._law.tangent_voigt(np.zeros((3, 3))), float)
+        if C.shape != (6, 6):
+            raise TypeError("AssumedStrainKernels needs a law with a constant Voigt tangent (SVK, "
+                            "PlaneStressCorrectedSVK)")
+        if self.element.cell != "triangle":
+            raise ValueError("assumed strains are set up for triangles")
+        self.C = C
+        self.membrane_degree, self.project_shear, self.thickness_tying = membrane_degree, project_shear, thickness_tying
+        pts = self.rule.points
+        nQ = len(pts)
+        Qp = nQ // 2
+        if nQ % 2 or not np.allclose(pts[:Qp, :-1], pts[Qp:, :-1]) or not np.allclose(pts[:Qp, -1], -pts[Qp:, -1]):
+            raise ValueError(f"rule {self.rule.name!r} is not in-plane points x two symmetric thickness points")
+        chi = pts[[0, Qp], -1]
+        # tying points: the three corners on each layer, (xi, eta, zeta, chi), layer-major like the rule
+        tie = np.array([[*np.eye(3)[a], c] for c in chi for a in range(3)]) if thickness_tying else np.zeros((0, 4))
+        nT = len(tie)
+        G, F0 = self.G, self.F0
+        if nT:
+            _, Gx = _shape_gradients(self.element, tie, self.D, self.T)
+            _, _, Gt, Rt = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+            G, F0 = np.concatenate([G, Gt], axis=1), np.concatenate([F0, Rt], axis=1)
+        self._Gall = np.ascontiguousarray(G)                                  # (E, K, A, 3), K = Q + T
+        self._F0all = np.ascontiguousarray(F0)                                # (E, K, 3, 3)
+        nE, nK = self.nE, nQ + nT
+        M = np.zeros((6, nE, nQ, nK))
+        M[:, :, np.arange(nQ), np.arange(nQ)] = 1.0                           # compatible by default
+        if membrane_degree is not None:
+            Phi = _monomials(pts[:Qp], int(membrane_degree))                  # (Qp, m)
+            if Phi.shape[1] > Qp:
+                raise ValueError(f"degree {membrane_degree} needs {Phi.shape[1]} in-plane points, the rule has {Qp}")
+            W = self.dV[:, :Qp] + self.dV[:, Qp:]                             # (E, Qp)
+            A = np.einsum("pm,ep,pn->emn", Phi, W, Phi)
+            P = Phi[None] @ np.linalg.solve(A, np.einsum("pm,ep->emp", Phi, W))   # (E, Qp, Qp)
+            I = np.eye(Qp)
+            Mm = np.block([[(P + I) / 2, (P - I) / 2], [(P - I) / 2, (P + I) / 2]])   # (E, Q, Q)
+            for v in MEMBRANE + (SHEAR if project_shear else ()):
+                M[v, :, :, :nQ] = Mm
+        if nT:
+            L = pts[:Qp, :3]                                                  # barycentric = linear L_a
+            M[THICKNESS] = 0.0
+            M[THICKNESS, :, :Qp, nQ:nQ + 3] = L
+            M[THICKNESS, :, Qp:, nQ + 3:] = L
+        self.M = M                                                            # (6, E, Q, K)
+
+    # ------------------------------------------------------------ extended points
+    def _state_all(self, q, u):
+        """F and Voigt strain (engineering shears) at the rule's and the tying points (E, K, ...)."""
+        x = self._element_vectors(self._displacement(q, u))                    # (E, A, 3)
+        H = np.einsum("eai,ekaJ->ekiJ", x, self._Gall)                         # (E, K, 3, 3)
+        F = self._F0all + H
+        RH = self._F0all.swapaxes(-1, -2) @ H
+        E = 0.5 * (RH + RH.swapaxes(-1, -2) + H.swapaxes(-1, -2) @ H)
+        return F, _voigt_strain(E)
+
+    def _B_all(self, F):
+        """dE_voigt/dx (E, 3A, K, 6) at all points."""
+        B = (np.einsum("ekiv,ekav->eaikv", F[..., _VI], self._Gall[..., _VJ])
+             + np.einsum("ekiv,ekav->eaikv", F[..., _VJ], self._Gall[..., _VI])) * _VHALF
+        return B.reshape(self.nE, 3 * self.nA, *B.shape[3:])
+
+    def assumed_strain(self, q=None, *, u=None) -> np.ndarray:
+        """E* in Voigt form with engineering shears (E, Q, 6) at the rule's points."""
+        return np.einsum("veqk,ekv->eqv", self.M, self._state_all(q, u)[1])
+
+    def strain_energy(self, q=None, *, u=None) -> float:
+        Ev = self.assumed_strain(q, u=u)
+        return float(0.5 * np.einsum("eq,eqi,ij,eqj->", self.dV, Ev, self.C, Ev))
+
+    def _force(self, F, Ev):
+        St = np.einsum("veqk,eqv->ekv", self.M,
+                       (np.einsum("veqk,ekv->eqv", self.M, Ev) @ self.C) * self.dV[..., None])   # (E, K, 6)
+        B = self._B_all(F)
+        return -np.einsum("emkv,ekv->em", B, St).reshape(self.nE, self.nA, 3), St, B
+
+    def elastic_force(self, q=None, *, u=None) -> np.ndarray:
+        return self._scatter(self._force(*self._state_all(q, u))[0])
+
+    def force_and_tangent(self, q=None, *, u=None) -> tuple[np.ndarray, sp.csr_matrix]:
+        force, St, B = self._force(*self._state_all(q, u))
+        Bs = np.einsum("veqk,emkv->emqv", self.M, B)                           # B* (E, 3A, Q, 6)
+        CB = (Bs @ self.C) * self.dV[:, None, :, None]
+        Kmat = np.einsum("emqv,enqv->emn", Bs, CB)
+        S = _from_voigt_stress(St)                                             # (E, K, 3, 3), dV in
+        Kgeo = np.einsum("ekaI,ekIJ,ekbJ->eab", self._Gall, S, self._Gall)
+        return self._scatter(force), self._assemble(Kmat + self._expand(Kgeo))
+
+
+#: remedy names for the studies: name -> keyword arguments of AssumedStrainKernels
+REMEDIES = {
+    "am1": dict(membrane_degree=1),
+    "ams1": dict(membrane_degree=1, project_shear=True),
+    "ansz": dict(thickness_tying=True),
+    "ansz-am1": dict(thickness_tying=True, membrane_degree=1),
+    "ansz-ams1": dict(thickness_tying=True, membrane_degree=1, project_shear=True),
+}
+
+
+def remedy_kernels(mesh, material, name: str, rule=None) -> AssumedStrainKernels:
+    """Kernels of a named remedy (:data:`REMEDIES`)."""
+    if name not in REMEDIES:
+        raise ValueError(f"unknown remedy {name!r}; known: {sorted(REMEDIES)}")
+    return AssumedStrainKernels(mesh, material, rule, **REMEDIES[name])
