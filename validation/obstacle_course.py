@@ -28,7 +28,9 @@ quick: FNMC at 4 x 4. Each case checks the solve (relative residual of K u = f) 
 the fixed set removes every rigid mode (the free K is factored without pivoting: a singular
 one shows as a huge or non-finite displacement).
 
-    python validation/obstacle_course.py [--quick] [--sizes 4 8 16]
+    python validation/obstacle_course.py [--quick] [--sizes 4 8 16] [--remedies am1 ansz ansz-am1 ansz-ams1]
+
+Remedies: exudyn_ancf_tri.assumed_strain (E_zz tied at the corners, P1 membrane strain).
 """
 from __future__ import annotations
 
