@@ -134,7 +134,8 @@ def test_report_is_generated_from_summaries(results, tmp_path):
 
 @pytest.mark.parametrize("study", ["rigid_body_motion", "patch_test", "convergence", "continuity",
                                    "quasi_periodic", "shell_geometry", "sze_cantilever", "sze_annular",
-                                   "sze_pullout", "locking", "closed_shells", "rotating_blade"])
+                                   "sze_pullout", "locking", "closed_shells", "rotating_blade",
+                                   "obstacle_course"])
 def test_notebook_executes_headless(study, results, monkeypatch):
     """Run the notebook's code cells in order (quick mode; the stored cases are reused)."""
     nb = json.loads((VALIDATION / f"{study}.ipynb").read_text())

@@ -18,7 +18,7 @@ from exudyn_ancf_tri.results import read_json, write_text
 
 HERE = Path(__file__).resolve().parent
 STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry",
-           "sze_cantilever", "sze_annular", "sze_pullout", "locking", "closed_shells", "rotating_blade"]
+           "sze_cantilever", "sze_annular", "sze_pullout", "locking", "closed_shells", "rotating_blade", "obstacle_course"]
 
 
 def e(x):
@@ -532,6 +532,38 @@ measured from the plate runs is within 0.3 % of the beam's (1.49-1.51 with the h
 Against the uncalibrated D c beam the plate is 1.6 % lower in frequency and 3.6 % larger in sag at rest,
 the plate-versus-beam difference, which the tension shrinks as it takes over the stiffness. The wall
 times were measured on a shared 2-core machine (several runs at once).
+"""
+
+
+def obstacle_course(s, folder):
+    return f"""## 13. Shell obstacle course: locking of the curved triangles (issue 12, ours)
+
+**Setup.** `validation/obstacle_course.py`: Scordelis-Lo roof (R 25, L 50, 40 deg, h 0.25, E 4.32e8,
+nu 0, weight 90/area; diaphragm holds u_x, u_z, free axial; ref. 0.3024), pinched cylinder with rigid
+diaphragms (R 300, L 600, h 3, E 3e6, nu 0.3, P 1; octant, P/4; ref. 1.8248e-5) and pinched hemisphere
+with 18 deg hole (R 10, h 0.04, E 6.825e7, nu 0.3, P 2; quadrant, P/2 per load on the symmetry planes,
+u_z of one equator node fixed; ref. 0.094), on n x n symmetric macro-elements (8 n^2 triangles), exact
+curved reference, linear K(q0) u = f ({s['setup']['solver']}). Remedies (`exudyn_ancf_tri.assumed_strain`,
+`AssumedStrainKernels`, default kernels unchanged): `ansz` ties E_zz at the corner nodes per thickness
+layer (ANS); `am1` a P1 element-wise membrane strain (Hu-Washizu, L2 projection of the thickness mean,
+bending at full integration); `ams1` the same with the transverse shears.
+
+{s['table']}
+
+{fig(folder, s['figures']['obstacle_course'], 'obstacle course')}
+
+**Observations.** The plain elements reproduce the issue's table (FNMC hemisphere 0.079 / 0.567 at 4x4 /
+8x8). The energy split of the 4x4 hemisphere shows what locks: FNMC carries 88 % of its energy in the
+thickness strain E_zz (the fibre r_z is interpolated linearly between the nodal normals of a curved
+reference, so turning fibres stretch between the nodes: curvature thickness locking), SNQ 80 % in
+membrane strain. Hence E_zz tying lifts FNMC on the hemisphere to 0.815 / 0.969 and a membrane remedy
+alone does nothing for it, while SNQ needs the membrane part. With `ansz-ams1`: hemisphere at 8x8 FNMC
+0.971, TN1Q 0.955, SNQ 0.891; roof FNMC 0.988 at 4x4. **Short of the goal:** the pinched cylinder at
+8x8 stays at 0.848 (FNMC) / 0.948 (SNQ); at 16x16 plain and remedied FNMC agree (0.955 / 0.959), so what
+is left there looks like the point load's discretization rather than locking. The remedies keep rigid
+motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh, the FD tangent (1e-9) and
+the patch test (3e-13); they run on numpy only (0.5-0.9 ms per element for force + tangent, about 15x
+the compiled plain kernels).
 """
 
 
