@@ -302,13 +302,7 @@ class MeshKernels:
         about 1e-14, i.e. a force floor E * 1e-14 * volume / length that can stall Newton).
         Pass u (Exudyn's own displacement coordinates) to get all of it.
         """
-        if u is None:
-            if q is None:
-                raise TypeError("give the coordinates q or the displacement u")
-            q = np.asarray(q, float)
-            if q.shape != (self.n,):
-                raise ValueError(f"coordinate vector must have shape ({self.n},), got {q.shape}")
-            u = q - self.mesh.q0
+        u = self._displacement(q, u)
         x = self._element_vectors(u)                                        # (E, A, 3)
         H = np.matmul(x.transpose(0, 2, 1)[:, None], self.G)               # (E, Q, 3, 3)
         Ht = np.matmul(self._GT, x[:, None])        # H^T, contiguous: a strided transpose is 3x slower
