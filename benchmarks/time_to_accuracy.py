@@ -1,46 +1,126 @@
 """Time to accuracy: our elements against Exudyn's native C++ ObjectANCFThinPlate.
 
 The Sec. 9.3 flexible pendulum (1 x 1 x 0.1 m, E = 2.1e6 Pa, nu = 0.27, rho = 7860,
-A1 and A2 pinned, gravity, T = 1 s), GeneralizedAlpha (rho_inf = 0.9, modified Newton),
-EigenSparse, h = 1e-3 s, on both codes in one run on this machine, one case at a time.
-Error: normalized RMS of the vertical-displacement history of B against our finest FNMC
-(N_m = 14, from validation/results/convergence, shown converged by its mesh sequence).
-Writes the "time_to_accuracy" section of benchmarks/RESULTS.md and
-benchmarks/time_to_accuracy.png.
+A1 and A2 pinned, gravity, T = 1 s) on both codes with the same solver settings
+(``default_settings``: GeneralizedAlpha rho_inf = 0.9, modified Newton, EigenSparse,
+h = 1e-3 s, with Exudyn's own Newton residual test pinned, relative 1e-8 / absolute 1e-10,
+so that the study does not follow changes of default_settings' policy; ``--variants`` reruns
+the headline cases with other Newton tests, for both codes).
+The native plate runs at its fastest setting, ``useReducedOrderIntegration=1`` (the
+headline), and with full 5 x 5 integration (reported beside it: the two settings do not
+give the same error). Error: normalized RMS of the vertical-displacement history of B
+against our finest FNMC (N_m = 14, from validation/results/convergence, shown converged
+by its mesh sequence); the native plate also against its own finest mesh.
 
-    python benchmarks/time_to_accuracy.py [--end-time 1.0] [--quick]
+Every case runs in a child process of its own, one at a time, both codes on one thread
+(Exudyn's default parallel.numberOfThreads = 1; NUMBA_NUM_THREADS=1 for our compiled
+kernels, whose first call (numba's cache load) is made before the timed solve and reported
+apart). Wall = SolveDynamic only; building the model is reported apart. The headline cases
+(native reduced, FNMC) run ``--repeat`` times in interleaved order (the machine may be
+shared) and count with their fastest run; the load average is recorded around every case.
+Writes the "time_to_accuracy" section of benchmarks/RESULTS.md,
+benchmarks/time_to_accuracy.json and benchmarks/time_to_accuracy.png.
+
+    python benchmarks/time_to_accuracy.py [--repeat 2] [--variants residual:1e-5 correction:1e-8] [--quick] [--report-only]
+
+``--quick`` (under a minute): two meshes of the native plate (reduced) and of FNMC, 0.2 s,
+one run each, files *-quick.*, no RESULTS.md.
 """
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import subprocess
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-import exudyn as exu
 import numpy as np
 
-from _results import machine, write_section
-from exudyn_ancf_tri.results import read_json, write_json
-from peer_thinplate import run_peer
-from pendulum import run_case
-
 REFERENCE = ROOT / "validation" / "results" / "convergence" / "cases" / "FNMC-nm14-h1.0e-03.json"
-OURS = {"FNMC": [2, 3, 4, 6], "TN2": [2, 4, 6], "TN1": [2, 4, 6], "SNQ": [2, 4, 6], "TNL": [4, 8, 12],
+NATIVE = "ObjectANCFThinPlate (C++)"
+#: native plate: n x n elements per setting; ours: N_m (RECT: n x n)
+PEER = {"reduced": [4, 8, 12, 14, 16], "full": [4, 8, 10, 12]}
+OURS = {"FNMC": [2, 3, 4, 5, 6], "TN2": [2, 4, 6], "TN1": [2, 4, 6], "SNQ": [2, 4, 6], "TNL": [4, 8, 12],
         "RECT": [4, 8, 12]}
-PEER = [4, 8, 12, 16]
+HEADLINE = ("peer-reduced", "FNMC")          # repeated, interleaved
+QUICK_PEER, QUICK_OURS = {"reduced": [8, 12]}, {"FNMC": [3, 4]}
+TARGET = 0.01
 
 
-def run_ours(element: str, nm: int, end_time: float, step: float = 1e-3) -> dict:
-    """Our pendulum (benchmarks/pendulum.py's case) with the z_B history."""
-    r = run_case(nm, end_time, step, element=element)
-    return dict(t=r["t"], zB=r["zB_history"], wall=r["wall"], coordinates=r["coordinates"],
-                elements=r["elements"], force_s=r["force"], jacobian_s=r["jac"])
+# ---------------------------------------------------------------- one case (child process)
+def run_case(case: dict) -> dict:
+    """Run one case in this process; returns the measurements and the z_B history."""
+    import exudyn as exu
+    from peer_thinplate import exudyn_newton, run_peer, settings_summary, solver_stats
+
+    def configure(s):                          # the same Newton test for both codes, pinned here
+        s.show.computationTime = True
+        exudyn_newton(s, case.get("reltol") or 1e-8, correction=bool(case.get("correction")))
+
+    load0 = os.getloadavg()[0]
+    if case["code"] == "peer":
+        r = run_peer(case["n"], end_time=case["T"], step=1e-3, reduced=case["integration"] == "reduced",
+                     configure=configure)
+        out = dict(t=r["t"], zB=r["zB"], wall=r["wall"], build=r["build"], first_call=0.0,
+                   coordinates=r["coordinates"], elements=r["elements"], newton_iterations=r["newton_iterations"],
+                   jacobians=r["jacobians"], timers=r["timers"], settings=r["settings"])
+    else:
+        from exudyn_ancf_tri import SaintVenantKirchhoff, plate
+        from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
+        t_build = time.perf_counter()
+        mbs = exu.SystemContainer().AddSystem()
+        mesh = plate(case["element"], 1.0, 1.0, 0.1, nm=case["n"], pattern="symmetric")
+        body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e6, 0.27, 7860), gravity=[0, 0, -9.81])
+        body.add_revolute_support([0, 0, 0], [0, 1, 0])
+        sB = body.add_position_sensor([1, 0, 0])
+        mbs.Assemble()
+        build = time.perf_counter() - t_build
+        t1 = time.perf_counter()               # first kernel calls: numba's cache load, once per process
+        body.kernels.elastic_force(u=np.zeros(mesh.n_coordinates))
+        body.kernels.tangent_stiffness(u=np.zeros(mesh.n_coordinates))
+        first_call = time.perf_counter() - t1
+        s = default_settings(case["T"], 1e-3, spectral_radius=0.9)
+        configure(s)
+        t0 = time.perf_counter()
+        solve_dynamic(mbs, s)
+        wall = time.perf_counter() - t0
+        hist = mbs.GetSensorStoredData(sB)
+        out = dict(t=hist[:, 0], zB=hist[:, 3], wall=wall, build=build, first_call=first_call,
+                   coordinates=mesh.n_coordinates, elements=mesh.n_elements, settings=settings_summary(s),
+                   force_s=body.times.force, force_calls=body.times.n_force, jacobian_s=body.times.jacobian,
+                   backend=body.kernels.backend + (" (compiled)" if body.kernels._use_compiled() else " (numpy)"),
+                   **solver_stats(mbs))
+    out["load"] = [load0, os.getloadavg()[0]]
+    return out
 
 
+def code_state() -> str:
+    """git commit of the code measured, and whether the package had uncommitted changes."""
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "exudyn_ancf_tri"], cwd=ROOT, capture_output=True,
+                               text=True).stdout.strip()
+        return f"commit {head}" + (" with uncommitted changes in exudyn_ancf_tri" if dirty else "")
+    except OSError:
+        return "unknown"
+
+
+def run_child(case: dict) -> dict:
+    env = dict(os.environ, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+    p = subprocess.run([sys.executable, __file__, "--case", json.dumps(case)], capture_output=True, text=True,
+                       env=env)
+    if p.returncode:
+        raise RuntimeError(f"case {case} failed:\n{p.stdout[-2000:]}\n{p.stderr[-4000:]}")
+    return json.loads(p.stdout.split("RESULT ", 1)[1])
+
+
+# ---------------------------------------------------------------- study
 def nrms(y, ref):
     n = min(len(y), len(ref))
     return float(np.sqrt(np.mean((y[:n] - ref[:n]) ** 2)) / (ref[:n].max() - ref[:n].min()))
@@ -57,96 +137,226 @@ def wall_at(error_target, rows):
     return min(below) if below else None
 
 
+def code_name(case: dict) -> str:
+    return f"{NATIVE}, {case['integration']}" if case["code"] == "peer" else case["element"]
+
+
+def group(case: dict) -> str:
+    return f"peer-{case['integration']}" if case["code"] == "peer" else case["element"]
+
+
+def interleaved(groups: dict, reverse: bool = False) -> list:
+    """Round-robin over the groups' case lists (one case of each in turn)."""
+    lists = [list(reversed(v)) if reverse else list(v) for v in groups.values()]
+    out = []
+    while any(lists):
+        for lst in lists:
+            if lst:
+                out.append(lst.pop(0))
+    return out
+
+
+def study(peer: dict, ours: dict, T: float, repeat: int, reltol=None, correction: bool = False,
+          headline_only: bool = False) -> list:
+    cases = {}
+    newton = dict(reltol=reltol, correction=correction)
+    for integration, ns in peer.items():
+        cases[f"peer-{integration}"] = [dict(code="peer", integration=integration, n=n, T=T, **newton) for n in ns]
+    for element, nms in ours.items():
+        cases[element] = [dict(code="ours", element=element, n=n, T=T, **newton) for n in nms]
+    if headline_only:
+        cases = {k: v for k, v in cases.items() if k in HEADLINE}
+    order = interleaved(cases)
+    for k in range(1, repeat):                 # further rounds: headline cases only, reversed order
+        order += interleaved({g: v for g, v in cases.items() if g in HEADLINE}, reverse=k % 2 == 1)
+    runs = {}
+    for case in order:
+        key = json.dumps(case, sort_keys=True)
+        r = run_child(case)
+        print(f"{code_name(case):40s} n={case['n']:2d}: {r['coordinates']:5d} coords, {r['wall']:6.2f} s, "
+              f"{r['newton_iterations']} Newton it., {r['jacobians']} jac., load {r['load'][0]:.1f}/{r['load'][1]:.1f}",
+              flush=True)
+        if key in runs:
+            runs[key]["walls"].append(r["wall"])
+            runs[key]["loads"].append(r["load"])
+            if r["wall"] < runs[key]["wall"]:
+                runs[key].update({k: v for k, v in r.items() if k not in ("t", "zB", "load")})
+        else:
+            runs[key] = dict(case=case, walls=[r["wall"]], loads=[r["load"]], **r)
+    return list(runs.values())
+
+
+def summarize(runs: list, ref_z) -> dict:
+    rows = []
+    for r in runs:
+        c = r["case"]
+        rows.append(dict(code=code_name(c), group=group(c), n=c["n"],
+                         mesh=f"{c['n']}x{c['n']}" + ("" if c["code"] == "peer" or c["element"] == "RECT" else " macro"),
+                         error=nrms(np.asarray(r["zB"]), ref_z), z=np.asarray(r["zB"]),
+                         **{k: v for k, v in r.items() if k not in ("t", "zB", "case")}))
+    for g in {r["group"] for r in rows if r["group"].startswith("peer")}:
+        own = sorted((r for r in rows if r["group"] == g), key=lambda r: r["n"])
+        for r in own[:-1]:
+            r["error_vs_own_finest"] = nrms(r["z"], own[-1]["z"])
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--end-time", type=float, default=1.0)
-    ap.add_argument("--quick", action="store_true", help="two meshes per code, 0.2 s (files *-quick.*, no RESULTS.md)")
+    ap.add_argument("--repeat", type=int, default=2, help="runs of each headline case (native reduced, FNMC)")
+    ap.add_argument("--variants", nargs="*", default=["residual:1e-5", "residual:1e-4", "correction:1e-8"],
+                    help="also run the headline cases with these Newton tests for both codes: residual:RELTOL "
+                         "(Exudyn's residual test) or correction:TOL (residualMode 1, RMS correction per "
+                         "coordinate, the policy default_settings is moving to); none: skip")
+    ap.add_argument("--quick", action="store_true", help="two meshes per headline code, 0.2 s (files *-quick.*, no RESULTS.md)")
     ap.add_argument("--report-only", action="store_true", help="rewrite the section from time_to_accuracy.json")
+    ap.add_argument("--case", default=None, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
+    from exudyn_ancf_tri.results import read_json, write_json
+    if a.case is not None:
+        print("RESULT " + json.dumps(run_case(json.loads(a.case)), default=lambda x: np.asarray(x).tolist()))
+        return None
+    name = "time_to_accuracy" + ("-quick" if a.quick else "")
     if a.report_only:
-        return report(read_json(ROOT / "benchmarks" / "time_to_accuracy.json"))
+        return report(read_json(ROOT / "benchmarks" / f"{name}.json"), write=not a.quick)
     if not REFERENCE.exists():
         raise SystemExit(f"missing {REFERENCE}: run python validation/convergence.py first")
-    ref = read_json(REFERENCE)
-    ref_z = np.asarray(ref["B"])[:, 2]
-    ours = {k: v[:2] for k, v in OURS.items()} if a.quick else OURS
-    peer = PEER[:2] if a.quick else PEER
+    ref_z = np.asarray(read_json(REFERENCE)["B"])[:, 2]
     T = 0.2 if a.quick else a.end_time
-    rows = []
-    for n in peer:
-        r = run_peer(n, end_time=T, step=1e-3)
-        rows.append(dict(code="ObjectANCFThinPlate (C++)", mesh=f"{n}x{n}", coordinates=r["coordinates"],
-                         wall=r["wall"], error=nrms(np.asarray(r["zB"]), ref_z), z=np.asarray(r["zB"])))
-        print(f"peer {n}x{n}: {r['coordinates']} coords, {r['wall']:.1f} s, error {rows[-1]['error']:.2e}", flush=True)
-    for element, nms in ours.items():
-        for nm in nms:
-            r = run_ours(element, nm, T)
-            rows.append(dict(code=element, mesh=f"{nm}x{nm}" + ("" if element == "RECT" else " macro"),
-                             coordinates=r["coordinates"], wall=r["wall"], error=nrms(r["zB"], ref_z), z=r["zB"],
-                             force_s=r["force_s"], jacobian_s=r["jacobian_s"]))
-            print(f"{element} nm={nm}: {r['coordinates']} coords, {r['wall']:.1f} s, error {rows[-1]['error']:.2e}",
-                  flush=True)
-    peer_rows = [r for r in rows if r["code"].startswith("Object")]
-    for r in peer_rows[:-1]:                    # the native plate against its own finest mesh
-        r["error_vs_own_finest"] = nrms(r["z"], peer_rows[-1]["z"])
-    data = dict(rows=[{k: v for k, v in r.items() if k != "z"} for r in rows],
-                kirchhoff_vs_continuum=nrms(peer_rows[-1]["z"], ref_z), end_time=T)
-    data["quick"] = a.quick
-    write_json(ROOT / "benchmarks" / ("time_to_accuracy" + ("-quick" if a.quick else "") + ".json"), data, indent=1)
+    peer, ours, repeat = (QUICK_PEER, QUICK_OURS, 1) if a.quick else (PEER, OURS, a.repeat)
+    from kernels import machine_details          # benchmarks/kernels.py: CPU model, clock, vector extensions
+    t0 = time.perf_counter()
+    load = [os.getloadavg()[0]]
+    rows = summarize(study(peer, ours, T, repeat), ref_z)
+    variants = {}
+    for spec in ([] if a.quick else a.variants):
+        kind, tol = spec.split(":")
+        label = (f"Newton's residual test with relative tolerance {float(tol):g}" if kind == "residual" else
+                 f"Newton's correction test (residualMode 1, RMS correction per coordinate <= {float(tol):g} m)")
+        variants[label] = summarize(study(peer, ours, T, 1, reltol=float(tol), correction=kind == "correction",
+                                          headline_only=True), ref_z)
+    load.append(os.getloadavg()[0])
+    strip = lambda rr: [{k: v for k, v in r.items() if k != "z"} for r in rr]     # noqa: E731
+    data = dict(rows=strip(rows), variants={k: strip(v) for k, v in variants.items()}, end_time=T, code=code_state(), quick=a.quick, repeat=repeat, machine=machine_details(),
+                load=load, study_s=time.perf_counter() - t0,
+                settings=next(r["settings"] for r in rows if r["group"] == "FNMC"))
+    write_json(ROOT / "benchmarks" / f"{name}.json", data, indent=1)
     return report(data, write=not a.quick)
 
 
+# ---------------------------------------------------------------- report
+def reach_table(rows: list) -> dict:
+    groups = list(dict.fromkeys(r["group"] for r in rows))
+    return {g: wall_at(TARGET, [r for r in rows if r["group"] == g]) for g in groups}
+
+
+def fmt_s(w) -> str:
+    return "-" if w is None else f"{w:.1f} s"
+
+
 def report(data: dict, write: bool = True) -> list:
-    """Table, figure and RESULTS.md section from the measured rows."""
-    rows, T, kvc = data["rows"], data["end_time"], data["kirchhoff_vs_continuum"]
-    codes = list(dict.fromkeys(r["code"] for r in rows))
-    target = 0.01
-    reach = {c: wall_at(target, [r for r in rows if r["code"] == c]) for c in codes}
-    peer_rows = [r for r in rows if r["code"].startswith("Object")]
-    native_self = wall_at(target, [dict(error=r["error_vs_own_finest"], wall=r["wall"])
-                                   for r in peer_rows if "error_vs_own_finest" in r])
+    """Tables, figure and RESULTS.md section from the measured rows."""
+    rows, T = data["rows"], data["end_time"]
+    variants = data.get("variants") or {}
+    names = {r["group"]: r["code"] for r in rows}
+    reach = reach_table(rows)
+    native = reach.get("peer-reduced")
+    native_full = reach.get("peer-full")
+    own = {g: wall_at(TARGET, [dict(error=r["error_vs_own_finest"], wall=r["wall"]) for r in rows
+                               if r["group"] == g and "error_vs_own_finest" in r])
+           for g in ("peer-reduced", "peer-full") if g in reach}
+    ours = {g: w for g, w in reach.items() if not g.startswith("peer")}
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
-    for c in codes:
-        rr = [r for r in rows if r["code"] == c]
-        style = "ks-" if c.startswith("Object") else "o-"
-        ax[0].loglog([r["wall"] for r in rr], [r["error"] for r in rr], style, label=c)
-        ax[1].loglog([r["coordinates"] for r in rr], [r["error"] for r in rr], style, label=c)
-    own = [r for r in peer_rows if "error_vs_own_finest" in r]
-    ax[0].loglog([r["wall"] for r in own], [r["error_vs_own_finest"] for r in own], "k:", marker="s", mfc="none",
-                 label="native against its own finest")
+    for g in reach:
+        rr = sorted((r for r in rows if r["group"] == g), key=lambda r: r["n"])
+        style = {"peer-reduced": "ks-", "peer-full": "ks--"}.get(g, "o-")
+        ax[0].loglog([r["wall"] for r in rr], [r["error"] for r in rr], style, label=names[g],
+                     mfc="none" if g == "peer-full" else None)
+        ax[1].loglog([r["coordinates"] for r in rr], [r["error"] for r in rr], style, label=names[g],
+                     mfc="none" if g == "peer-full" else None)
     for x in ax:
-        x.axhline(target, color="gray", ls=":")
-    ax[0].set(xlabel=f"wall time for {T} s simulated [s]", ylabel="normalized RMS error of z_B history")
+        x.axhline(TARGET, color="gray", ls=":")
+    ax[0].set(xlabel=f"wall time of SolveDynamic for {T} s simulated [s]", ylabel="normalized RMS error of z_B history")
     ax[1].set(xlabel="coordinates")
     ax[0].legend(fontsize=7)
-    fig.suptitle(f"Sec. 9.3 pendulum against FNMC N_m = 14; GeneralizedAlpha rho_inf 0.9, h = 1e-3 s, EigenSparse; "
-                 f"{machine()}", fontsize=8)
+    fig.suptitle(f"Sec. 9.3 pendulum against FNMC N_m = 14; {data['settings']}; one thread each\n{data['machine']}",
+                 fontsize=7)
     fig.tight_layout()
     fig.savefig(ROOT / "benchmarks" / ("time_to_accuracy" + ("-quick" if data.get("quick") else "") + ".png"), dpi=110)
+
+    def table(rr):
+        out = ["| code | mesh | coordinates | wall [s] (runs) | build [s] | Newton it./step | jacobians | "
+               "Exudyn solve / factorization / RHS [s] | error against FNMC N_m = 14 | native: against its own finest |",
+               "|---|---|---|---|---|---|---|---|---|---|"]
+        for r in rr:
+            tm = r["timers"]
+            steps = round(T / 1e-3)
+            out.append(f"| {r['code']} | {r['mesh']} | {r['coordinates']} | {r['wall']:.2f} ("
+                       + ", ".join(f"{w:.2f}" for w in r["walls"]) + f") | {r['build']:.2f} | "
+                       f"{r['newton_iterations'] / steps:.2f} | {r['jacobians']} | {tm['newtonIncrement']:.2f} / "
+                       f"{tm['factorization']:.2f} / {tm['ODE2RHS']:.2f} | {r['error']:.2e} | "
+                       + (f"{r['error_vs_own_finest']:.2e}" if "error_vs_own_finest" in r else "") + " |")
+        return out
+
+    best = min((w, g) for g, w in ours.items() if w is not None) if any(ours.values()) else (None, None)
+    first = [r["first_call"] for r in rows if r.get("first_call")]
+    loads = [l for r in rows for pair in r["loads"] for l in pair]
     lines = ["## Time to accuracy against the native C++ plate (`python benchmarks/time_to_accuracy.py`)", "",
-             f"Machine: {machine()}; exudyn {exu.__version__}. Sec. 9.3 pendulum, T = {T} s, both codes in one "
-             "run, one case at a time; GeneralizedAlpha rho_inf = 0.9, modified Newton, h = 1e-3 s, EigenSparse. "
-             "Error: normalized RMS of the z_B history against our FNMC N_m = 14 (1568 triangles). "
-             "Native plate: ObjectANCFThinPlate, full (5 x 5) integration, corner positions pinned.", "",
-             "| code | mesh | coordinates | wall [s] | error against FNMC N_m = 14 | native: against its own finest |",
-             "|---|---|---|---|---|---|"]
-    lines += [f"| {r['code']} | {r['mesh']} | {r['coordinates']} | {r['wall']:.1f} | {r['error']:.2e} | "
-              + (f"{r['error_vs_own_finest']:.2e}" if "error_vs_own_finest" in r else "") + " |" for r in rows]
-    lines += ["", f"Wall time to reach {target:.0%} error (log-log interpolation between meshes; - : not reached "
-              "on these meshes): " + "; ".join(f"{c}: {'-' if w is None else f'{w:.1f} s'}" for c, w in reach.items())
-              + f". Native plate against its own finest mesh instead: {'-' if native_self is None else f'{native_self:.1f} s'}.",
-              "", f"Kirchhoff (native, {peer_rows[-1]['mesh']}) against continuum (FNMC N_m = 14): normalized RMS "
-              f"difference {kvc:.2e} of the z_B history. The native sequence against its own finest mesh (last "
-              "column) shows how far it still is from its own converged answer, so the two models' converged "
-              "answers differ by roughly 0.5 to 0.8 % of the z_B range, and part of the native plate's error "
-              "against our reference is this model difference, not its mesh. Counted either way, FNMC reaches 1 % "
-              "first. Our FNMC reference is converged by its own sequence (validation/REPORT.md, Sec. 3: 1.0e-3 "
-              "at 1152 triangles against 1568).",
+             f"Machine: {data['machine']} (this process; every case ran in a child with NUMBA_NUM_THREADS=1); "
+             f"exudyn 1.13.6; code: {data.get('code', '?')}. Load average (1 min) {data['load'][0]:.1f} at the start, "
+             f"{data['load'][1]:.1f} at the end, {min(loads):.1f} ... {max(loads):.1f} around the cases: the "
+             f"machine is shared with other jobs, so the headline cases (native reduced, FNMC) ran {data['repeat']} "
+             "times in interleaved order and count with their fastest run (all runs listed); the study took "
+             f"{data['study_s'] / 60:.0f} min.",
+             "",
+             f"Sec. 9.3 pendulum, T = {T} s; the same solver settings for both codes: {data['settings']}; one thread "
+             "each (Exudyn's default; NUMBA_NUM_THREADS=1 for our compiled kernels, whose first call in a process, "
+             f"numba's cache load, {np.median(first) if first else 0:.2f} s, is made before the timed solve). "
+             "Wall = SolveDynamic; build = model + Assemble, apart. Error: normalized RMS of the z_B history against "
+             "our FNMC N_m = 14 (1568 triangles). **Native plate at its fastest setting, "
+             "`CreateANCFThinPlateElements(mbs, useReducedOrderIntegration=1)`**, and with full 5 x 5 integration "
+             "(`=0`, the setting this study used before) for comparison; both pinned at A1, A2 by CoordinateConstraints.",
+             "", "**Time to 1 % error** (log-log interpolation between meshes; - : not reached on these meshes):", "",
+             "| code | time to 1 % | native reduced / this |", "|---|---|---|"]
+    lines += [f"| {names[g]} | {fmt_s(w)} | " + (f"{native / w:.2f}" if native and w else "-") + " |"
+              for g, w in reach.items()]
+    lines += ["", f"Native plate against its own finest mesh instead of our reference: reduced {fmt_s(own.get('peer-reduced'))}, "
+              f"full {fmt_s(own.get('peer-full'))}.", ""]
+    if best[0] is not None and native:
+        verdict = "met" if native / best[0] >= 5 else "not met"
+        lines.append(f"**Fastest of ours: {names[best[1]]}, {best[0]:.1f} s against the native plate's {native:.1f} s "
+                     f"(reduced integration): {native / best[0]:.1f}x sooner; the 5x goal is {verdict}.** Against full "
+                     f"integration ({fmt_s(native_full)}): "
+                     + (f"{native_full / best[0]:.1f}x." if native_full else "-"))
+    lines += ["", "All cases:", ""] + table(rows)
+    for reltol, variant in variants.items():
+        vr = reach_table(variant)
+        vl = [l for r in variant for pair in r["loads"] for l in pair]
+        lines += ["", f"Headline cases again with {reltol} for both codes "
+                  f"(one run each, after the main table, load {min(vl):.1f} ... {max(vl):.1f}: compare its times with "
+                  "each other, not with the main table's; the error column shows what the looser tolerance costs):",
+                  ""] + table(variant)
+        lines += ["", "Time to 1 % with it: " + "; ".join(f"{names[g]}: {fmt_s(w)}" for g, w in vr.items())
+                  + ("" if not (vr.get("peer-reduced") and vr.get("FNMC")) else
+                     f"; native reduced / FNMC = {vr['peer-reduced'] / vr['FNMC']:.2f}.")]
+    same_mesh = [(r["n"], r["error"], f["error"]) for r in rows if r["group"] == "peer-reduced"
+                 for f in rows if f["group"] == "peer-full" and f["n"] == r["n"]]
+    finest = max((r for r in rows if r["group"].startswith("peer")), key=lambda r: (r["coordinates"], r["group"]))
+    lines += ["", f"Kirchhoff (native, {finest['code']} {finest['mesh']}) against continuum (FNMC N_m = 14): normalized "
+              f"RMS difference {finest['error']:.2e} of the z_B history. Part of the native plate's error "
+              "against our reference is this model difference, not its mesh: the column 'against its own finest' "
+              "shows how far each native mesh still is from the native plate's own finest answer. Reduced "
+              "integration changes the native plate's accuracy: history error reduced / full on the same mesh "
+              + ", ".join(f"{n}x{n}: {e_r:.2e} / {e_f:.2e}" for n, e_r, e_f in same_mesh)
+              + ". Its time to 1 % is therefore counted on its own meshes, as above. Our FNMC reference is converged by its own sequence "
+              "(validation/REPORT.md, Sec. 3: 1.0e-3 at 1152 triangles against 1568).",
               "", "![time to accuracy](time_to_accuracy.png)"]
     if write:
+        from _results import write_section
         write_section("time_to_accuracy", "\n".join(lines))
     print("\n".join(lines))
     return rows

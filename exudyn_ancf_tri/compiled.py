@@ -303,6 +303,74 @@ def _pass_serial(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, nchunk,
         _scatter_element(e, dofs, csr_map, fe_all[e], Ke_all[e if tangent else 0], tangent, force, data)
 
 
+@_njit(parallel=True)
+def _energy_pass(u, dofs, G, F0, dV, flat, C, nchunk, partial, nbad, x):
+    """Strain energy sum_e sum_q dV E_v . C E_v / 2 of the displacement u, in nchunk fixed
+    element chunks (partial (nchunk,) sums: the total does not depend on the thread count).
+    nbad (E,): points with det F <= 0 or non-finite, per element (as :func:`_element`);
+    x (nchunk, A, 3): work buffer."""
+    nE = dofs.shape[0]
+    nQ, nA = G.shape[1], G.shape[3]
+    for t in prange(nchunk):
+        acc = 0.0
+        for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
+            bad = 0
+            for a in range(nA):                                # gather the element's nodal vectors once
+                for i in range(3):
+                    x[t, a, i] = u[dofs[e, 3 * a + i]]
+            for q in range(nQ):
+                g = G[e, q]
+                h00 = h01 = h02 = h10 = h11 = h12 = h20 = h21 = h22 = 0.0
+                for a in range(nA):
+                    x0, x1, x2 = x[t, a, 0], x[t, a, 1], x[t, a, 2]
+                    g0, g1, g2 = g[0, a], g[1, a], g[2, a]
+                    h00 += x0 * g0
+                    h01 += x0 * g1
+                    h02 += x0 * g2
+                    h10 += x1 * g0
+                    h11 += x1 * g1
+                    h12 += x1 * g2
+                    h20 += x2 * g0
+                    h21 += x2 * g1
+                    h22 += x2 * g2
+                if flat:
+                    f00, f01, f02, f10, f11, f12, f20, f21, f22 = (1.0 + h00, h01, h02, h10, 1.0 + h11, h12,
+                                                                   h20, h21, 1.0 + h22)
+                    r00, r01, r02, r10, r11, r12, r20, r21, r22 = h00, h01, h02, h10, h11, h12, h20, h21, h22
+                else:
+                    R = F0[e, q]
+                    f00, f01, f02 = R[0, 0] + h00, R[0, 1] + h01, R[0, 2] + h02
+                    f10, f11, f12 = R[1, 0] + h10, R[1, 1] + h11, R[1, 2] + h12
+                    f20, f21, f22 = R[2, 0] + h20, R[2, 1] + h21, R[2, 2] + h22
+                    r00 = R[0, 0] * h00 + R[1, 0] * h10 + R[2, 0] * h20
+                    r01 = R[0, 0] * h01 + R[1, 0] * h11 + R[2, 0] * h21
+                    r02 = R[0, 0] * h02 + R[1, 0] * h12 + R[2, 0] * h22
+                    r10 = R[0, 1] * h00 + R[1, 1] * h10 + R[2, 1] * h20
+                    r11 = R[0, 1] * h01 + R[1, 1] * h11 + R[2, 1] * h21
+                    r12 = R[0, 1] * h02 + R[1, 1] * h12 + R[2, 1] * h22
+                    r20 = R[0, 2] * h00 + R[1, 2] * h10 + R[2, 2] * h20
+                    r21 = R[0, 2] * h01 + R[1, 2] * h11 + R[2, 2] * h21
+                    r22 = R[0, 2] * h02 + R[1, 2] * h12 + R[2, 2] * h22
+                det = (f00 * (f11 * f22 - f12 * f21) - f01 * (f10 * f22 - f12 * f20)
+                       + f02 * (f10 * f21 - f11 * f20))
+                if not det > 0:
+                    bad += 1
+                e0 = r00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20)
+                e1 = r11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21)
+                e2 = r22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22)
+                e3 = r12 + r21 + (h01 * h02 + h11 * h12 + h21 * h22)
+                e4 = r02 + r20 + (h00 * h02 + h10 * h12 + h20 * h22)
+                e5 = r01 + r10 + (h00 * h01 + h10 * h11 + h20 * h21)
+                psi = 0.0
+                for i in range(6):                             # E_v . C E_v, C row by row
+                    psi += (e0 if i == 0 else e1 if i == 1 else e2 if i == 2 else e3 if i == 3
+                            else e4 if i == 4 else e5) * (C[i, 0] * e0 + C[i, 1] * e1 + C[i, 2] * e2
+                                                          + C[i, 3] * e3 + C[i, 4] * e4 + C[i, 5] * e5)
+                acc += 0.5 * dV[e, q] * psi
+            nbad[e] = bad
+        partial[t] = acc
+
+
 @_njit()
 def _greedy_colouring(dofs, n):
     """Colour (E,) of each element, greedy in element order: elements sharing a coordinate
@@ -404,12 +472,21 @@ class _Plan:
         self.nbad = np.zeros(self.nE, np.int64)
         self.first = np.zeros(self.nE, np.int64)
         self.det = np.zeros(self.nE)
+        self.energy_ok = None                                      # decided on first energy call
 
-    def run(self, kern: MeshKernels, u: np.ndarray, tangent: bool, scatter: str):
-        """Force (n,) and csr data (nnz,) (empty without ``tangent``) at the displacement u."""
+    def run(self, kern: MeshKernels, u: np.ndarray, tangent: bool, scatter: str, out=None):
+        """Force (n,) and csr data (nnz,) (empty without ``tangent``) at the displacement u.
+        ``out``: a float64 (n,) array to write the force into (overwritten), else a new one."""
         if scatter not in SCATTERS:
             raise ValueError(f"scatter must be one of {SCATTERS}, got {scatter!r}")
-        force = np.zeros(self.n)
+        if out is None:
+            force = np.zeros(self.n)
+        else:
+            if not (isinstance(out, np.ndarray) and out.shape == (self.n,) and out.dtype == np.float64
+                    and out.flags.c_contiguous and out.flags.writeable):
+                raise ValueError(f"out must be a writeable contiguous float64 array of shape ({self.n},)")
+            force = out
+            force.fill(0.0)
         data = np.zeros(self.nnz if tangent else 0)
         nchunk = min(_CHUNKS_PER_THREAD * numba.get_num_threads(), self.slots)
         if scatter == "serial":
@@ -434,6 +511,30 @@ class _Plan:
         finally:
             numba.set_parallel_chunksize(previous)
         return force, data
+
+
+    def energy(self, kern: MeshKernels, u: np.ndarray) -> float:
+        """Strain energy [J] at the displacement u, every part (main rule + shear) summed."""
+        if self.energy_ok is None:                       # the law's psi must be E_v . C E_v / 2
+            E = np.random.default_rng(1).standard_normal((3, 3)) * 1e-2
+            E = E + E.T
+            Ev = _voigt_strain(E)
+            self.energy_ok = all(
+                np.isclose(float(pk._law.energy_density(E)), 0.5 * Ev @ part.C @ Ev, rtol=1e-12, atol=0.0)
+                for part, pk in zip(self.parts, (kern, kern._shear)))
+            nchunk = _CHUNKS_PER_THREAD * numba.config.NUMBA_NUM_THREADS
+            self.energy_partial = np.zeros(nchunk)
+            self.energy_x = np.zeros((nchunk, self.nA, 3))
+        if not self.energy_ok:
+            return None
+        total = 0.0
+        for part, pk in zip(self.parts, (kern, kern._shear)):
+            _energy_pass(u, self.dofs, part.G, part.F0, part.dV, part.flat, part.C,
+                         len(self.energy_partial), self.energy_partial, self.nbad, self.energy_x)
+            if self.nbad.any():
+                pk._check(pk.deformation_gradient(u=u, check=False))       # the numpy path's error
+            total += float(self.energy_partial.sum())
+        return total
 
 
 def _raise_inversion(kern: MeshKernels, u, nbad, first, det):
@@ -472,12 +573,21 @@ def _displacement(kernels: MeshKernels, u) -> np.ndarray:
 
 
 # ------------------------------------------------------------------ public
-def compiled_elastic_force(kernels: MeshKernels, u, *, scatter: str | None = None) -> np.ndarray:
+def compiled_elastic_force(kernels: MeshKernels, u, *, scatter: str | None = None, out=None) -> np.ndarray:
     """Q_s = -dU/dq (n,) [N] at the displacement u = q - q0 (n,): equals
     ``kernels.elastic_force(u=u)`` (shear sub-kernel included). Raises
-    ElementInversionError as the numpy path does."""
+    ElementInversionError as the numpy path does. ``out``: a contiguous float64 (n,) array the
+    force is written into (and returned): a call then allocates nothing that scales with the mesh."""
     p = plan(kernels)
-    return p.run(kernels, _displacement(kernels, u), False, scatter or DEFAULT_SCATTER["force"])[0]
+    return p.run(kernels, _displacement(kernels, u), False, scatter or DEFAULT_SCATTER["force"], out)[0]
+
+
+def compiled_strain_energy(kernels: MeshKernels, u) -> float | None:
+    """U = int psi(E) dV [J] at the displacement u (n,): equals ``kernels.strain_energy(u=u)``
+    for laws whose psi is E_v . C E_v / 2 (SVK, PlaneStressCorrectedSVK, VoigtPart), else None
+    (the caller takes the numpy path). Allocates nothing that scales with the mesh."""
+    p = plan(kernels)
+    return p.energy(kernels, _displacement(kernels, u))
 
 
 def compiled_force_and_tangent(kernels: MeshKernels, u, *, scatter: str | None = None

@@ -60,11 +60,13 @@ EXPLICIT_SOLVERS = {getattr(exu.DynamicSolverType, name) for name in
 
 @dataclass
 class CallbackTimes:
-    """Wall time [s] and counts of the force and jacobian callbacks (for benchmarks)."""
+    """Wall time [s] and counts of the force and jacobian callbacks, and the number of this
+    body's user-sensor evaluations (for benchmarks and :func:`solve_dynamic`'s allocation check)."""
     force: float = 0.0
     jacobian: float = 0.0
     n_force: int = 0
     n_jacobian: int = 0
+    n_sensor: int = 0
 
 
 @dataclass
@@ -99,6 +101,8 @@ class PlateBody:
     damping: tuple = ()                                # damping laws (RayleighDamping, KelvinVoigtDamping)
     damping_matrix: object = None                      # Rayleigh alpha M + beta K(q0), csr on the active coordinates
     viscosity: float = 0.0                             # Kelvin-Voigt eta [s]
+    _buffers: dict = field(default_factory=dict)       # force-callback work arrays, made on first call
+    _scalar_mass: object = None                        # Ms (slots, slots), M = Ms x I3, for the energy sensor
 
     # ------------------------------------------------------------ state
     @property
@@ -146,9 +150,13 @@ class PlateBody:
 
     def energies(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
         """[kinetic, gravity potential (zero at the reference), strain] [J]."""
-        q, v = self.coordinates(configuration), self.velocities(configuration)
-        kinetic = 0.5 * v @ (self.mass_matrix @ v)
-        return np.array([kinetic, -self.gravity_force @ (q - self.mesh.q0), self.kernels.strain_energy(q)])
+        u = self.full_displacement(self._ode2(self.mbs.systemData.GetODE2Coordinates(configuration)))
+        V = self.velocities(configuration).reshape(-1, 3)            # nodal 3-vectors
+        if self._scalar_mass is None:                                # M = Ms x I3: 1/3 of the work
+            self._scalar_mass = sp.csr_matrix(self.mass_matrix[0::3, 0::3])
+        kinetic = 0.5 * np.vdot(V, self._scalar_mass @ V)
+        # from Exudyn's displacements directly (q - q0 would round a stiff body's small strains)
+        return np.array([kinetic, -self.gravity_force @ u, self.kernels.strain_energy(u=u)])
 
     def mass_properties(self) -> dict:
         """Mass [kg], centre of mass [m] and inertia about it [kg m^2] of the reference."""
@@ -388,19 +396,48 @@ class PlateBody:
         return self._user_sensor(frame)
 
     def _user_sensor(self, fn) -> int:
-        return self.mbs.AddSensor(ei.SensorUserFunction(sensorNumbers=[], factors=[], sensorUserFunction=fn,
+        times = self.times
+
+        def counted(mbs, t, sensorNumbers, factors, configuration):
+            times.n_sensor += 1                      # for solve_dynamic's allocation check
+            return fn(mbs, t, sensorNumbers, factors, configuration)
+        return self.mbs.AddSensor(ei.SensorUserFunction(sensorNumbers=[], factors=[], sensorUserFunction=counted,
                                                         storeInternal=True, writeToFile=False))
 
     # ------------------------------------------------------------ callbacks
-    def _force(self, mbs, t, itemNumber, q, q_t):
+    def _force(self, mbs, t, itemNumber, q, q_t) -> np.ndarray:
+        """Generalized force on the active coordinates (elastic + gravity + damping) [N], a new
+        array: Exudyn's forceUserFunction contract (Exudyn itself calls :meth:`_force_callback`,
+        which returns the same numbers in a reused buffer)."""
+        return self._force_callback(mbs, t, itemNumber, q, q_t).copy()
+
+    def _force_callback(self, mbs, t, itemNumber, q, q_t) -> np.ndarray:
+        """The forceUserFunction given to Exudyn. ``q``, ``q_t``: Exudyn's displacements and
+        velocities of the active coordinates (Python lists). Returns a buffer that the next call
+        overwrites (Exudyn copies it at once): without damping a call allocates nothing that
+        scales with the mesh (list -> buffer by item assignment, the kernel writes into the
+        force buffer, gravity added in place, the finite check on a scalar sum)."""
         t0 = time.perf_counter()
-        v = np.asarray(q_t, float) if (self.viscosity or self.damping_matrix is not None) else None
+        b = self._buffers or self._make_buffers()
+        damped = bool(self.viscosity) or self.damping_matrix is not None
+        if self.all_active:
+            u = b["u"]
+            u[:] = q                                          # no temporary array of the list
+        else:
+            b["qa"][:] = q
+            u = b["u"]
+            u[self.active] = b["qa"]
         try:
-            if self.viscosity and v.any():
-                f = self.kernels.viscoelastic_force(u=self.full_displacement(q), v=self.full_velocity(v),
-                                                    eta=self.viscosity)
-            else:
-                f = self.kernels.elastic_force(u=self.full_displacement(q))
+            if damped:
+                v = np.asarray(q_t, float)
+                if self.viscosity and v.any():
+                    f = self.kernels.viscoelastic_force(u=u.copy(), v=self.full_velocity(v), eta=self.viscosity)
+                else:
+                    f = self.kernels.elastic_force(u=u.copy())
+            elif b["out"]:
+                f = self.kernels.elastic_force(u=u, out=b["f"])
+            else:                                             # a kernel class without out=
+                f = self.kernels.elastic_force(u=u.copy())
         except ElementInversionError as e:
             raise ElementInversionError(f"at t = {t:.6g} s: {e}", e.element, e.point, e.det) from None
         f += self.gravity_force
@@ -409,12 +446,24 @@ class PlateBody:
                 f -= self.damping_matrix @ v
             else:
                 f[self.active] -= self.damping_matrix @ v
-        if not np.all(np.isfinite(f)):
-            bad = int(np.flatnonzero(~np.isfinite(f))[0])
-            raise FloatingPointError(f"at t = {t:.6g} s: non-finite generalized force at mesh coordinate {bad}")
+        if not np.isfinite(f.sum()):                          # NaN/inf anywhere makes the sum so
+            bad = np.flatnonzero(~np.isfinite(f))
+            where = f"at mesh coordinate {int(bad[0])}" if bad.size else "(its sum overflows)"
+            raise FloatingPointError(f"at t = {t:.6g} s: non-finite generalized force {where}")
+        if not self.all_active:
+            f = np.take(f, self.active, out=b["fa"], mode="clip")     # "raise" would buffer a copy
         self.times.force += time.perf_counter() - t0
         self.times.n_force += 1
-        return f if self.all_active else f[self.active]
+        return f
+
+    def _make_buffers(self) -> dict:
+        """Work arrays of the force callback, sized once (mesh coordinates n, active ones)."""
+        import inspect
+        n = self.mesh.n_coordinates
+        self._buffers.update(u=np.zeros(n), f=np.zeros(n), qa=np.zeros(len(self.active)),
+                             fa=np.zeros(len(self.active)),
+                             out="out" in inspect.signature(self.kernels.elastic_force).parameters)
+        return self._buffers
 
     def _jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         """fODE2 (-df/dq) + fODE2_t (-df/dq_t) (Exudyn's convention, see EXUDYN_NOTES.md)."""
@@ -504,11 +553,12 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     body.object_number = mbs.AddObject(ei.ObjectGenericODE2(
         nodeNumbers=node_numbers,
         massMatrix=exu.MatrixContainer(sp.csr_matrix(M)),
-        forceUserFunction=body._force,
+        forceUserFunction=body._force_callback,
         jacobianUserFunction=body._jacobian,
         visualization=ei.VObjectGenericODE2(triangleMesh=_drawing_triangles(body, pinned_nodes),
                                             color=list(color), showNodes=show_nodes)))
     body.tie_constraints = body.tie_nodes(mesh.ties)
+    mbs.sys.setdefault(_BODIES_KEY, []).append(body)      # for solve_dynamic's allocation check
     return body
 
 
@@ -524,15 +574,28 @@ def _drawing_triangles(body: PlateBody, pinned_nodes) -> list[list[int]]:
 # ---------------------------------------------------------------- solving
 def default_settings(end_time: float, step: float, *, spectral_radius: float = 1.0,
                      solver=exu.DynamicSolverType.GeneralizedAlpha, write_period: float | None = None,
-                     modified_newton: bool = True) -> exu.SimulationSettings:
+                     modified_newton: bool = True, newton_tolerance: float | None = None) -> exu.SimulationSettings:
     """Simulation settings that suit these bodies: sparse linear solver, no solution
-    file, sensors stored every ``write_period`` (default: every step)."""
+    file, sensors stored every ``write_period`` (default: every step).
+
+    Newton (implicit solvers): modified Newton (``modified_newton``; the jacobian is kept across
+    steps and renewed when an iteration from the third on shrinks the residual by less than
+    half) with Exudyn's residual test, ``newton_tolerance`` (default Exudyn's 1e-8) relative
+    to the first residual of the step, absolute 1e-10. Measured in benchmarks/thin_plate.py
+    and benchmarks/newton_policy.py: no looser test keeps stiff thin shells at unchanged
+    accuracy (1e-4 of the tip's range) in all cases (a clamped spinning blade at 1e-6, a stiff
+    blade on a torque-driven hub at 1e-4; a test on the Newton correction, Exudyn's
+    ``residualMode = 1``, drifts by 1e-3 on the hub), so the tolerance is a per-model choice
+    (e.g. the Sec. 9.3 pendulum models keep their answer to 1e-5 of B's range at 1e-4).
+    """
     s = exu.SimulationSettings()
     s.timeIntegration.endTime = end_time
     s.timeIntegration.numberOfSteps = int(round(end_time / step))
     s.timeIntegration.verboseMode = 0
     s.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
     s.timeIntegration.newton.useModifiedNewton = modified_newton
+    if newton_tolerance is not None:
+        s.timeIntegration.newton.relativeTolerance = float(newton_tolerance)
     s.timeIntegration.solverType = solver
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     s.staticSolver.verboseMode = 0
@@ -569,16 +632,89 @@ def _root_cause(exc: BaseException) -> BaseException:
 
 def solve_dynamic(mbs, settings, **kwargs) -> bool:
     """``mbs.SolveDynamic`` with the checks these bodies need: refuses explicit solvers
-    on constrained systems, and re-raises an element inversion or non-finite force from
-    inside a callback as the original error (element, point and time in its message)."""
+    on constrained systems, re-raises an element inversion or non-finite force from
+    inside a callback as the original error (element, point and time in its message), and
+    runs Exudyn's memory-allocation check without the allocations Exudyn itself makes for
+    these bodies' callbacks (see :func:`allocations_of_our_callbacks`)."""
     check_explicit_solver(mbs, settings)
+    bodies = list(mbs.sys.get(_BODIES_KEY, []))
+    before = [_callback_counts(b) for b in bodies]
+    stat0 = _info_stat()
+    import exudyn.solver as xsolver
+    threshold = xsolver.solverCheckMemoryAllocationsThreshold
+    if stat0 is not None:                 # Exudyn's check off for this call: ours runs below
+        xsolver.solverCheckMemoryAllocationsThreshold = float("inf")
     try:
-        return mbs.SolveDynamic(settings, **kwargs)
+        ok = mbs.SolveDynamic(settings, **kwargs)
     except Exception as exc:          # exudyn wraps callback errors in its ModelError
         cause = _root_cause(exc)
         if isinstance(cause, (ElementInversionError, FloatingPointError)) and cause is not exc:
             raise cause from None
         raise
+    finally:
+        xsolver.solverCheckMemoryAllocationsThreshold = threshold
+    if stat0 is not None:
+        _check_allocations(mbs, settings, stat0, bodies, before, threshold)
+    return ok
+
+
+# ---------------------------------------------------------------- Exudyn's allocation check
+_BODIES_KEY = "exudyn_ancf_tri_bodies"        # mbs.sys entry: the PlateBodies of this mbs
+
+
+def allocations_of_our_callbacks(body: PlateBody, n_force: int, n_jacobian: int, n_sensor: int) -> np.ndarray:
+    """Upper bound of the allocations Exudyn 1.13.6 counts in its C++ wrappers for ``n_force``
+    force, ``n_jacobian`` jacobian and ``n_sensor`` user-sensor calls of ``body``, as
+    [ResizableArray, Vector, Matrix] news (``exu.special.InfoStat`` entries 0, 2, 4).
+
+    Measured (tests/test_newton_policy.py checks them): a forceUserFunction call costs two
+    Vectors (``ObjectGenericODE2::ComputeODE2LHS`` makes a local ``Vector userForce`` and
+    ``EvaluateUserFunctionForce`` casts the returned std::vector to a ``Vector``), whatever the
+    callback returns (a new array, a list, the same buffer every call: all give 2); a
+    SensorUserFunction evaluation one Vector; a sparse jacobian about log2(nnz) + 2 arrays while
+    the csr is turned into triplets (19 at nnz 1.5e5; bounded here by 2 log2(nnz) + 8). None of
+    them grows with the mesh in number: they are small per-call temporaries, which Exudyn's
+    heuristic ("large amount of memory allocations ... in every time step") cannot tell
+    from an allocation problem once a run makes more than 100 000 such calls.
+    """
+    nnz = max(int(getattr(body.kernels, "nnz", 1)), 1)
+    per_jacobian = 2 * int(np.ceil(np.log2(nnz + 1))) + 8
+    return np.array([per_jacobian * n_jacobian, 2 * n_force + n_sensor, 0])
+
+
+def _callback_counts(body: PlateBody) -> tuple:
+    return body.times.n_force, body.times.n_jacobian, body.times.n_sensor
+
+
+def _info_stat():
+    """Exudyn's global allocation counters, or None where the module does not count them."""
+    try:
+        stat = np.asarray(exu.special.InfoStat(False), dtype=np.int64)
+    except Exception:                     # pragma: no cover - e.g. a build without the counters
+        return None
+    return stat if stat.size >= 5 else None
+
+
+def _check_allocations(mbs, settings, stat0, bodies, before, threshold) -> None:
+    """Exudyn's CheckSolverInfoStatistics (exudyn/solver.py) less the allocations of our bodies'
+    callbacks: the warning is printed, as Exudyn words it, only for allocations beyond them."""
+    stat = _info_stat() - stat0
+    news = np.array([stat[0], stat[2], stat[4]])
+    for body, (nf, nj, ns) in zip(bodies, before):
+        nf1, nj1, ns1 = _callback_counts(body)
+        news = news - allocations_of_our_callbacks(body, nf1 - nf, nj1 - nj, ns1 - ns)
+    solver = mbs.sys.get("dynamicSolver")
+    if solver is None:                    # storeSolver=False: nothing to count the steps by
+        return
+    if settings.timeIntegration.solverType in EXPLICIT_SOLVERS:
+        evaluations = solver.it.currentStepIndex * solver.GetNumberOfStages()
+    else:
+        evaluations = solver.it.newtonStepsCount
+    remaining = int(max(news.max(), 0))
+    if remaining > threshold and remaining >= evaluations:
+        exu.Print(f"WARNING: {solver.GetSolverName()} detected large amount ({remaining}) of memory allocations, "
+                  "which seem to occur in every time step; this may be due to user functions; solver may be slow "
+                  "(counted without the per-call temporaries of the exudyn_ancf_tri plate callbacks)")
 
 
 def start_from_static(mbs, settings, **kwargs) -> None:

@@ -335,6 +335,11 @@ class MeshKernels:
 
     def strain_energy(self, q=None, *, u=None) -> float:
         """U(q) = int psi(E) |J0| dV [J]; q (n,) or the displacement u = q - q0 (n,)."""
+        if self._use_compiled():                   # laws with psi = E_v . C E_v / 2 (else None)
+            from .compiled import compiled_strain_energy
+            U = compiled_strain_energy(self, self._displacement(q, u))
+            if U is not None:
+                return U
         E = self._state(q, u)[1]
         U = float(np.sum(self.dV * self._law.energy_density(E)))
         return U + (self._shear.strain_energy(q, u=u) if self._shear else 0.0)
@@ -369,14 +374,20 @@ class MeshKernels:
             return q - self.mesh.q0
         return u
 
-    def elastic_force(self, q=None, *, u=None) -> np.ndarray:
-        """Q_s(q) = -dU/dq (Eq. 45), (n,) [N]; q (n,) or the displacement u = q - q0 (n,)."""
+    def elastic_force(self, q=None, *, u=None, out=None) -> np.ndarray:
+        """Q_s(q) = -dU/dq (Eq. 45), (n,) [N]; q (n,) or the displacement u = q - q0 (n,).
+        ``out``: optional float64 (n,) array the result is written into and returned (the
+        compiled path then allocates nothing that scales with the mesh)."""
         if self._use_compiled():
             from .compiled import compiled_elastic_force
-            return compiled_elastic_force(self, self._displacement(q, u))
+            return compiled_elastic_force(self, self._displacement(q, u), out=out)
         F, E = self._state(q, u)
         Q = self._force_from_stress(F, self._law.stress(E))
-        return (Q + self._shear.elastic_force(q, u=u)) if self._shear else Q
+        Q = (Q + self._shear.elastic_force(q, u=u)) if self._shear else Q
+        if out is not None:
+            out[...] = Q
+            return out
+        return Q
 
     def _force_from_stress(self, F, S) -> np.ndarray:
         """-sum_e int B^T S dV = -int G (F S) dV, assembled (n,) [N]; F, S (E, Q, 3, 3)."""

@@ -21,6 +21,11 @@ GRAVITY = (0.0, 0.0, -9.81)
 SEC93 = dict(length=1.0, width=1.0, thickness=0.1, youngs_modulus=2.1e6, poisson=0.27, density=7860.0)
 # Sec. 9.1 stiff pendulum
 SEC91 = dict(length=0.1, width=0.1, thickness=0.01, youngs_modulus=2.1e9, poisson=0.27, density=7860.0)
+# Newton's relative residual tolerance of these models (Exudyn's default: 1e-8). Measured with
+# benchmarks/newton_policy.py (Sec. 9.3 pendulum, 1 s): B's history moves by 3.6e-6 of its range
+# at 1e-5, by 3.5e-5 at 3e-5 and 9.8e-5 at 1e-4; force calls per step 6.8 at 1e-8, 4.6 at 1e-5.
+# Not a library default: a stiff blade on a driven hub drifts by 4.5e-5 at 1e-5 (exudyn_bridge.default_settings)
+NEWTON_TOLERANCE = 1e-5
 
 
 def points(args) -> dict:
@@ -49,7 +54,8 @@ def parser(description: str, **defaults) -> argparse.ArgumentParser:
     ap.add_argument("--spectral-radius", type=float, default=d["spectral_radius"],
                     help="generalized-alpha rho_inf (1: no numerical damping)")
     ap.add_argument("--write-period", type=float, default=None, help="sensor output period [s] (default: every step)")
-    ap.add_argument("--newton-tolerance", type=float, default=1e-8, help="Newton relative tolerance")
+    ap.add_argument("--newton-tolerance", type=float, default=d.get("newton_tolerance", NEWTON_TOLERANCE),
+                    help="Newton relative (residual) tolerance")
     ap.add_argument("--solver", default="GeneralizedAlpha",
                     help="Exudyn DynamicSolverType name (explicit ones need pinned supports)")
     ap.add_argument("--out", default=None, help="results JSON file")
@@ -77,8 +83,8 @@ def settings(args):
     import exudyn as exu
     from exudyn_ancf_tri.exudyn_bridge import default_settings
     s = default_settings(args.end_time, args.step, spectral_radius=args.spectral_radius,
-                         solver=getattr(exu.DynamicSolverType, args.solver), write_period=args.write_period)
-    s.timeIntegration.newton.relativeTolerance = args.newton_tolerance
+                         solver=getattr(exu.DynamicSolverType, args.solver), write_period=args.write_period,
+                         newton_tolerance=getattr(args, "newton_tolerance", None))
     return s
 
 

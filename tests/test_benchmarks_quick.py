@@ -1,0 +1,47 @@
+"""Smoke test of the benchmark scripts' case runners on tiny cases (a few seconds): the
+native peer at its fastest setting, our pendulum case and the scaling profile, as the
+studies call them (benchmarks/time_to_accuracy.py, peer_thinplate.py, scaling.py)."""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
+sys.path.insert(0, str(BENCH))
+
+exu = pytest.importorskip("exudyn")
+
+
+def test_peer_reduced_and_full_agree_on_a_coarse_mesh():
+    from peer_thinplate import run_peer
+    red = run_peer(2, end_time=0.02, reduced=1)
+    full = run_peer(2, end_time=0.02, reduced=0)
+    assert red["support_error"] < 1e-10 and full["support_error"] < 1e-10
+    assert red["newton_iterations"] >= 20 and red["jacobians"] >= 1
+    assert "relTol" in red["settings"] and red["timers"]["total"] > 0
+    # the tip falls under gravity, g t^2 / 2 = 1.96 mm at 20 ms for a free fall (pinned: less)
+    assert -2.0e-3 < red["zB"][-1] < -1.0e-3
+    assert abs(red["zB"][-1] - full["zB"][-1]) < 0.05 * abs(full["zB"][-1])
+
+
+def test_time_to_accuracy_case_and_interpolation():
+    import time_to_accuracy as tta
+    ours = tta.run_case(dict(code="ours", element="FNMC", n=1, T=0.02, reltol=None))
+    peer = tta.run_case(dict(code="peer", integration="reduced", n=2, T=0.02, reltol=1e-5))
+    assert len(ours["zB"]) == len(peer["zB"]) == 21
+    assert abs(ours["zB"][-1] - peer["zB"][-1]) < 0.1 * abs(peer["zB"][-1])
+    assert "relTol 1e-05" in peer["settings"] and ours["force_calls"] > 20
+    rows = [dict(error=2e-2, wall=1.0), dict(error=5e-3, wall=4.0)]
+    assert tta.wall_at(1e-2, rows) == pytest.approx(2.0)          # log-log: halfway in log error
+    assert tta.wall_at(1e-3, rows) is None
+    assert tta.interleaved({"a": [1, 2, 3], "b": [4]}) == [1, 4, 2, 3]
+    assert tta.nrms(np.array([0.0, 1.0]), np.array([0.0, 1.0])) == 0.0
+
+
+def test_scaling_case_reports_timers_and_settings():
+    import scaling
+    r = scaling.one_case(1, 0.005, "tuned", 1e-4)
+    assert r["steps"] == 5 and r["relTol"] == 1e-4 and r["reuseAnalyzedPattern"]
+    assert r["newton_iterations"] >= 5 and r["timers"]["newtonIncrement"] > 0
+    assert r["median_step_ms"] > 0 and r["max_rss_mb"] > 0
