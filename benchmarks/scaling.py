@@ -130,6 +130,7 @@ def main(argv=None):
     ap.add_argument("--nm", type=int, nargs="+", default=[4, 8, 12, 16, 24])
     ap.add_argument("--end-time", type=float, default=0.05)
     ap.add_argument("--tuned-reltol", type=float, default=1e-4, help="Newton relative tolerance of 'tuned'")
+    ap.add_argument("--repeat", type=int, default=2, help="rounds per mesh (the fastest run of each configuration counts)")
     ap.add_argument("--quick", action="store_true", help="N_m = 4, 8 for 0.02 s, no RESULTS.md")
     ap.add_argument("--case", type=int, default=None, help=argparse.SUPPRESS)
     ap.add_argument("--config", default="compiled", help=argparse.SUPPRESS)
@@ -140,30 +141,43 @@ def main(argv=None):
         print("RESULT " + json.dumps(one_case(a.case, a.end_time, a.config, a.tuned_reltol)))
         return None
     if a.quick:
-        a.nm, a.end_time, a.no_write = [4, 8], 0.02, True
+        a.nm, a.end_time, a.no_write, a.repeat = [4, 8], 0.02, True, 1
     from exudyn_ancf_tri.results import read_json, write_json
     if a.report_only:
         return report(read_json(ROOT / "benchmarks" / "scaling.json"), write=True)
     from kernels import machine_details        # benchmarks/kernels.py: CPU model, clock, vector extensions
     from time_to_accuracy import code_state
     load = [os.getloadavg()[0]]
-    rows = []
-    for nm in a.nm:                             # configurations interleaved per mesh
-        for config in CONFIGS:
-            r = run_child(nm, a.end_time, config, a.tuned_reltol)
-            rows.append(r)
-            tm = r["timers"]
-            print(f"{r['elements']:5d} el {r['coordinates']:6d} {config:8s}: {r['per_step_ms']:7.1f} ms/step "
-                  f"(median {r['median_step_ms']:6.1f}), force {1e3 * r['force'] / r['steps']:6.1f} ms/step "
-                  f"({r['n_force'] / r['steps']:.1f} calls), it/step {r['newton_iterations'] / r['steps']:.2f}, "
-                  f"solve {1e3 * tm['newtonIncrement'] / r['steps']:.1f}, fact {1e3 * tm['factorization'] / r['steps']:.1f} "
-                  f"ms/step, RSS {r['max_rss_mb']:.0f} MB, z_B {r['zB']:.8f}, load {r['load']:.1f}", flush=True)
+    best = {}
+    for nm in a.nm:                             # configurations interleaved per mesh, --repeat rounds
+        for round_ in range(a.repeat):
+            for config in (CONFIGS if round_ % 2 == 0 else CONFIGS[::-1]):
+                r = run_child(nm, a.end_time, config, a.tuned_reltol)
+                old = best.get((nm, config))
+                r["runs_ms"] = (old["runs_ms"] if old else []) + [r["per_step_ms"]]
+                r["loads"] = (old["loads"] if old else []) + [r["load"]]
+                if old is None or r["per_step_ms"] < old["per_step_ms"]:
+                    best[(nm, config)] = r                # the fastest run counts (shared machine)
+                else:
+                    old["runs_ms"], old["loads"] = r["runs_ms"], r["loads"]
+                tm = r["timers"]
+                print(f"{r['elements']:5d} el {r['coordinates']:6d} {config:8s}: {r['per_step_ms']:7.1f} ms/step "
+                      f"(median {r['median_step_ms']:6.1f}), force {1e3 * r['force'] / r['steps']:6.1f} ms/step "
+                      f"({r['n_force'] / r['steps']:.1f} calls), it/step {r['newton_iterations'] / r['steps']:.2f}, "
+                      f"solve {1e3 * tm['newtonIncrement'] / r['steps']:.1f}, fact {1e3 * tm['factorization'] / r['steps']:.1f} "
+                      f"ms/step, RSS {r['max_rss_mb']:.0f} MB, z_B {r['zB']:.8f}, load {r['load']:.1f}", flush=True)
+    rows = [best[(nm, c)] for nm in a.nm for c in CONFIGS]
     load.append(os.getloadavg()[0])
     data = dict(rows=rows, load=load, end_time=a.end_time, tuned_reltol=a.tuned_reltol, machine=machine_details(),
-                code=code_state(), nm=a.nm)
+                code=code_state(), nm=a.nm, repeat=a.repeat)
     if not a.no_write:
         write_json(ROOT / "benchmarks" / "scaling.json", data, indent=1)
     return report(data, write=not a.no_write)
+
+
+def dz(d: float) -> str:
+    """A z_B difference; the JSON keeps 12 significant digits of z_B."""
+    return "< 1e-12" if abs(d) < 1e-12 else f"{d:.1e}"
 
 
 def report(data: dict, write: bool = True) -> list:
@@ -196,7 +210,8 @@ def report(data: dict, write: bool = True) -> list:
     lines = ["## Scaling and step profile (`python benchmarks/scaling.py`)", "",
              f"Machine: {data['machine']}; code: {data['code']}. Load average (1 min) {load[0]:.1f} at the start, {load[1]:.1f} at the "
              f"end, {min(loads):.1f} ... {max(loads):.1f} after the cases (shared machine: the three configurations "
-             "run interleaved, mesh by mesh). FNMC, Sec. 9.3 pendulum, "
+             f"ran interleaved, mesh by mesh, {data.get('repeat', 1)} rounds in alternating order; the fastest run of each "
+             "counts, all runs' ms per step in the last column). FNMC, Sec. 9.3 pendulum, "
              f"{a.end_time} s at h = 1e-3 s per case, each in its own process (peak memory = its max RSS); "
              "GeneralizedAlpha rho_inf 0.9, modified Newton, EigenSparse, spherical joints at A1, A2. "
              "Configurations: **numpy** = issue 11's state (numpy kernels, `default_settings`); **compiled** = "
@@ -211,11 +226,12 @@ def report(data: dict, write: bool = True) -> list:
              f" ({'meets' if b2['per_step_ms'] <= b0['per_step_ms'] / 4 else 'misses'} the goal of 1/4); median "
              f"step {b0['median_step_ms']:.0f} -> {b1['median_step_ms']:.0f} -> {b2['median_step_ms']:.0f} ms "
              f"({b0['median_step_ms'] / b2['median_step_ms']:.1f}x). z_B({a.end_time} s) tuned - numpy: "
-             f"{b2['zB'] - b0['zB']:.1e} m.**", "",
+             f"{dz(b2['zB'] - b0['zB'])} m; over the whole 1 s pendulum the tuned tolerance leaves the error "
+             "against the reference unchanged to 3 digits (time_to_accuracy section, its relTol 1e-4 table).**", "",
              "| triangles | coordinates | config | ms per step (median step) | Newton it./step | force callback ms/step "
              "(calls/step) | jacobian ms/step (calls) | Exudyn: solve / factorization / RHS / jacobian ms/step | "
-             "solve ms per iteration | force kernel ms/call | peak RSS MB (kB/triangle) | z_B(T) - numpy's m |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "solve ms per iteration | force kernel ms/call | peak RSS MB (kB/triangle) | z_B(T) - numpy's m | runs ms/step |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         tm, st = r["timers"], r["steps"]
         ref = by[(r["nm"], "numpy")]["zB"]
@@ -225,7 +241,18 @@ def report(data: dict, write: bool = True) -> list:
                      f"({r['n_jacobian']}) | {1e3 * tm['newtonIncrement'] / st:.1f} / {1e3 * tm['factorization'] / st:.1f} / "
                      f"{1e3 * tm['ODE2RHS'] / st:.1f} / {1e3 * tm['totalJacobian'] / st:.1f} | "
                      f"{1e3 * tm['newtonIncrement'] / max(r['newton_iterations'], 1):.1f} | {r['kernel_ms']:.1f} | "
-                     f"{r['max_rss_mb']:.0f} ({1024 * r['max_rss_mb'] / r['elements']:.0f}) | {r['zB'] - ref:.1e} |")
+                     f"{r['max_rss_mb']:.0f} ({1024 * r['max_rss_mb'] / r['elements']:.0f}) | {dz(r['zB'] - ref)} | "
+                     + ", ".join(f"{x:.0f}" for x in r.get("runs_ms", [r["per_step_ms"]])) + " |")
+    s0, s2 = by[(min(a.nm), "numpy")], by[(min(a.nm), "compiled")]
+    lines += ["", f"At {b2['elements']} triangles one jacobian update costs {b2['timers']['factorization'] / max(b2['jacobians'], 1):.1f} s "
+              f"of factorization ({b2['jacobians']} in this run; one more, for the initial accelerations, is outside "
+              f"the timers), i.e. {1e3 * b2['timers']['factorization'] / b2['steps']:.0f} of tuned's {b2['per_step_ms']:.0f} ms "
+              f"per step over {int(b2['steps'])} steps; the median step ({b2['median_step_ms']:.0f} ms) is the cost once that "
+              f"is paid. Peak RSS per triangle at {b0['elements']}: numpy {1024 * b0['max_rss_mb'] / b0['elements']:.0f} kB, "
+              f"compiled {1024 * b1['max_rss_mb'] / b1['elements']:.0f} kB: the compiled path (numba/LLVM runtime and its "
+              f"plan) adds {b1['max_rss_mb'] - b0['max_rss_mb']:.0f} MB per process here and "
+              f"{s2['max_rss_mb'] - s0['max_rss_mb']:.0f} MB already at {s0['elements']} triangles, i.e. mostly a fixed "
+              "cost; the Exudyn settings of 'tuned' add nothing."]
     lines += ["", "Wall time per step grows as " + ", ".join(f"n^{s:.2f} ({c})" for c, s in slopes.items())
               + f" over {rows[0]['elements']} ... {b0['elements']} triangles.", "",
               "What a Newton iteration costs in Exudyn 1.13.6 (its source: `CSolverBase::Newton`, "
