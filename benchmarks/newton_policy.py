@@ -1,14 +1,18 @@
-"""Jacobian reuse policy, with evidence: Exudyn's Newton variants on the Sec. 9.3 pendulum.
+"""Newton settings on the Sec. 9.3 pendulum: force calls, jacobians, accuracy and wall time.
 
-FNMC N_m = 4 (128 triangles), 0.2 s at h = 1e-3 s, GeneralizedAlpha rho_inf 0.9, EigenSparse.
-Compares modified Newton (the default: jacobian kept across steps), modified Newton with a
-jacobian per step, full Newton, and a looser tolerance; reports wall time, force and
-jacobian calls and z_B(T). Writes the "newton" section of benchmarks/RESULTS.md.
+FNMC N_m = 4 (128 triangles), 1 s at h = 1e-3 s, GeneralizedAlpha rho_inf 0.9, EigenSparse,
+compiled kernels, one position sensor (B). Each policy is a set of Exudyn Newton settings on top
+of ``exudyn_bridge.default_settings`` (modified Newton, Exudyn's residual test at 1e-8); error:
+max |z_B - z_B,tight| / range(z_B,tight) against a tight run (a jacobian every step, relative
+tolerance 1e-10). This is the evidence for the pendulum models' tolerance (models/common.py,
+NEWTON_TOLERANCE); benchmarks/thin_plate.py holds the stiff shells, where no looser test is safe.
+Writes the "newton" section of benchmarks/RESULTS.md.
 
-    python benchmarks/newton_policy.py
+    python benchmarks/newton_policy.py [--end-time 1.0]
 """
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 from pathlib import Path
@@ -17,20 +21,31 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import exudyn as exu
+import numpy as np
 
-from _results import machine, write_section
+from _results import write_section
 from exudyn_ancf_tri import SaintVenantKirchhoff, plate
 from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
 
+TIGHT = {"modifiedNewtonJacUpdatePerStep": True, "relativeTolerance": 1e-10}
 POLICIES = {
-    "modified Newton, jacobian kept (default)": {},
-    "modified Newton, relative tolerance 1e-6": {"relativeTolerance": 1e-6},
-    "modified Newton, jacobian every step": {"modifiedNewtonJacUpdatePerStep": True},
+    "default_settings: residual test 1e-8, jacobian renewed below 4x contraction": {},
+    "Exudyn's defaults (before): renewed below 2x": {"modifiedNewtonContractivity": 0.5},
+    "relative 1e-6": {"relativeTolerance": 1e-6},
+    "relative 1e-5 (models/common.py: the pendulum models)": {"relativeTolerance": 1e-5},
+    "relative 1e-5, renewed below 2x": {"relativeTolerance": 1e-5, "modifiedNewtonContractivity": 0.5},
+    "relative 3e-5": {"relativeTolerance": 3e-5},
+    "relative 1e-4": {"relativeTolerance": 1e-4},
+    "correction test (residualMode 1), RMS 1e-8 m": {"residualMode": 1, "weightTolerancePerCoordinate": True,
+                                                     "relativeTolerance": 1e-8, "absoluteTolerance": 1e-8},
+    "correction test (residualMode 1), RMS 1e-6 m": {"residualMode": 1, "weightTolerancePerCoordinate": True,
+                                                     "relativeTolerance": 1e-6, "absoluteTolerance": 1e-6},
+    "jacobian every step": {"modifiedNewtonJacUpdatePerStep": True},
     "full Newton": {"useModifiedNewton": False},
 }
 
 
-def run(options: dict, nm: int = 4, end_time: float = 0.2):
+def run(options: dict, nm: int = 4, end_time: float = 1.0):
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 1.0, 1.0, 0.1, nm=nm, pattern="symmetric")
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e6, 0.27, 7860), gravity=[0, 0, -9.81])
@@ -42,20 +57,48 @@ def run(options: dict, nm: int = 4, end_time: float = 0.2):
         setattr(s.timeIntegration.newton, k, v)
     t0 = time.perf_counter()
     solve_dynamic(mbs, s)
-    return dict(wall=time.perf_counter() - t0, n_force=body.times.n_force, n_jac=body.times.n_jacobian,
-                zB=float(mbs.GetSensorStoredData(sB)[-1, 3]))
+    n = s.timeIntegration.numberOfSteps
+    it = mbs.sys["dynamicSolver"].it
+    return dict(wall=time.perf_counter() - t0, force=body.times.n_force / n, jac=body.times.n_jacobian,
+                steps=it.currentStepIndex - 1, zB=np.asarray(mbs.GetSensorStoredData(sB))[:, 3])
 
 
-def main():
-    rows = {name: run(opt) for name, opt in POLICIES.items()}
-    lines = ["## Jacobian reuse policy (`python benchmarks/newton_policy.py`)", "",
-             f"Machine: {machine()}. FNMC N_m = 4 (128 triangles), Sec. 9.3 pendulum, 0.2 s at h = 1e-3 s.", "",
-             "| policy | wall [s] | force calls | jacobian calls | z_B(0.2 s) [m] |", "|---|---|---|---|---|"]
-    lines += [f"| {k} | {r['wall']:.2f} | {r['n_force']} | {r['n_jac']} | {r['zB']:.8f} |" for k, r in rows.items()]
-    lines += ["", "The default (modified Newton keeping its jacobian until convergence slows) is the fastest "
-              "policy that keeps Newton's tolerance; all policies agree on z_B to the digits shown."]
-    write_section("newton", "\n".join(lines))
-    print("\n".join(lines))
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--end-time", type=float, default=1.0)
+    ap.add_argument("--no-write", action="store_true")
+    a = ap.parse_args(argv)
+    from kernels import machine_details
+    machine = machine_details()
+    ref = run(TIGHT, end_time=a.end_time)
+    span = np.ptp(ref["zB"])
+    rows = {}
+    for name, opt in POLICIES.items():
+        r = run(opt, end_time=a.end_time)
+        r["error"] = float(np.abs(r["zB"] - ref["zB"]).max() / span) if len(r["zB"]) == len(ref["zB"]) else float("nan")
+        rows[name] = r
+        print(f"{name:60s} force/step {r['force']:.2f} jacobians {r['jac']} error {r['error']:.1e} wall {r['wall']:.2f}",
+              flush=True)
+    lines = ["## Newton settings on the pendulum (`python benchmarks/newton_policy.py`)", "",
+             f"Machine: {machine}; exudyn {exu.__version__}. FNMC N_m = 4 (128 triangles), Sec. 9.3 pendulum, "
+             f"{a.end_time} s at h = 1e-3 s, GA rho_inf 0.9, compiled kernels, sensor B only. Error: max |z_B - "
+             "z_B,tight| / range against a jacobian every step at relative 1e-10 "
+             f"({ref['force']:.2f} force calls per step).", "",
+             "| Newton settings | force calls / step | jacobians | z_B error / range | steps | wall [s] |",
+             "|---|---|---|---|---|---|"]
+    lines += [f"| {k} | {r['force']:.2f} | {r['jac']} | {r['error']:.1e} | {r['steps']} | {r['wall']:.2f} |"
+              for k, r in rows.items()]
+    lines += ["", "On this soft, thick plate the stale jacobian still contracts by about 10x per iteration, so the "
+              "tolerance decides the iteration count: relative 1e-5 keeps z_B to a few 1e-6 of its range with 40 % "
+              "fewer force calls than 1e-8, and is what models/common.py uses for the pendulum models. It is not "
+              "the library default: on the stiff shells of benchmarks/thin_plate.py it moves the answer by more "
+              "than 1e-4, and the correction test (Exudyn's residualMode 1), which looks at displacements, lets the "
+              "hub model of tests/test_connections.py drift by 1e-3, because a small correction from a stale "
+              "jacobian is not a small residual."]
+    text = "\n".join(lines)
+    if not a.no_write:
+        write_section("newton", text)
+    print(text)
 
 
 if __name__ == "__main__":

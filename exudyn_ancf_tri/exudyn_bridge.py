@@ -572,28 +572,50 @@ def _drawing_triangles(body: PlateBody, pinned_nodes) -> list[list[int]]:
 
 
 # ---------------------------------------------------------------- solving
+#: default of :func:`default_settings`'s ``renew_jacobian_at`` (Exudyn's own: 0.5)
+RENEW_JACOBIAN_AT = 0.25
+
+
 def default_settings(end_time: float, step: float, *, spectral_radius: float = 1.0,
                      solver=exu.DynamicSolverType.GeneralizedAlpha, write_period: float | None = None,
-                     modified_newton: bool = True, newton_tolerance: float | None = None) -> exu.SimulationSettings:
+                     modified_newton: bool = True, newton_tolerance: float | None = None,
+                     renew_jacobian_at: float = RENEW_JACOBIAN_AT) -> exu.SimulationSettings:
     """Simulation settings that suit these bodies: sparse linear solver, no solution
-    file, sensors stored every ``write_period`` (default: every step).
+    file, sensors stored every ``write_period`` (default: every step), and this Newton policy
+    for the implicit solvers:
 
-    Newton (implicit solvers): modified Newton (``modified_newton``; the jacobian is kept across
-    steps and renewed when an iteration from the third on shrinks the residual by less than
-    half) with Exudyn's residual test, ``newton_tolerance`` (default Exudyn's 1e-8) relative
-    to the first residual of the step, absolute 1e-10. Measured in benchmarks/thin_plate.py
-    and benchmarks/newton_policy.py: no looser test keeps stiff thin shells at unchanged
-    accuracy (1e-4 of the tip's range) in all cases (a clamped spinning blade at 1e-6, a stiff
-    blade on a torque-driven hub at 1e-4; a test on the Newton correction, Exudyn's
-    ``residualMode = 1``, drifts by 1e-3 on the hub), so the tolerance is a per-model choice
-    (e.g. the Sec. 9.3 pendulum models keep their answer to 1e-5 of B's range at 1e-4).
+    - modified Newton (``modified_newton``): the jacobian is kept across iterations and steps;
+    - it is renewed when an iteration from the third on shrinks the residual by less than a
+      factor 1 / ``renew_jacobian_at`` (default 0.25, i.e. 4x; Exudyn's own is 0.5, 2x:
+      ``renew_jacobian_at=0.5`` gives the behaviour before this policy). Exudyn's
+      ``newton.modifiedNewtonContractivity``;
+    - converged by Exudyn's residual test: ``newton_tolerance`` (default Exudyn's 1e-8)
+      relative to the first residual of the step, absolute 1e-10.
+
+    Why (benchmarks/thin_plate.py, benchmarks/newton_policy.py; tests/test_newton_policy.py):
+    on stiff thin shells a jacobian is stale within a step or two (the membrane, shear and
+    thickness stiffness turns with the plate), and a jacobian that contracts by less than 4x
+    per iteration is not worth keeping: renewing it then costs fewer iterations, and on a
+    rotating shell it avoids Exudyn's restarts (an iteration that grows the residual more than
+    2x starts the step over): the clamped 30 rad/s blade needs 15 % fewer force calls and
+    13 % fewer jacobians, the Sec. 9.3 pendulum 10 % fewer force calls, the steel cantilever
+    15 % fewer force calls for 25 % more jacobians (the same time), all at unchanged accuracy.
+    The tolerance stays Exudyn's: no looser setting kept every case within 1e-4 of the tip's
+    range (the blade drifts by 1e-4 at relative 1e-6, the stiff hub blade by 5e-4 at 1e-4), and
+    a test on the Newton correction instead of the residual (Exudyn's ``residualMode = 1``)
+    lets the hub drift by 1e-3: a small correction from a stale jacobian is not a small
+    residual. The tolerance is a per-model choice: models/common.py uses 1e-5 for the pendulum
+    models (z_B within 4e-6 of its range).
     """
+    if not 0 < renew_jacobian_at < 1:
+        raise ValueError(f"renew_jacobian_at must lie in (0, 1), got {renew_jacobian_at!r}")
     s = exu.SimulationSettings()
     s.timeIntegration.endTime = end_time
     s.timeIntegration.numberOfSteps = int(round(end_time / step))
     s.timeIntegration.verboseMode = 0
     s.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
     s.timeIntegration.newton.useModifiedNewton = modified_newton
+    s.timeIntegration.newton.modifiedNewtonContractivity = float(renew_jacobian_at)
     if newton_tolerance is not None:
         s.timeIntegration.newton.relativeTolerance = float(newton_tolerance)
     s.timeIntegration.solverType = solver

@@ -22,9 +22,10 @@ SEC93 = dict(length=1.0, width=1.0, thickness=0.1, youngs_modulus=2.1e6, poisson
 # Sec. 9.1 stiff pendulum
 SEC91 = dict(length=0.1, width=0.1, thickness=0.01, youngs_modulus=2.1e9, poisson=0.27, density=7860.0)
 # Newton's relative residual tolerance of these models (Exudyn's default: 1e-8). Measured with
-# benchmarks/newton_policy.py (Sec. 9.3 pendulum, 1 s): B's history moves by 3.6e-6 of its range
-# at 1e-5, by 3.5e-5 at 3e-5 and 9.8e-5 at 1e-4; force calls per step 6.8 at 1e-8, 4.6 at 1e-5.
-# Not a library default: a stiff blade on a driven hub drifts by 4.5e-5 at 1e-5 (exudyn_bridge.default_settings)
+# benchmarks/newton_policy.py (Sec. 9.3 pendulum, 1 s): z_B's history moves by 3.6e-6 of its range
+# at 1e-5, by 3.5e-5 at 3e-5 and 9.8e-5 at 1e-4; force calls per step 6.8 at 1e-8, 4.6 at 1e-5
+# (Exudyn's jacobian renewal) and 3.6 with default_settings' renewal. Not a library default: the
+# clamped spinning blade moves by 2.6e-3 at 1e-5, a stiff blade on a driven hub by 4.5e-5.
 NEWTON_TOLERANCE = 1e-5
 
 
@@ -56,6 +57,9 @@ def parser(description: str, **defaults) -> argparse.ArgumentParser:
     ap.add_argument("--write-period", type=float, default=None, help="sensor output period [s] (default: every step)")
     ap.add_argument("--newton-tolerance", type=float, default=d.get("newton_tolerance", NEWTON_TOLERANCE),
                     help="Newton relative (residual) tolerance")
+    ap.add_argument("--renew-jacobian-at", type=float, default=None,
+                    help="Newton: renew the jacobian when an iteration contracts by less than this "
+                         "(default exudyn_bridge.RENEW_JACOBIAN_AT, 0.25; Exudyn's own: 0.5)")
     ap.add_argument("--solver", default="GeneralizedAlpha",
                     help="Exudyn DynamicSolverType name (explicit ones need pinned supports)")
     ap.add_argument("--out", default=None, help="results JSON file")
@@ -84,7 +88,9 @@ def settings(args):
     from exudyn_ancf_tri.exudyn_bridge import default_settings
     s = default_settings(args.end_time, args.step, spectral_radius=args.spectral_radius,
                          solver=getattr(exu.DynamicSolverType, args.solver), write_period=args.write_period,
-                         newton_tolerance=getattr(args, "newton_tolerance", None))
+                         newton_tolerance=getattr(args, "newton_tolerance", None),
+                         **({"renew_jacobian_at": args.renew_jacobian_at}
+                            if getattr(args, "renew_jacobian_at", None) is not None else {}))
     return s
 
 
@@ -122,6 +128,11 @@ def collect(run: Run, wall: float, status: str) -> dict:
             out.setdefault("t", np.zeros(0))
             out[name] = np.zeros((0, 3))
     out["meta"] = dict(run.meta, wall_time_s=wall, status=status)
+    body = getattr(run, "body", None)
+    if hasattr(body, "times"):            # a PlateBody: its callbacks' counts and wall time [s]
+        t = body.times
+        out["meta"]["callbacks"] = dict(force_calls=t.n_force, jacobian_calls=t.n_jacobian, sensor_calls=t.n_sensor,
+                                        force_s=t.force, jacobian_s=t.jacobian)
     return out
 
 
