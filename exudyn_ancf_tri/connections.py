@@ -204,6 +204,9 @@ def _node_vectors(plate, k):
 
 
 # ------------------------------------------------------------------ frame connectors
+CONNECTORS_KEY = "exudyn_ancf_tri_frame_connectors"   # mbs.sys entry: the _FrameConnectors of this mbs
+
+
 class _FrameConnector:
     """Constraint A q_node = p + R a (position part) or A q_node = R a (gradient part) for one
     Exudyn node of a plate node, against a frame. A (3m, n_node) acts on the node's current
@@ -212,8 +215,10 @@ class _FrameConnector:
     def __init__(self, frame: _Frame, A: np.ndarray, local: np.ndarray, with_position: bool):
         self.frame, self.A, self.local, self.with_position = frame, A, local, with_position
         self.m = len(local)
+        self.n_constraint = self.n_jacobian = 0      # callback counts (solve_dynamic's allocation check)
 
     def constraint(self, mbs, t, itemNumber, q, q_t, velocityLevel):
+        self.n_constraint += 1
         q = np.asarray(q)
         f = self.frame
         p, R, _, _ = f.state(q[:f.n], t)
@@ -223,6 +228,7 @@ class _FrameConnector:
         return self.A @ q[f.n:] - target.ravel()
 
     def jacobian(self, mbs, t, itemNumber, q, q_t, velocityLevel):
+        self.n_jacobian += 1
         q = np.asarray(q)
         f = self.frame
         _, _, dp, dR = f.state(q[:f.n], t)
@@ -235,6 +241,7 @@ class _FrameConnector:
         return J
 
     def add(self, mbs, node_marker, name) -> int:
+        mbs.sys.setdefault(CONNECTORS_KEY, []).append(self)
         return mbs.AddObject(ei.ObjectConnectorCoordinateVector(
             name=name, markerNumbers=[self.frame.marker, node_marker],
             scalingMarker0=np.zeros((3 * self.m, 1)),          # sets the number of equations

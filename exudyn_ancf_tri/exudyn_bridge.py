@@ -277,7 +277,9 @@ class PlateBody:
     def fix_coordinates(self, coordinates) -> list[int]:
         """Fix mesh coordinates (global indices, e.g. from ``mesh.coordinate_index``) at their
         reference values with CoordinateConstraints to a ground node. Returns the constraints.
-        (For explicit solvers pin positions with ``add_plate(..., pinned=...)`` instead.)"""
+        (For explicit solvers pin positions with ``add_plate(..., pinned=...)`` instead.)
+        An index outside 0..n-1 (negative ones included) is a ValueError naming it."""
+        coordinates = _coordinate_indices(coordinates, self.mesh.n_coordinates, "fix_coordinates")
         if not hasattr(self, "_ground_node"):
             self._ground_node = self.mbs.AddNode(ei.NodePointGround())
             self._ground_coordinate = self.mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=self._ground_node,
@@ -359,14 +361,44 @@ class PlateBody:
 
     def add_strain_sensor(self, point, chi: float = 0.0, quantity: str = "strain", average: bool = True,
                           element: int | None = None) -> int:
-        """Sensor of Green-Lagrange strain (or 2nd Piola-Kirchhoff stress [Pa] with
-        ``quantity="stress"``) at a material point, as [xx, yy, zz, yz, xz, xy] tensor
-        components. ``average``: mean over all elements containing the point (the same
-        for ANCF elements, which are continuous there; TNL/SNQ are not); ``element``:
-        evaluate in that element only."""
-        if quantity not in ("strain", "stress"):
-            raise ValueError(f"quantity must be 'strain' or 'stress', got {quantity!r}")
+        """Sensor of a shell result at the mid-surface point ``point`` (3,) of the straight mesh,
+        in the local shell frame of the reference (x, y, z for a plate in the xy plane):
+
+        - ``"strain"``: Green-Lagrange strain, ``"stress"``: 2nd Piola-Kirchhoff stress [Pa],
+          both as [xx, yy, zz, yz, xz, xy] tensor components, at thickness coordinate ``chi``;
+        - ``"von_mises"``: [von Mises stress] [Pa] at ``chi``;
+        - ``"resultants"``: [N_xx, N_yy, N_xy, M_xx, M_yy, M_xy, Q_x, Q_y] per unit length
+          (N/m, N m/m, N/m), integrated through the thickness (3-point Gauss in chi; ``chi``
+          is ignored).
+
+        ``chi`` in [-1, 1]: +1 is the top surface (the side the reference normal points to,
+        +z for a counter-clockwise mesh in the xy plane), 0 the mid-surface, -1 the bottom;
+        the point lies chi h / 2 from the mid-surface (:mod:`~exudyn_ancf_tri.shell_results`).
+        ``average``: mean over all elements containing the point (the same for ANCF elements,
+        which are continuous there; TNL/SNQ are not); ``element``: evaluate in that element only."""
+        quantities = ("strain", "stress", "von_mises", "resultants")
+        if quantity not in quantities:
+            raise ValueError(f"quantity must be one of {quantities}, got {quantity!r}")
+        if not -1.0 <= float(chi) <= 1.0:
+            raise ValueError(f"chi must lie in [-1, 1] (+1 top, -1 bottom surface), got {chi!r}")
+        if quantity == "resultants":
+            from .shell_results import point_resultant_points, resultants_from_stress
+            el, pts = self._locate_points(point, 0.0, average, element)
+            el_g, pts_g, gp, gw = point_resultant_points(el, pts)
+            mp = self.kernels.material_points(el_g, pts_g)
+            h = self.mesh.thickness[el]
+
+            def sensor(mbs, t, sensorNumbers, factors, configuration):
+                S = self.kernels.stress_at(self.coordinates(configuration), mp).reshape(len(el), len(gp), 3, 3)
+                return list(resultants_from_stress(S, gp, gw, h).mean(axis=0))
+            return self._user_sensor(sensor)
         mp = self.kernels.material_points(*self._locate_points(point, chi, average, element))
+        if quantity == "von_mises":
+            from .shell_results import von_mises
+
+            def sensor(mbs, t, sensorNumbers, factors, configuration):
+                return [float(von_mises(self.kernels.stress_at(self.coordinates(configuration), mp)).mean())]
+            return self._user_sensor(sensor)
         fn = self.kernels.strain_at if quantity == "strain" else self.kernels.stress_at
 
         def sensor(mbs, t, sensorNumbers, factors, configuration):
@@ -487,6 +519,19 @@ class PlateBody:
         self.times.jacobian += time.perf_counter() - t0
         self.times.n_jacobian += 1
         return J
+
+
+def _coordinate_indices(coordinates, n: int, name: str) -> np.ndarray:
+    """Mesh coordinate indices (K,) checked to be integers in 0..n-1 (no negative wrap-around)."""
+    c = np.atleast_1d(np.asarray(coordinates))
+    if c.size and (c.dtype.kind not in "iu" and not (c.dtype.kind == "f" and np.all(np.mod(c, 1) == 0))):
+        raise ValueError(f"{name}: coordinates must be integer mesh coordinate indices, got {c.ravel()[:10].tolist()}")
+    c = c.astype(np.int64).ravel()
+    bad = c[(c < 0) | (c >= n)]
+    if bad.size:
+        raise ValueError(f"{name}: coordinate index {bad[:10].tolist()} out of range: the mesh has "
+                         f"coordinates 0..{n - 1} (negative indices are not accepted)")
+    return c
 
 
 def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), rule=None,
@@ -626,14 +671,29 @@ def default_settings(end_time: float, step: float, *, spectral_radius: float = 1
     return s
 
 
+def constraint_objects(mbs) -> list[int]:
+    """Objects of ``mbs`` that add algebraic equations (Lagrange multipliers): joints,
+    CoordinateConstraints (``fix_coordinates``, seam ties, ground clamps), ConnectorCoordinateVector
+    (clamps, hinges, welds, prescribed motion), whatever their type name. Asked of Exudyn after
+    ``Assemble`` (each object's algebraic coordinates, ``GetObjectLTGAE``; Euler-parameter nodes'
+    own equation is a node's, not an object's); before it, by type name: Joint, Constraint and
+    Connector objects other than springs and dampers."""
+    sd = mbs.systemData
+    if mbs.systemIsConsistent:
+        return [i for i in range(sd.NumberOfObjects()) if len(sd.GetObjectLTGAE(i))]
+    def algebraic(kind: str) -> bool:
+        return ("Joint" in kind or "Constraint" in kind
+                or kind in ("ConnectorCoordinate", "ConnectorCoordinateVector", "ConnectorDistance"))
+    return [i for i in range(sd.NumberOfObjects()) if algebraic(str(mbs.GetObject(i)["objectType"]))]
+
+
 def check_explicit_solver(mbs, settings) -> None:
     """Refuse an explicit solver on a system with constraints (Exudyn's explicit
     solvers ignore joints and mishandle CoordinateConstraints with a consistent mass
     matrix). Pin supports with ``add_plate(..., pinned=...)`` instead."""
     if settings.timeIntegration.solverType not in EXPLICIT_SOLVERS:
         return
-    constraints = [i for i in range(mbs.systemData.NumberOfObjects())
-                   if any(w in str(mbs.GetObject(i)["objectType"]) for w in ("Joint", "Constraint"))]
+    constraints = constraint_objects(mbs)
     if constraints:
         names = sorted({str(mbs.GetObject(i)["objectType"]) for i in constraints})
         raise ValueError(f"explicit solver {settings.timeIntegration.solverType} with constraint objects "
@@ -661,6 +721,8 @@ def solve_dynamic(mbs, settings, **kwargs) -> bool:
     check_explicit_solver(mbs, settings)
     bodies = list(mbs.sys.get(_BODIES_KEY, []))
     before = [_callback_counts(b) for b in bodies]
+    connectors = list(mbs.sys.get(_CONNECTORS_KEY, []))
+    before_connectors = _connector_counts(connectors)
     stat0 = _info_stat()
     import exudyn.solver as xsolver
     threshold = xsolver.solverCheckMemoryAllocationsThreshold
@@ -676,7 +738,8 @@ def solve_dynamic(mbs, settings, **kwargs) -> bool:
     finally:
         xsolver.solverCheckMemoryAllocationsThreshold = threshold
     if stat0 is not None:
-        _check_allocations(mbs, settings, stat0, bodies, before, threshold)
+        _check_allocations(mbs, settings, stat0, bodies, before, threshold,
+                           allocations_of_connector_callbacks(*(_connector_counts(connectors) - before_connectors)))
     return ok
 
 
@@ -704,6 +767,24 @@ def allocations_of_our_callbacks(body: PlateBody, n_force: int, n_jacobian: int,
     return np.array([per_jacobian * n_jacobian, 2 * n_force + n_sensor, 0])
 
 
+_CONNECTORS_KEY = "exudyn_ancf_tri_frame_connectors"   # = connections.CONNECTORS_KEY (no import cycle)
+
+
+def allocations_of_connector_callbacks(n_constraint: int, n_jacobian: int) -> np.ndarray:
+    """Upper bound of Exudyn 1.13.6's [ResizableArray, Vector, Matrix] news for ``n_constraint``
+    constraint and ``n_jacobian`` jacobian calls of the clamp / hinge / prescribed-motion
+    connectors (``ObjectConnectorCoordinateVector`` with Python user functions, made by
+    :mod:`~exudyn_ancf_tri.connections`). Measured on a blade clamped to a hub (6 connectors,
+    tests/test_callback_costs.py): 4.0 Matrices per jacobian call and 4.1 Vectors per
+    constraint call on average (the returned arrays cast to Exudyn's Vector / Matrix and the
+    connector's own temporaries); bounded here by 5 and 5."""
+    return np.array([0, 5 * n_constraint, 5 * n_jacobian])
+
+
+def _connector_counts(connectors) -> np.ndarray:
+    return np.array([sum(c.n_constraint for c in connectors), sum(c.n_jacobian for c in connectors)], np.int64)
+
+
 def _callback_counts(body: PlateBody) -> tuple:
     return body.times.n_force, body.times.n_jacobian, body.times.n_sensor
 
@@ -717,11 +798,11 @@ def _info_stat():
     return stat if stat.size >= 5 else None
 
 
-def _check_allocations(mbs, settings, stat0, bodies, before, threshold) -> None:
+def _check_allocations(mbs, settings, stat0, bodies, before, threshold, connector_news=(0, 0, 0)) -> None:
     """Exudyn's CheckSolverInfoStatistics (exudyn/solver.py) less the allocations of our bodies'
     callbacks: the warning is printed, as Exudyn words it, only for allocations beyond them."""
     stat = _info_stat() - stat0
-    news = np.array([stat[0], stat[2], stat[4]])
+    news = np.array([stat[0], stat[2], stat[4]]) - np.asarray(connector_news)
     for body, (nf, nj, ns) in zip(bodies, before):
         nf1, nj1, ns1 = _callback_counts(body)
         news = news - allocations_of_our_callbacks(body, nf1 - nf, nj1 - nj, ns1 - ns)

@@ -141,3 +141,40 @@ def test_allocation_warning_still_printed_for_other_callbacks(monkeypatch, capfd
                                        forceUserFunction=lambda mbs, t, i, q, q_t: [1.0]))
     _run_counted(mbs, body)
     assert "memory allocations" in capfd.readouterr().out
+
+
+def _clamped_blade():
+    """Steel blade (FNMC, 16 triangles) clamped to a torque-driven hub: 6 Python connectors."""
+    from exudyn.utilities import InertiaCylinder
+    from exudyn_ancf_tri.connections import CONNECTORS_KEY, add_clamp
+    mbs = exu.SystemContainer().AddSystem()
+    hub = mbs.CreateRigidBody(inertia=InertiaCylinder(7800, 0.02, 0.1, axis=2), referencePosition=[0, 0, 0])
+    mbs.CreateRevoluteJoint(itemNumbers=[mbs.CreateGround(), hub], position=[0, 0, 0], axis=[0, 0, 1])
+    mbs.CreateTorque(itemNumber=hub, loadVector=[0, 0, 2.0])
+    mesh = plate("FNMC", length=0.5, width=0.2, thickness=0.002, nm=2, ny=1, origin=(0.1, 0, 0))
+    body = add_plate(mbs, mesh, PlaneStressCorrectedSVK(2.1e11, 0.3, 7800), gravity=[0, 0, -9.81])
+    add_clamp(body, np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.1)), to=hub)
+    return mbs, body, mbs.sys[CONNECTORS_KEY]
+
+
+def test_clamp_connector_allocations_are_as_accounted(monkeypatch, capfd):
+    """The clamp's Python connectors cost Exudyn about 4 Vectors per constraint call and 4
+    Matrices per jacobian call (measured); solve_dynamic discounts them (bound 5, 5), so a
+    clamped blade does not warn, while plain mbs.SolveDynamic does at threshold 0."""
+    from exudyn_ancf_tri.exudyn_bridge import allocations_of_connector_callbacks
+    monkeypatch.setattr(xsolver, "solverCheckMemoryAllocationsThreshold", 0)
+    mbs, body, connectors = _clamped_blade()
+    news, solver = _run_counted(mbs, body, end_time=0.03, plain=True)
+    assert "memory allocations" in capfd.readouterr().out
+    nc = sum(c.n_constraint for c in connectors)
+    nj = sum(c.n_jacobian for c in connectors)
+    assert nc > 200 and nj > 200
+    t = body.times
+    ours = allocations_of_our_callbacks(body, t.n_force, t.n_jacobian, t.n_sensor)
+    theirs = allocations_of_connector_callbacks(nc, nj)
+    assert news[1] - ours[1] >= 4 * nc and news[2] >= 4 * nj           # at least 4 and 4 per call ...
+    assert np.all(news - ours - theirs < solver.it.newtonStepsCount)   # ... and within the bound of 5
+    mbs, body, connectors = _clamped_blade()
+    _run_counted(mbs, body, end_time=0.03)
+    out = capfd.readouterr()
+    assert "memory allocations" not in out.out + out.err
