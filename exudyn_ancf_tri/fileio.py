@@ -232,14 +232,18 @@ def _check_manifold(cells: np.ndarray, path) -> None:
 
 
 def nodal_fields(kernels, q) -> dict:
-    """Strain and stress (N_corner, 6) at the corner nodes, mid-surface, averaged over the
-    elements meeting there (ANCF elements agree already; TNL/SNQ are averaged; the two copies
-    of a tied seam node get the average over both sides). Components (VOIGT order) in the
+    """Shell results at the corner nodes (N_corner, k), averaged over the elements meeting
+    there (ANCF elements agree already; TNL/SNQ are averaged; the two copies of a tied seam
+    node get the average over both sides): every field of
+    :func:`~exudyn_ancf_tri.shell_results.shell_fields`, i.e. ``green_lagrange_strain`` and
+    ``pk2_stress`` (k = 6, VOIGT order) at the mid-surface and with suffix ``_top`` (chi = +1)
+    / ``_bottom`` (chi = -1), ``von_mises_top/_mid/_bottom`` (k = 1) [Pa], ``membrane_force``
+    [N/m], ``bending_moment`` [N m/m], ``transverse_shear_force`` [N/m]. Components in the
     local shell frame of the reference: x, y, z for a flat xy plate."""
+    from .shell_results import shell_fields
     mesh = kernels.mesh
     nc = mesh.element.n_corners()
-    E = kernels.nodal_strain(q)[:, :nc]                            # (E, corners, 3, 3)
-    S = kernels.material.stress(E)
+    fields = {k: v[:, :nc] for k, v in shell_fields(kernels, q, "nodes").items()}   # (E, corners, k)
     # one group per material point: a node with all its tied copies (seams, also several)
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
@@ -250,9 +254,9 @@ def nodal_fields(kernels, q) -> dict:
     nodes = group[mesh.connectivity[:, :nc].ravel()]
     count = np.bincount(nodes, minlength=mesh.n_corner_nodes)[:, None]
     out = {}
-    for name, T in (("green_lagrange_strain", E), ("pk2_stress", S)):
-        acc = np.zeros((mesh.n_corner_nodes, 6))
-        np.add.at(acc, nodes, to_voigt(T).reshape(-1, 6))
+    for name, T in fields.items():
+        acc = np.zeros((mesh.n_corner_nodes, T.shape[-1]))
+        np.add.at(acc, nodes, T.reshape(-1, T.shape[-1]))
         out[name] = (acc / np.maximum(count, 1))[group]
     return out
 
@@ -261,17 +265,24 @@ def write_vtu(path, mesh: Mesh, q, kernels=None) -> Path:
     """Write configuration ``q`` (n,) of ``mesh`` as a VTU file (atomically).
 
     Points: current corner-node positions; point data: ``displacement`` and, with
-    ``kernels``, ``green_lagrange_strain`` and ``pk2_stress`` ([xx, yy, zz, yz, xz, xy]).
+    ``kernels``, the shell results of :func:`nodal_fields` (strain and stress
+    [xx, yy, zz, yz, xz, xy] at the mid-surface and ``_top`` / ``_bottom`` surfaces, von Mises,
+    ``membrane_force`` [N_xx, N_yy, N_xy], ``bending_moment`` [M_xx, M_yy, M_xy],
+    ``transverse_shear_force`` [Q_x, Q_y]); cell data: the same fields at each element's
+    centroid (unaveraged). Frame and sign conventions: :mod:`exudyn_ancf_tri.shell_results`.
     """
     import meshio
     nc = mesh.n_corner_nodes
     x = mesh.positions(q)[:nc]
     x0 = mesh.positions(mesh.q0)[:nc]
     cell_type = "triangle" if mesh.element.cell == "triangle" else "quad"
-    data = {"displacement": x - x0}
+    data, cell_data = {"displacement": x - x0}, {}
     if kernels is not None:
+        from .shell_results import shell_fields
         data.update(nodal_fields(kernels, q))
-    out = meshio.Mesh(x, [(cell_type, mesh.connectivity[:, :mesh.element.n_corners()])], point_data=data)
+        cell_data = {k: [v[:, 0]] for k, v in shell_fields(kernels, q, "centroid").items()}
+    out = meshio.Mesh(x, [(cell_type, mesh.connectivity[:, :mesh.element.n_corners()])], point_data=data,
+                      cell_data=cell_data)
     with atomic_path(path) as tmp:
         meshio.write(tmp, out, file_format="vtu")
     return Path(path)

@@ -1,0 +1,133 @@
+"""Results a shell engineer reads (issue 13): through-thickness stress, resultants, one
+series for several bodies, mode shapes, pictures, Exudyn's solution file and renderer."""
+import numpy as np
+import pytest
+
+from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
+from exudyn_ancf_tri.shell_results import shell_fields, von_mises
+from exudyn_ancf_tri.statics import solve_linear
+from exudyn_ancf_tri.supports import clamped_coordinates, nodes_where
+
+# steel strip L x b x h, clamped at x = 0, nu = 0 so that plate = beam theory
+L, B, H, E_MOD = 1.0, 0.1, 0.01, 2.1e11
+I_AREA = B * H**3 / 12
+
+
+def _strip(element="FNMC", nm=8):
+    mesh = plate(element, L, B, H, nm=nm, ny=1)
+    kern = MeshKernels(mesh, SaintVenantKirchhoff(E_MOD, 0.0, 7860.0))
+    clamp = clamped_coordinates(mesh, nodes_where(mesh, lambda p: np.abs(p[:, 0]) < 1e-9))
+    tip = nodes_where(mesh, lambda p: np.abs(p[:, 0] - L) < 1e-9)
+    return mesh, kern, clamp, tip
+
+
+def _tip_load(mesh, tip, force):
+    f = np.zeros(mesh.n_coordinates)
+    for axis, value in enumerate(force):
+        f[3 * mesh.offsets[tip] + axis] = value / len(tip)
+    return f
+
+
+def _at_x(mesh, fields, x, name):
+    """Mean of a nodal field (E, P, k) over the element corners at straight x."""
+    nc = mesh.element.n_corners()
+    X = mesh.positions(mesh.q0)[mesh.connectivity[:, :nc]][..., 0]
+    return fields[name][:, :nc][np.abs(X - x) < 1e-9].mean(axis=0)
+
+
+def test_bending_stress_on_the_top_surface_and_moment_match_beam_theory():
+    mesh, kern, clamp, tip = _strip()
+    P = -1.0                                                   # tip pushed down (-z)
+    u = solve_linear(kern, clamp, _tip_load(mesh, tip, [0, 0, P]))
+    f = shell_fields(kern, mesh.q0 + u)
+    x = 0.5
+    M_beam = -P * (L - x)                                      # hogging: top in tension
+    sigma_beam = M_beam * (H / 2) / I_AREA                     # 0.3 MPa
+    top, mid, bottom = (_at_x(mesh, f, x, k)[0] for k in ("pk2_stress_top", "pk2_stress", "pk2_stress_bottom"))
+    assert top > 0 > bottom                                    # chi = +1 is the top (+z) surface
+    assert top == pytest.approx(sigma_beam, rel=0.03)
+    assert bottom == pytest.approx(-sigma_beam, rel=0.03)
+    assert abs(mid) < 0.03 * sigma_beam                        # mid-surface: ~0 (what the VTU showed before)
+    assert _at_x(mesh, f, x, "von_mises_top")[0] == pytest.approx(abs(top), rel=0.02)   # ~uniaxial
+    Mxx = _at_x(mesh, f, x, "bending_moment")[0]
+    assert Mxx == pytest.approx(M_beam / B, rel=1e-3)          # equilibrium, per unit width
+    kappa = (top - bottom) / (E_MOD * H)                       # surface strain difference / h
+    assert Mxx == pytest.approx(E_MOD * H**3 / 12 * kappa, rel=0.03)   # M = E I kappa
+    Qx = _at_x(mesh, f, x, "transverse_shear_force")[0]
+    assert Qx == pytest.approx(P / B, rel=0.2)                 # shear stress is the element's weak output
+
+
+def test_membrane_force_of_a_stretch():
+    mesh, kern, clamp, tip = _strip()
+    F = 1000.0
+    u = solve_linear(kern, clamp, _tip_load(mesh, tip, [F, 0, 0]))
+    f = shell_fields(kern, mesh.q0 + u)
+    assert _at_x(mesh, f, 0.5, "membrane_force") == pytest.approx([F / B, 0, 0], rel=1e-4, abs=1e-6 * F / B)
+    assert np.abs(f["bending_moment"]).max() < 1e-6 * F / B * H
+
+
+def test_von_mises_of_uniaxial_and_shear_stress():
+    S = np.zeros((2, 3, 3))
+    S[0, 0, 0] = 5.0
+    S[1, 0, 1] = S[1, 1, 0] = 2.0
+    assert np.allclose(von_mises(S), [5.0, 2.0 * np.sqrt(3)])
+
+
+def test_vtu_holds_surface_stress_and_resultants_as_point_and_cell_data(tmp_path):
+    import meshio
+
+    from exudyn_ancf_tri.fileio import write_vtu
+    mesh, kern, clamp, tip = _strip(nm=4)
+    u = solve_linear(kern, clamp, _tip_load(mesh, tip, [0, 0, -1.0]))
+    back = meshio.read(write_vtu(tmp_path / "c.vtu", mesh, mesh.q0 + u, kern))
+    sigma_mid = 0.5 * (H / 2) / I_AREA                         # 0.3 MPa at x = L/2 (0.6 MPa at the clamp)
+    at_mid = np.abs(mesh.positions(mesh.q0)[:mesh.n_corner_nodes, 0] - 0.5) < 1e-9
+    top = back.point_data["pk2_stress_top"][:, 0]
+    assert top[at_mid] == pytest.approx(sigma_mid, rel=0.03)
+    assert back.point_data["pk2_stress_bottom"][at_mid, 0] == pytest.approx(-sigma_mid, rel=0.03)
+    assert top.max() > 0.9 * 2 * sigma_mid
+    assert np.abs(back.point_data["pk2_stress"][:, 0]).max() < 0.05 * top.max()
+    for name, k in (("membrane_force", 3), ("bending_moment", 3), ("transverse_shear_force", 2),
+                    ("von_mises_top", 1), ("pk2_stress_bottom", 6)):
+        assert back.point_data[name].reshape(len(back.points), -1).shape[1] == k
+        assert back.cell_data[name][0].reshape(mesh.n_elements, -1).shape[1] == k
+    Mc = back.cell_data["bending_moment"][0][:, 0]
+    xc = mesh.corner_vertices()[..., 0].mean(axis=1)
+    assert np.allclose(Mc, (L - xc) / B, rtol=0, atol=0.03 * L / B)   # M(x) = P (L - x) / b at the centroids
+
+
+def _exudyn_cantilever(element="FNMC", nm=4):
+    import exudyn as exu
+
+    from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_static
+    mesh, kern, clamp, tip = _strip(element, nm)
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    body = add_plate(mbs, mesh, kern.material)
+    body.fix_coordinates(clamp)
+    return exu, mbs, body, mesh, tip, default_settings, solve_static
+
+
+def test_sensors_give_surface_stress_von_mises_and_resultants():
+    import exudyn.itemInterface as ei
+    exu, mbs, body, mesh, tip, default_settings, solve_static = _exudyn_cantilever()
+    for k in tip:
+        mbs.AddLoad(ei.LoadForceVector(markerNumber=mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=body.point_nodes[k])),
+                                       loadVector=[0, 0, -1.0 / len(tip)]))
+    p = [0.5, 0.05, 0.0]
+    s_top = body.add_strain_sensor(p, chi=1.0, quantity="stress")
+    s_bot = body.add_strain_sensor(p, chi=-1.0, quantity="stress")
+    s_vm = body.add_strain_sensor(p, chi=1.0, quantity="von_mises")
+    s_res = body.add_strain_sensor(p, quantity="resultants")
+    mbs.Assemble()
+    assert solve_static(mbs, default_settings(1.0, 1.0))
+    top, bot = mbs.GetSensorValues(s_top), mbs.GetSensorValues(s_bot)
+    sigma_beam = 0.5 * (H / 2) / I_AREA
+    assert top[0] == pytest.approx(sigma_beam, rel=0.03) and bot[0] == pytest.approx(-sigma_beam, rel=0.03)
+    assert np.ravel(mbs.GetSensorValues(s_vm))[0] == pytest.approx(abs(top[0]), rel=0.02)
+    res = mbs.GetSensorValues(s_res)
+    assert len(res) == 8 and res[3] == pytest.approx(0.5 / B, rel=2e-3)
+    with pytest.raises(ValueError, match="quantity"):
+        body.add_strain_sensor(p, quantity="moment")
+    with pytest.raises(ValueError, match="chi"):
+        body.add_strain_sensor(p, chi=2.0)
