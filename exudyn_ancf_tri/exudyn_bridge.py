@@ -616,6 +616,79 @@ def _drawing_triangles(body: PlateBody, pinned_nodes) -> list[list[int]]:
     return [[body._local_point_index[k] for k in t] for t in tris[keep]]
 
 
+# ---------------------------------------------------------------- output of a whole model
+def plate_bodies(mbs) -> list:
+    """The :class:`PlateBody` objects :func:`add_plate` added to ``mbs``, in order."""
+    return list(mbs.sys.get(_BODIES_KEY, []))
+
+
+def rigid_bodies(mbs) -> list[int]:
+    """Object numbers of the rigid bodies and mass points of ``mbs``."""
+    return [i for i in range(mbs.systemData.NumberOfObjects())
+            if any(w in str(mbs.GetObject(i)["objectType"]) for w in ("RigidBody", "MassPoint"))]
+
+
+def rigid_body_shape(mbs, obj: int, frame_size: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Shape of rigid body ``obj`` in its body frame: points (N, 3) [m], triangles (T, 3), lines (S, 2).
+    The triangles of its ``TriangleList`` graphics (e.g. ``graphics.Brick``) where it has some, else
+    its frame: three axis lines of length ``frame_size`` [m] from the reference point."""
+    data = mbs.GetObject(obj, addGraphicsData=True).get("VgraphicsData", [])
+    pts, tris = [], []
+    for g in data if isinstance(data, list) else []:
+        if isinstance(g, dict) and g.get("type") == "TriangleList":
+            tris.append(np.asarray(g["triangles"], np.int64).reshape(-1, 3) + sum(len(x) for x in pts))
+            pts.append(np.asarray(g["points"], float).reshape(-1, 3))
+    if pts:
+        return np.vstack(pts), np.vstack(tris), np.zeros((0, 2), np.int64)
+    return np.r_[np.zeros((1, 3)), frame_size * np.eye(3)], np.zeros((0, 3), np.int64), np.array([[0, 1], [0, 2], [0, 3]])
+
+
+def add_vtu_output(mbs, folder, name: str = "model", period: float = 0.0, bodies=None, rigid=None,
+                   frame_size: float | None = None) -> int:
+    """One ParaView series for the whole model: ``folder/name.pvd`` with, per output step, a VTU
+    per plate body (deformed mesh with the shell results of :func:`~exudyn_ancf_tri.fileio.write_vtu`)
+    and per rigid body (its triangle graphics moved to its current pose, else its frame as three
+    axis lines, point data ``axis`` 0 = origin, 1..3 = x, y, z), at the sensor output steps at least
+    ``period`` [s] apart (0: every output step).
+
+    bodies: PlateBodies (default: all of ``mbs``); rigid: rigid-body / mass-point object numbers
+    (default: all; ``[]`` for none); frame_size: length of a frame's axes [m] (default a tenth of
+    the largest plate). Call before ``mbs.Assemble()``. Returns the sensor (value: frames written).
+    (One body alone: :meth:`PlateBody.add_vtu_output`.)"""
+    from .fileio import ModelSeries, write_shape_vtu, write_vtu
+    bodies = plate_bodies(mbs) if bodies is None else list(bodies)
+    rigid = rigid_bodies(mbs) if rigid is None else [int(r) for r in rigid]
+    if frame_size is None:
+        sizes = [np.ptp(b.mesh.positions(b.mesh.q0), axis=0).max() for b in bodies]
+        frame_size = 0.1 * max(sizes, default=1.0)
+    shapes = {r: rigid_body_shape(mbs, r, frame_size) for r in rigid}
+    series = ModelSeries(folder, name)
+    cur = exu.ConfigurationType.Current
+
+    def plate_writer(body, configuration):
+        return lambda path: write_vtu(path, body.mesh, body.coordinates(configuration), body.kernels)
+
+    def rigid_writer(r, configuration):
+        local, tris, lines = shapes[r]
+        x = np.asarray(mbs.GetObjectOutputBody(r, exu.OutputVariableType.Position, [0.0, 0.0, 0.0], configuration))
+        R = np.asarray(mbs.GetObjectOutputBody(r, exu.OutputVariableType.RotationMatrix, [0.0, 0.0, 0.0],
+                                               configuration)).reshape(3, 3)
+        data = {"axis": np.arange(len(local), dtype=float)[:, None]} if len(lines) else {}
+        return lambda path: write_shape_vtu(path, x + local @ R.T, tris, lines, data)
+
+    def frame(mbs_, t, sensorNumbers, factors, configuration=cur):
+        if bodies:
+            bodies[0].times.n_sensor += 1                # for solve_dynamic's allocation check
+        if not series.times or t >= series.times[-1] + period - 1e-9 and t > series.times[-1]:
+            parts = [(f"plate{k}", plate_writer(b, configuration)) for k, b in enumerate(bodies)]
+            parts += [(f"rigid{r}", rigid_writer(r, configuration)) for r in rigid]
+            series.write(t, parts)
+        return [float(len(series.times))]
+    mbs.sys.setdefault("exudyn_ancf_tri_series", []).append(series)
+    return mbs.AddSensor(ei.SensorUserFunction(sensorNumbers=[], factors=[], sensorUserFunction=frame,
+                                               storeInternal=True, writeToFile=False))
+
+
 # ---------------------------------------------------------------- solving
 #: default of :func:`default_settings`'s ``renew_jacobian_at`` (Exudyn's own: 0.5)
 RENEW_JACOBIAN_AT = 0.25

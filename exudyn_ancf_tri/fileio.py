@@ -312,6 +312,53 @@ class VTUSeries:
         return self.folder / file
 
 
+def write_shape_vtu(path, points, triangles=None, lines=None, point_data=None) -> Path:
+    """A triangle and/or line surface (a rigid body's shape or frame) as VTU, atomically.
+    points (N, 3) [m], triangles (T, 3) and lines (S, 2) point indices, point_data name -> (N, k)."""
+    import meshio
+    cells = [(kind, np.asarray(c, np.int64)) for kind, c in (("triangle", triangles), ("line", lines))
+             if c is not None and len(c)]
+    out = meshio.Mesh(np.asarray(points, float), cells, point_data=point_data or {})
+    with atomic_path(path) as tmp:
+        meshio.write(tmp, out, file_format="vtu")
+    return Path(path)
+
+
+class ModelSeries:
+    """One ParaView time series for a whole model: every frame holds one VTU per part (each
+    plate body, each rigid body), all listed in one ``folder/name.pvd`` (``part`` = the part's
+    number, ``name`` its label; ParaView shows them as one multiblock), rewritten atomically
+    after every frame. Files: ``folder/name_<part label>_0000.vtu`` ..."""
+
+    def __init__(self, folder, name: str = "model"):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.name = name
+        self.times: list[float] = []
+        self.rows: list[tuple[float, int, str, str]] = []      # (t, part, label, file)
+
+    @property
+    def pvd(self) -> Path:
+        return self.folder / f"{self.name}.pvd"
+
+    def write(self, t: float, parts) -> list[Path]:
+        """Write one frame at time ``t`` [s]: ``parts`` is a list of (label, writer), writer(path)
+        writing that part's VTU to ``path``. Returns the files."""
+        frame = len(self.times)
+        files = []
+        for k, (label, writer) in enumerate(parts):
+            file = f"{self.name}_{label}_{frame:04d}.vtu"
+            writer(self.folder / file)
+            self.rows.append((float(t), k, label, file))
+            files.append(self.folder / file)
+        self.times.append(float(t))
+        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="{k}" name="{escape(lab)}" file="{escape(f)}"/>'
+                         for t, k, lab, f in self.rows)
+        write_text(self.pvd, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+                   f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
+        return files
+
+
 def render_png(path, mesh: Mesh, q, kernels=None, field: str = "pk2_stress", component: int = 0,
                title: str = "") -> Path:
     """A matplotlib picture of configuration ``q`` for docs: the corner-node triangulation in

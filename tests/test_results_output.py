@@ -131,3 +131,52 @@ def test_sensors_give_surface_stress_von_mises_and_resultants():
         body.add_strain_sensor(p, quantity="moment")
     with pytest.raises(ValueError, match="chi"):
         body.add_strain_sensor(p, chi=2.0)
+
+
+def _two_plates_and_a_link(nm=1):
+    """Two Sec. 9.1 plates hinged to ground side by side and a free-falling rigid brick."""
+    import exudyn as exu
+    import exudyn.graphics as graphics
+    from exudyn.utilities import InertiaCuboid
+
+    from exudyn_ancf_tri.exudyn_bridge import add_plate
+    mbs = exu.SystemContainer().AddSystem()
+    steel = SaintVenantKirchhoff(2.1e9, 0.0, 7860.0)
+    bodies = []
+    for k in range(2):
+        mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=nm, origin=(0.0, 0.2 * k, 0.0))
+        body = add_plate(mbs, mesh, steel, gravity=[0, 0, -9.81])
+        body.add_revolute_support([0, 0.2 * k, 0], [0, 0.2 * k + 0.1, 0])
+        bodies.append(body)
+    link = mbs.CreateRigidBody(inertia=InertiaCuboid(density=7860.0, sideLengths=[0.1, 0.05, 0.01]),
+                               referencePosition=[-0.2, 0.0, 0.0], gravity=[0, 0, -9.81],
+                               graphicsDataList=[graphics.Brick(size=[0.1, 0.05, 0.01])])
+    return mbs, bodies, link
+
+
+def test_one_series_for_all_bodies_of_a_model(tmp_path):
+    import meshio
+
+    from exudyn_ancf_tri.exudyn_bridge import add_vtu_output, default_settings, solve_dynamic
+    mbs, bodies, link = _two_plates_and_a_link()
+    sensor = add_vtu_output(mbs, tmp_path, "model")
+    mbs.Assemble()
+    T = 0.01
+    assert solve_dynamic(mbs, default_settings(T, 2e-3))
+    pvd = (tmp_path / "model.pvd").read_text()
+    assert len(list(tmp_path.glob("*.pvd"))) == 1                      # one series, not one per body
+    n_frames = int(mbs.GetSensorValues(sensor))
+    assert n_frames == 6                                               # t = 0 and 5 steps
+    for part, label in enumerate(("plate0", "plate1", f"rigid{int(link)}")):
+        assert pvd.count(f'part="{part}"') == n_frames and pvd.count(f'name="{label}"') == n_frames
+    last = {lab: meshio.read(tmp_path / f"model_{lab}_{n_frames - 1:04d}.vtu") for lab in ("plate0", "plate1")}
+    for body, lab in zip(bodies, ("plate0", "plate1")):
+        x = body.mesh.positions(body.coordinates())[:body.mesh.n_corner_nodes]
+        assert np.allclose(last[lab].points, x, atol=1e-12)
+        assert "pk2_stress_top" in last[lab].point_data
+    brick0 = meshio.read(tmp_path / f"model_rigid{int(link)}_0000.vtu")
+    brick = meshio.read(tmp_path / f"model_rigid{int(link)}_{n_frames - 1:04d}.vtu")
+    assert len(brick.cells_dict["triangle"]) == 12                     # the brick's graphics
+    drop = brick0.points[:, 2] - brick.points[:, 2]
+    assert np.allclose(drop, 0.5 * 9.81 * T**2, rtol=1e-3)            # free fall, rigidly moved
+    assert np.allclose(brick.points[:, :2], brick0.points[:, :2], atol=1e-12)
