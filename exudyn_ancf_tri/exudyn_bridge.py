@@ -204,12 +204,17 @@ class PlateBody:
         node, corners, w = self._marker_weights(point)
         if node is not None:
             return self.mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=self.point_nodes[node]))
+        import warnings
+        warnings.warn(f"point {np.round(_as_point(point, 'point'), 9).tolist()} is not a mesh node: its marker weights "
+                      f"the corner nodes {corners.tolist()} linearly (exact in rigid motion, approximate under "
+                      "deformation); put a node there for an exact joint or load", stacklevel=3)
         local = [self._local_point_index[k] for k in corners]
         return self.mbs.AddMarker(ei.MarkerSuperElementPosition(
             bodyNumber=self.object_number, meshNodeNumbers=local, weightingFactors=list(w)))
 
     def _marker_weights(self, point):
         """(node, None, None) at a node, else (None, corner nodes, linear weights)."""
+        point = _as_point(point, "point")
         try:
             return self.mesh.node_at(point), None, None
         except ValueError:
@@ -243,6 +248,17 @@ class PlateBody:
         position and rotation, so that the joint starts closed), or another PlateBody at its
         straight-mesh point ``local_position`` (default: the same point). Returns the joint's
         ObjectIndex. (A clamp or hinge line: :mod:`exudyn_ancf_tri.connections`.)"""
+        point = _as_point(point, "spherical joint point")
+        if not (body is None or isinstance(body, PlateBody) or _is_index(body)):
+            raise ValueError(f"add_spherical_joint: body must be None (ground), an object index (ground or a rigid "
+                             f"body) or a PlateBody, got {type(body).__name__} {str(body)[:80]}")
+        from .connections import _check_free, _record
+        claim = self._marker_weights(point)[0]
+        if claim is not None and self.pinned_node(claim):
+            claim = None                                 # a pinned node joined to a body: nothing to claim
+        label = f"spherical joint at {np.round(point, 9).tolist()}"
+        if claim is not None:                            # a clamp, hinge or joint there already: redundant
+            _check_free(self, [claim], label)
         m_plate = self.marker(point)
         at = self.marker_reference_position(point)
         if body is None:
@@ -272,6 +288,8 @@ class PlateBody:
             else:
                 local = np.asarray(local_position, float)
             m_other = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body, localPosition=list(local)))
+        if claim is not None:
+            _record(self, [claim], label)
         return self.mbs.AddObject(ei.ObjectJointSpherical(markerNumbers=[m_other, m_plate]))
 
     def fix_coordinates(self, coordinates) -> list[int]:
@@ -328,11 +346,16 @@ class PlateBody:
 
     def add_revolute_support(self, a1, a2, body=None) -> list[int]:
         """The paper's revolute-type support (Sec. 9.1): spherical joints at A1 and A2,
-        to ground or to a rigid ``body``. Returns the two joints."""
-        return [self.add_spherical_joint(a1, body), self.add_spherical_joint(a2, body)]
+        to ground or to a rigid ``body``. Returns the two joints. A1 == A2 is a ValueError."""
+        p1, p2 = _as_point(a1, "revolute support A1"), _as_point(a2, "revolute support A2")
+        if np.linalg.norm(p1 - p2) <= 1e-9 * max(1.0, np.ptp(self.mesh.straight, axis=0).max()):
+            raise ValueError(f"revolute support: A1 and A2 are the same point {p1.tolist()}; the hinge axis "
+                             "runs from A1 to A2, give two distinct points")
+        return [self.add_spherical_joint(p1, body), self.add_spherical_joint(p2, body)]
 
     # ------------------------------------------------------------ sensors
     def _locate_points(self, point, chi, average, element=None):
+        point = _as_point(point, "sensor point")
         hits = self.kernels.locate(point, chi=chi)
         if element is not None:
             hits = [h for h in hits if h[0] == element]
@@ -346,6 +369,7 @@ class PlateBody:
         """Sensor of the current position of a material point [m], stored every output step.
         A node on the mid-surface uses Exudyn's SensorNode; other points evaluate the
         element's field exactly."""
+        point = _as_point(point, "sensor point")
         if chi == 0.0:
             try:
                 node = self.mesh.node_at(point)
@@ -521,6 +545,23 @@ class PlateBody:
         return J
 
 
+def _is_index(item) -> bool:
+    """An Exudyn ObjectIndex or an integer (not a bool, not a float)."""
+    return (type(item).__name__ == "ObjectIndex" or isinstance(item, (int, np.integer))) and not isinstance(item, bool)
+
+
+def _as_point(point, name: str) -> np.ndarray:
+    """A finite point (3,) [m] of the straight mesh, or a ValueError naming ``name`` and the value."""
+    try:
+        p = np.asarray(point, float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a point [x, y, z], got {point!r}") from None
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        hint = " (a 2-D [x, y]: add z, e.g. [x, y, 0.0])" if p.shape == (2,) else ""
+        raise ValueError(f"{name} must be a finite point [x, y, z] of shape (3,), got {np.asarray(point).tolist()}{hint}")
+    return p
+
+
 def _coordinate_indices(coordinates, n: int, name: str) -> np.ndarray:
     """Mesh coordinate indices (K,) checked to be integers in 0..n-1 (no negative wrap-around)."""
     c = np.atleast_1d(np.asarray(coordinates))
@@ -535,7 +576,8 @@ def _coordinate_indices(coordinates, n: int, name: str) -> np.ndarray:
 
 
 def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), rule=None,
-              shear_rule=None, damping=None, color=(0.2, 0.5, 0.9, 1.0), show_nodes: bool = False) -> PlateBody:
+              shear_rule=None, damping=None, color=(0.2, 0.5, 0.9, 1.0), show_nodes: bool = False,
+              strain: str | None = None, locking_warning: bool = True) -> PlateBody:
     """Add ``mesh`` to ``mbs`` as Exudyn nodes and one ObjectGenericODE2.
 
     mesh:     :class:`~exudyn_ancf_tri.mesh.Mesh` (any element type)
@@ -550,11 +592,32 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
               (D = alpha M + beta K(q0), computed once), :class:`~exudyn_ancf_tri.damping.KelvinVoigtDamping`
               ``(eta)`` (viscous stress eta C0 : Edot, frame indifferent) or a list of them;
               both act in the force callback with their velocity jacobian in the jacobian callback
+    strain:   None (the element's own strains; an assumed-strain variant such as "FNMC-AS" brings
+              its remedy) or a remedy of :data:`exudyn_ancf_tri.assumed_strain.REMEDIES`, e.g.
+              "ansz-ams1" (E_zz tied at the corners, P1 membrane + shear strain: against locking on
+              curved shells, validation/obstacle_course.py); numpy kernels, no ``shear_rule``
+    locking_warning: warn (once, here) when the element locks at this thickness / element size
+              (TN1, TN2, TNL; factor from validation/locking.py) or the plain SaintVenantKirchhoff
+              law with nu > 0 stiffens bending (Poisson thickness locking), naming the alternative;
+              False: the element and law as they are (e.g. the paper's), without the warning
     The mesh's ``ties`` (seam of a closed surface) become coordinate constraints.
     Returns a :class:`PlateBody` with the node and object numbers.
     """
     laws = damping_laws(damping)                 # TypeError / ValueError before anything is added
-    kernels = MeshKernels(mesh, material, rule, shear_rule)
+    g = np.asarray(gravity, float)
+    if g.shape != (3,) or not np.all(np.isfinite(g)):
+        raise ValueError(f"gravity must be a finite vector [gx, gy, gz] of shape (3,), got {np.asarray(gravity).tolist()}")
+    if locking_warning:
+        from .input_checks import locking_warning as _locking_message
+        message = _locking_message(mesh, material, shear_rule, element_remedy=strain is not None)
+        if message:
+            import warnings
+            warnings.warn(message, stacklevel=2)
+    if strain is None:
+        kernels = MeshKernels(mesh, material, rule, shear_rule)
+    else:
+        from .assumed_strain import AssumedStrainKernels
+        kernels = AssumedStrainKernels(mesh, material, rule, shear_rule, remedy=strain)
     n = mesh.n_coordinates
     pinned_nodes = sorted({mesh.node_at(p) for p in pinned})
     fixed = np.zeros(n, bool)
@@ -792,6 +855,7 @@ def solve_dynamic(mbs, settings, **kwargs) -> bool:
     runs Exudyn's memory-allocation check without the allocations Exudyn itself makes for
     these bodies' callbacks (see :func:`allocations_of_our_callbacks`)."""
     check_explicit_solver(mbs, settings)
+    check_loads(mbs)
     bodies = list(mbs.sys.get(_BODIES_KEY, []))
     before = [_callback_counts(b) for b in bodies]
     connectors = list(mbs.sys.get(_CONNECTORS_KEY, []))
@@ -922,8 +986,12 @@ def start_from_static(mbs, settings, **kwargs) -> None:
                         mbs.SetNodeParameter(node, key, [0.0] * len(ltg))
 
 
-def solve_static(mbs, settings, **kwargs) -> bool:
-    """``mbs.SolveStatic`` with the same error translation as :func:`solve_dynamic`."""
+def solve_static(mbs, settings, *, check_supports: bool = True, **kwargs) -> bool:
+    """``mbs.SolveStatic`` with the same error translation as :func:`solve_dynamic`, after
+    :func:`check_static_supports` (``check_supports=False`` skips it)."""
+    check_loads(mbs)
+    if check_supports:
+        check_static_supports(mbs, settings)
     try:
         return mbs.SolveStatic(settings, **kwargs)
     except Exception as exc:
@@ -931,3 +999,76 @@ def solve_static(mbs, settings, **kwargs) -> bool:
         if isinstance(cause, (ElementInversionError, FloatingPointError)) and cause is not exc:
             raise cause from None
         raise
+
+
+def check_loads(mbs) -> None:
+    """Raise ValueError naming each Exudyn load of ``mbs`` whose constant load vector (or
+    scalar load) is not finite (Exudyn's own message is 'SolveStatic terminated due to errors')."""
+    bad = []
+    for i in range(mbs.systemData.NumberOfLoads()):
+        load = mbs.GetLoad(i)
+        for key in ("loadVector", "load"):
+            if key in load and not np.all(np.isfinite(np.asarray(load[key], float))):
+                bad.append(f"load {i} ({load.get('name', '')}, {load['loadType']}) {key} "
+                           f"{np.asarray(load[key]).tolist()} on marker {load.get('markerNumber')}")
+    if bad:
+        raise ValueError("non-finite load values: " + "; ".join(bad[:5]))
+
+
+def check_static_supports(mbs, settings) -> None:
+    """Raise ValueError if a rigid-body motion of the plate bodies of ``mbs`` (each alone or
+    several together) is held by no constraint: SolveStatic would "converge" on the singular
+    stiffness (a free plate under gravity: 6.5e6 m). Each body's 6 rigid motions are applied to
+    its coordinates and Exudyn's algebraic equations (joints, coordinate constraints, clamps,
+    welds, ...; position level) are evaluated at +-1e-6 of the body size; a combination that
+    changes none of them, and moves no pinned node, is free. Rigid bodies are not moved, so a
+    plate held only by an unsupported rigid body passes. Needs ``mbs.Assemble()`` first."""
+    bodies = [b for b in mbs.sys.get(_BODIES_KEY, []) if b.mbs is mbs]
+    if not bodies or not mbs.systemIsConsistent:
+        return
+    from .input_checks import describe_motion, free_motions, rigid_body_motions
+    sd, cur = mbs.systemData, exu.ConfigurationType.Current
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(mbs, settings)
+    n2, n1 = solver.GetODE2size(), solver.GetODE1size()
+    q_saved = np.array(sd.GetODE2Coordinates(cur), float)
+
+    def ae(q):
+        sd.SetODE2Coordinates(list(q), configuration=cur)
+        solver.ComputeAlgebraicEquations(mbs, False)
+        return np.array(solver.GetSystemResidual(), float)[n2 + n1:]
+
+    columns, pinned_rows, frames = [], [], []
+    try:
+        for b in bodies:
+            V, c, L = rigid_body_motions(b.mesh, b.q_ref + b.full_displacement(q_saved[b.ode2_indices()]))
+            frames.append((c, L))
+            idx = b.ode2_indices()
+            held = np.setdiff1d(np.arange(b.mesh.n_coordinates), b.active)      # pinned (eliminated) coordinates
+            pinned_rows.append(V[held])
+            eps = 1e-6 * L
+            for j in range(6):
+                dq = np.zeros(n2)
+                dq[idx] = eps * V[b.active, j]
+                columns.append((ae(q_saved + dq) - ae(q_saved - dq)) / (2 * eps))
+    finally:
+        sd.SetODE2Coordinates(list(q_saved), configuration=cur)
+    G = np.column_stack(columns) if columns else np.zeros((0, 6 * len(bodies)))
+    P = np.zeros((sum(len(r) for r in pinned_rows), 6 * len(bodies)))
+    row = 0
+    for i, r in enumerate(pinned_rows):
+        P[row:row + len(r), 6 * i:6 * i + 6] = r
+        row += len(r)
+    modes = free_motions(np.vstack([G, P]))
+    if not modes.shape[1]:
+        return
+    words = []
+    for a in modes.T:
+        parts = [f"plate body {i} (object {bodies[i].object_number}): "
+                 f"{describe_motion(a[6 * i:6 * i + 6], *frames[i])}"
+                 for i in range(len(bodies)) if np.abs(a[6 * i:6 * i + 6]).max() > 1e-8 * np.abs(a).max()]
+        words.append(" with ".join(parts))
+    raise ValueError(f"SolveStatic: {modes.shape[1]} rigid-body motion(s) are held by no support: "
+                     f"{'; '.join(words)}. A static solution needs supports that hold every rigid motion "
+                     "(fix_coordinates, add_clamp, add_hinge, joints, pinned=); solve_static(..., "
+                     "check_supports=False) skips this check")

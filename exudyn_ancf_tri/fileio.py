@@ -19,7 +19,7 @@ import numpy as np
 
 from .elements import element as element_type
 from .material import to_voigt
-from .mesh import Mesh, coincident_pairs, map_reference
+from .mesh import Mesh, _check_cells, coincident_pairs, map_reference
 from .results import atomic_path, write_text
 
 
@@ -49,6 +49,8 @@ def read_mesh(path, element, thickness, *, reference=None, uv=None, faceted: boo
     wanted = ("triangle", "triangle6") if etype.cell == "triangle" else ("quad", "quad8", "quad9")
     nc = etype.n_corners()
     found = [c for c in m.cells if c.type in wanted]
+    if found:                                                    # a mixed file: split its quads, or refuse
+        found = found + _split_quads(m.cells, etype, path)
     if not found:
         raise ValueError(f"{path}: no {' or '.join(wanted)} cells (found {sorted({c.type for c in m.cells})})")
     all_points = np.asarray(m.points, float)
@@ -58,6 +60,14 @@ def read_mesh(path, element, thickness, *, reference=None, uv=None, faceted: boo
     used, cells = np.unique(cells, return_inverse=True)
     cells = cells.reshape(-1, nc)
     points = all_points[used]
+    bad = np.flatnonzero(~np.all(np.isfinite(points), axis=1))
+    if bad.size:
+        raise ValueError(f"{path}: point(s) {used[bad[:10]].tolist()} (file numbering) have non-finite "
+                         f"coordinates, e.g. {all_points[used[bad[0]]].tolist()}")
+    try:
+        _check_cells(cells, nc, len(points), etype.name)              # duplicates, repeated nodes
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc} (file cells in the order {[c.type for c in found]})") from None
     _check_manifold(cells, path)
     if uv is not None:
         if reference is not None:
@@ -91,6 +101,30 @@ def read_mesh(path, element, thickness, *, reference=None, uv=None, faceted: boo
     if "midside" in etype.node_roles and all(c.type == "triangle6" for c in found):
         _use_file_midside_nodes(mesh, np.vstack([c.data for c in found]).astype(np.int64), all_points, used)
     return mesh
+
+
+def _split_quads(cells, etype, path) -> list:
+    """Cells of the other shape in a mixed file: for a triangle element, 4-node quads become two
+    triangles each (corners 0-1-2 and 0-2-3, same orientation), with a warning that says so; for
+    the quad element, triangles are an error. Higher-order cells of the other shape: an error."""
+    import warnings
+    import meshio
+    tri = etype.cell == "triangle"
+    other = [c for c in cells if c.type in (("quad", "quad8", "quad9") if tri else ("triangle", "triangle6"))]
+    if not other:
+        return []
+    kinds = sorted({c.type for c in other})
+    n = sum(len(c.data) for c in other)
+    if not tri:
+        raise ValueError(f"{path}: the file mixes {n} {'/'.join(kinds)} cells with the quads; the {etype.name} "
+                         "element takes quadrilaterals only (mesh the surface with quads, or use a triangle element)")
+    if kinds != ["quad"]:
+        raise ValueError(f"{path}: the file mixes {n} {'/'.join(kinds)} cells with the triangles; only 4-node quads "
+                         "can be split into triangles (mesh the surface with triangles only)")
+    warnings.warn(f"{path}: the file mixes {n} quad cells with the triangles; each quad is split into two "
+                  f"triangles (corners 0-1-2 and 0-2-3), {2 * n} triangles added", stacklevel=3)
+    data = np.vstack([c.data for c in other]).astype(np.int64)
+    return [meshio.CellBlock("triangle", np.vstack([data[:, [0, 1, 2]], data[:, [0, 2, 3]]]))]
 
 
 def _use_file_midside_nodes(mesh: Mesh, cells6: np.ndarray, points: np.ndarray, used: np.ndarray) -> None:

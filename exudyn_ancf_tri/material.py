@@ -27,11 +27,18 @@ def check_positive(**values) -> None:
             raise ValueError(f"{name} must be positive and finite, got {v!r}")
 
 
+#: Poisson ratio from which the 3D law warns (volumetric locking; (1-nu)^2/(1-2nu) = 3.0 at 0.45)
+NEARLY_INCOMPRESSIBLE = 0.45
+
+
 @dataclass(frozen=True)
 class SaintVenantKirchhoff:
     """Saint Venant-Kirchhoff law S = lambda tr(E) I + 2 mu E.
 
     youngs_modulus E [Pa] > 0, poisson_ratio nu in (-1, 0.5), density rho [kg/m^3] > 0.
+    nu >= :data:`NEARLY_INCOMPRESSIBLE` warns: this 3D law locks volumetrically in the thin
+    direction of a shell (bending up to (1-nu)^2/(1-2nu) times too stiff: 125 at nu = 0.499);
+    PlaneStressCorrectedSVK does not.
     """
     youngs_modulus: float
     poisson_ratio: float
@@ -42,6 +49,16 @@ class SaintVenantKirchhoff:
         nu = self.poisson_ratio
         if not (np.isfinite(nu) and -1.0 < nu < 0.5):
             raise ValueError(f"poisson_ratio must lie in (-1, 0.5), got {nu!r}")
+        if type(self) is SaintVenantKirchhoff and nu >= NEARLY_INCOMPRESSIBLE:
+            import warnings
+            from .input_checks import poisson_stiffening, poisson_strip_ratio
+            w_svk, w_corr = poisson_strip_ratio(nu)
+            warnings.warn(f"poisson_ratio {nu!r} is nearly incompressible for the 3D SaintVenantKirchhoff law "
+                          f"(lambda/mu = {2 * nu / (1 - 2 * nu):.3g}): shells lock volumetrically through the "
+                          f"thickness, bending {1 / w_svk:.2f} times too stiff on the cantilever strip of "
+                          f"validation/locking.py (w/w_beam {w_svk:.2f}) and up to (1-nu)^2/(1-2nu) = "
+                          f"{poisson_stiffening(nu):.3g} times where the thickness strain is held; use "
+                          f"PlaneStressCorrectedSVK(E, nu, rho) (w/w_beam {w_corr:.2f})", stacklevel=3)
 
     @property
     def lame(self) -> tuple[float, float]:

@@ -184,7 +184,11 @@ class Mesh:
         pts = _check_points(points)
         nc = etype.n_corners()
         cells = _check_cells(cells, nc, len(pts), etype.name)
-        W = np.broadcast_to(np.asarray(thickness, float), (len(cells),)).copy()
+        W = np.asarray(thickness, float)
+        if W.ndim > 1 or W.ndim == 1 and len(W) not in (1, len(cells)):
+            raise ValueError(f"thickness must be a scalar or one value per element, shape ({len(cells)},); "
+                             f"got shape {W.shape}")
+        W = np.broadcast_to(W, (len(cells),)).copy()
         bad = np.flatnonzero(~np.isfinite(W) | (W <= 0))
         if bad.size:
             raise ValueError(f"thickness must be positive; element(s) {bad[:10].tolist()} "
@@ -251,6 +255,13 @@ def _check_cells(cells, n_corners, n_points, name) -> np.ndarray:
     rep = np.flatnonzero([len(set(row)) < n_corners for row in c])
     if rep.size:
         raise ValueError(f"element(s) {rep[:10].tolist()} repeat a node: {c[rep[0]].tolist()}")
+    _, inverse, counts = np.unique(np.sort(c, axis=1), axis=0, return_inverse=True, return_counts=True)
+    inverse = np.ravel(inverse)
+    if np.any(counts > 1):
+        group = np.flatnonzero(counts[inverse] > 1)                 # every element with a copy
+        same = np.flatnonzero(inverse == inverse[group[0]])         # the first set of copies
+        raise ValueError(f"element(s) {same.tolist()} are duplicates: the same nodes {np.sort(c[same[0]]).tolist()} "
+                         f"({len(group)} elements in {int(np.sum(counts > 1))} duplicated groups); remove the copies")
     unused = np.setdiff1d(np.arange(n_points), c.ravel())
     if unused.size:
         raise ValueError(f"node(s) {unused[:10].tolist()} are not referenced by any element")

@@ -8,7 +8,17 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse.linalg as spla
 
+from .input_checks import free_motions, rigid_body_motions, unsupported_message
 from .kernels import MeshKernels
+
+
+def check_supported(mesh, fixed, q=None) -> None:
+    """Raise ValueError naming the rigid-body motions that the ``fixed`` coordinates leave free
+    (the stiffness is singular then: no unique static solution)."""
+    V, c, L = rigid_body_motions(mesh, q)
+    modes = free_motions(V[np.asarray(fixed, int)])
+    if modes.shape[1]:
+        raise ValueError(unsupported_message("the mesh with these fixed coordinates", modes, c, L))
 
 
 def solve_static(kernels: MeshKernels, q_start, fixed, load=None, *, tol: float = 1e-10,
@@ -25,6 +35,7 @@ def solve_static(kernels: MeshKernels, q_start, fixed, load=None, *, tol: float 
     """
     q = np.array(q_start, float)
     n = kernels.n
+    check_supported(kernels.mesh, fixed, q)
     free = np.setdiff1d(np.arange(n), np.asarray(fixed, int))
     f = np.zeros(n) if load is None else np.asarray(load, float)
     its = 0
@@ -61,6 +72,7 @@ def solve_linear(kernels: MeshKernels, fixed, load, q_ref=None) -> np.ndarray:
     q_ref = kernels.mesh.q0 if q_ref is None else np.asarray(q_ref, float)
     K = kernels.tangent_stiffness(q_ref)
     n = K.shape[0]
+    check_supported(kernels.mesh, fixed, q_ref)
     free = np.setdiff1d(np.arange(n), np.asarray(fixed, int))
     f = np.asarray(load, float)
     lu = spla.splu(K[free][:, free].tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
