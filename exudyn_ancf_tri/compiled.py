@@ -94,7 +94,8 @@ def _element(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
 
     x (A, 3), F (3, 3), Bt/D (6, 3A), SG (3, A), kg (A, A): work buffers.
     C (6, 6) Voigt tangent; (Cw, Cv, Cc) its nonzeros (row, column, value).
-    Returns (points with det F <= 0 or non-finite, the first such point, its det F).
+    Returns (points with det F <= 0 or non-finite, the first such point, its det F, the
+    element's strain energy sum_q dV E_v . C E_v / 2 [J]: free here, S = C E_v is at hand).
     """
     nQ, nA = G.shape[1], G.shape[3]
     m = 3 * nA
@@ -113,7 +114,7 @@ def _element(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
             ka = kg[a, a:]
             for b in range(nA - a):
                 ka[b] = 0.0
-    nbad, first, det_first = 0, -1, 0.0
+    nbad, first, det_first, energy = 0, -1, 0.0, 0.0
     for q in range(nQ):
         g = G[e, q]                                            # (3, A): G_a^T
         w = dV[e, q]
@@ -177,6 +178,7 @@ def _element(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
         s3 *= w
         s4 *= w
         s5 *= w
+        energy += 0.5 * (e0 * s0 + e1 * s1 + e2 * s2 + e3 * s3 + e4 * s4 + e5 * s5)
         # force: f_a -= (F S dV) G_a, along A for the three components at once
         p00 = F[0, 0] * s0 + F[0, 1] * s5 + F[0, 2] * s4
         p01 = F[0, 0] * s5 + F[0, 1] * s1 + F[0, 2] * s3
@@ -248,7 +250,7 @@ def _element(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
             for b in range(a, nA):
                 for i in range(3):
                     Ke[3 * a + i, 3 * b + i] += kg[a, b]
-    return nbad, first, det_first
+    return nbad, first, det_first, energy
 
 
 @_njit()
@@ -270,7 +272,7 @@ def _scatter_element(e, dofs, csr_map, fe, Ke, tangent, force, data):
 
 @_njit(parallel=True)
 def _pass_coloured(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, order, colour_ptr, nchunk,
-                   csr_map, force, data, nbad, first, det_first,
+                   csr_map, force, data, nbad, first, det_first, energy,
                    x, F, Bt, D, SG, kg, fe, Ke):
     """All elements, one colour at a time; within a colour, nchunk chunks (taken by the threads
     as they come) each scatter straight into force (n,) / data (nnz,): no two elements of a
@@ -281,7 +283,7 @@ def _pass_coloured(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, order, colo
         for t in prange(nc):
             for k in range(lo + (hi - lo) * t // nc, lo + (hi - lo) * (t + 1) // nc):
                 e = order[k]
-                nbad[e], first[e], det_first[e] = _element(
+                nbad[e], first[e], det_first[e], energy[e] = _element(
                     e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
                     x[t], F[t], Bt[t], D[t], SG[t], kg[t], fe[t], Ke[t])
                 _scatter_element(e, dofs, csr_map, fe[t], Ke[t], tangent, force, data)
@@ -289,14 +291,14 @@ def _pass_coloured(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, order, colo
 
 @_njit(parallel=True)
 def _pass_serial(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, nchunk,
-                 csr_map, force, data, nbad, first, det_first,
+                 csr_map, force, data, nbad, first, det_first, energy,
                  x, F, Bt, D, SG, kg, fe_all, Ke_all):
     """Element vectors/matrices of all elements in parallel (nchunk chunks) into fe_all (E, 3, A)
     and Ke_all (E, 3A, 3A) (or (1, 1, 1) without tangent), then one serial scatter."""
     nE = dofs.shape[0]
     for t in prange(nchunk):
         for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
-            nbad[e], first[e], det_first[e] = _element(
+            nbad[e], first[e], det_first[e], energy[e] = _element(
                 e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
                 x[t], F[t], Bt[t], D[t], SG[t], kg[t], fe_all[e], Ke_all[e if tangent else 0])
     for e in range(nE):
@@ -473,6 +475,9 @@ class _Plan:
         self.first = np.zeros(self.nE, np.int64)
         self.det = np.zeros(self.nE)
         self.energy_ok = None                                      # decided on first energy call
+        self.energy_e = np.zeros(self.nE)                          # per-element energy of the last pass
+        self.last_u = np.full(self.n, np.nan)                      # displacement of the last force pass ...
+        self.last_energy = np.nan                                  # ... and its strain energy [J]
 
     def run(self, kern: MeshKernels, u: np.ndarray, tangent: bool, scatter: str, out=None):
         """Force (n,) and csr data (nnz,) (empty without ``tangent``) at the displacement u.
@@ -497,19 +502,25 @@ class _Plan:
             if self.Ke_all is None or (tangent and self.Ke_all.shape != shape):
                 self.Ke_all = np.empty(shape)
         previous = numba.set_parallel_chunksize(1)            # threads take chunks as they come
+        self.last_u[0], energy = np.nan, 0.0                  # invalid until this pass completes
         try:
             for part, pk in zip(self.parts, (kern, kern._shear)):
                 args = (u, self.dofs, part.G, part.F0, part.dV, part.flat, part.C, part.Cw, part.Cv, part.Cc,
                         tangent)
-                out = (self.csr_map, force, data, self.nbad, self.first, self.det)
+                out = (self.csr_map, force, data, self.nbad, self.first, self.det, self.energy_e)
                 if scatter == "colour":
                     _pass_coloured(*args, self.order, self.colour_ptr, nchunk, *out, *self.work, self.fe, self.Ke)
                 else:
                     _pass_serial(*args, nchunk, *out, *self.work, self.fe_all, self.Ke_all)
                 if self.nbad.any():
                     _raise_inversion(pk, u, self.nbad, self.first, self.det)
+                energy += float(self.energy_e.sum())
         finally:
             numba.set_parallel_chunksize(previous)
+        # the energy sensor at a converged step asks at the state of the step's last residual:
+        # it takes this pass's energy instead of a pass of its own (Plan.energy)
+        self.last_u[:] = u
+        self.last_energy = energy
         return force, data
 
 
@@ -527,6 +538,8 @@ class _Plan:
             self.energy_x = np.zeros((nchunk, self.nA, 3))
         if not self.energy_ok:
             return None
+        if np.array_equal(u, self.last_u):                  # the last force pass was at this state
+            return self.last_energy
         total = 0.0
         for part, pk in zip(self.parts, (kern, kern._shear)):
             _energy_pass(u, self.dofs, part.G, part.F0, part.dV, part.flat, part.C,

@@ -178,3 +178,31 @@ def test_clamp_connector_allocations_are_as_accounted(monkeypatch, capfd):
     _run_counted(mbs, body, end_time=0.03)
     out = capfd.readouterr()
     assert "memory allocations" not in out.out + out.err
+
+
+@needs_numba
+@pytest.mark.parametrize("shear", [False, True])
+def test_energy_after_a_force_pass_comes_from_that_pass(monkeypatch, shear):
+    """The force pass sums the strain energy on the way (S = C E_v is at hand): the energy
+    sensor at the state of the last force call takes it (no pass of its own) and equals the
+    numpy path's energy; at any other state the energy pass runs."""
+    mesh = plate("FNMC", 1.0, 1.0, 0.1, nm=2)
+    law = PlaneStressCorrectedSVK(2.1e6, 0.3, 7860)
+    rule = triangle_prism_rule(1, 2) if shear else None
+    kc = MeshKernels(mesh, law, shear_rule=rule, backend="compiled")
+    kn = MeshKernels(mesh, law, shear_rule=rule, backend="numpy")
+    rng = np.random.default_rng(3)
+    u1, u2 = (1e-3 * rng.standard_normal(mesh.n_coordinates) for _ in range(2))
+    reference = kc.strain_energy(u=u1)                           # energy pass (no force pass yet)
+    assert abs(reference - kn.strain_energy(u=u1)) < 1e-12 * reference
+    kc.elastic_force(u=u1)
+    calls = []
+    real = compiled._energy_pass
+    monkeypatch.setattr(compiled, "_energy_pass", lambda *a: (calls.append(1), real(*a))[1])
+    U1 = kc.strain_energy(u=u1)
+    assert calls == [] and abs(U1 - reference) < 1e-12 * reference
+    U2 = kc.strain_energy(u=u2)                                  # another state: a pass of its own
+    assert calls and abs(U2 - kn.strain_energy(u=u2)) < 1e-12 * U2
+    kc.force_and_tangent(u=u2)                                   # the tangent pass counts as well
+    calls.clear()
+    assert kc.strain_energy(u=u2) == pytest.approx(U2, rel=1e-12) and calls == []
