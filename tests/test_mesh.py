@@ -2,7 +2,6 @@
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri.kernels import det3
 from exudyn_ancf_tri import (Mesh, MeshKernels, cylindrical_panel, plate, rectangle_triangulation,
                              spherical_cap, twisted_plate)
 
@@ -40,15 +39,11 @@ def test_coordinate_layout():
                          ids=["cylinder", "twisted", "sphere"])
 @pytest.mark.parametrize("name", ["FNMC", "TN1", "TN2", "SNQ", "RECT"])
 def test_curved_reference_is_stress_free(surface, name, steel):
-    """Sec. 7.2: only the reference coordinates change; J = Je J0^-1 makes it stress free."""
+    """Sec. 7.2: only the reference coordinates change. (Strain, force and energy at q = q0 are
+    zero by construction, u = q - q0, whatever the reference: not asserted here. What can be
+    wrong, the reference inside the elements and its tangents, is tests/test_generators.py.)"""
     mesh = plate(name, 1.0, 1.0, 0.05, nm=2, pattern="symmetric", reference=surface)
-    kern = MeshKernels(mesh, steel)
-    F = kern.deformation_gradient(mesh.q0)
-    # F = dr/dX in the local shell frame (t1, t2, n): a rotation at the stress-free reference
-    np.testing.assert_allclose(F.swapaxes(-1, -2) @ F, np.broadcast_to(np.eye(3), F.shape), atol=1e-12)
-    np.testing.assert_allclose(det3(F), 1.0, atol=1e-12)
-    assert np.abs(kern.elastic_force(mesh.q0)).max() < 1e-6      # N, with E = 2.1e9
-    # and the shell really is curved: positions follow the map at the nodes
+    # the shell really is curved: positions follow the map at the nodes
     X, _, _ = surface(mesh.straight[:, :2])
     np.testing.assert_allclose(mesh.positions(mesh.q0), X, atol=1e-15)
 
@@ -171,4 +166,5 @@ def test_tube_is_closed_by_ties_and_stress_free(name, steel):
         np.testing.assert_allclose(mesh.q0[mesh.node_coordinates(a)], mesh.q0[mesh.node_coordinates(b)], atol=1e-15)
     r = np.hypot(*mesh.positions(mesh.q0)[:, [0, 2]].T)
     np.testing.assert_allclose(r, 0.05, rtol=1e-12)
-    assert MeshKernels(mesh, steel).strain_energy(mesh.q0) < 1e-20
+    # (zero strain energy at q0 holds by construction; the reference between the nodes:
+    # tests/test_generators.py::test_tube_reference_follows_the_cylinder)
