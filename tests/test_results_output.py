@@ -133,7 +133,7 @@ def test_sensors_give_surface_stress_von_mises_and_resultants():
         body.add_strain_sensor(p, chi=2.0)
 
 
-def _two_plates_and_a_link(nm=1):
+def _two_plates_and_a_link(nm=1, **rigid):
     """Two Sec. 9.1 plates hinged to ground side by side and a free-falling rigid brick."""
     import exudyn as exu
     import exudyn.graphics as graphics
@@ -150,7 +150,7 @@ def _two_plates_and_a_link(nm=1):
         bodies.append(body)
     link = mbs.CreateRigidBody(inertia=InertiaCuboid(density=7860.0, sideLengths=[0.1, 0.05, 0.01]),
                                referencePosition=[-0.2, 0.0, 0.0], gravity=[0, 0, -9.81],
-                               graphicsDataList=[graphics.Brick(size=[0.1, 0.05, 0.01])])
+                               graphicsDataList=[graphics.Brick(size=[0.1, 0.05, 0.01])], **rigid)
     return mbs, bodies, link
 
 
@@ -180,3 +180,59 @@ def test_one_series_for_all_bodies_of_a_model(tmp_path):
     drop = brick0.points[:, 2] - brick.points[:, 2]
     assert np.allclose(drop, 0.5 * 9.81 * T**2, rtol=1e-3)            # free fall, rigidly moved
     assert np.allclose(brick.points[:, :2], brick0.points[:, :2], atol=1e-12)
+
+
+def test_modes_of_a_cantilever_match_euler_bernoulli_and_the_dense_route(tmp_path):
+    import meshio
+    import scipy.linalg as sl
+
+    from exudyn_ancf_tri.modes import plate_modes
+    exu, mbs, body, mesh, tip, *_ = _exudyn_cantilever(nm=8)
+    mbs.Assemble()
+    modes = plate_modes(mbs, 4)
+    EI, rhoA = E_MOD * I_AREA, 7860.0 * B * H
+    f_eb = [beta**2 / (2 * np.pi) * np.sqrt(EI / (rhoA * L**4)) for beta in (1.87510407, 4.69409113)]
+    bending = [f for f, d in zip(modes.frequencies, modes.displacements[0]) if np.abs(d[..., 2]).max() > 0.9]
+    assert bending[:2] == pytest.approx(f_eb, rel=0.01)                 # 8.35 Hz, 52.3 Hz
+    clamp = clamped_coordinates(mesh, nodes_where(mesh, lambda p: np.abs(p[:, 0]) < 1e-9))
+    free = np.setdiff1d(np.arange(mesh.n_coordinates), clamp)
+    K = body.kernels.tangent_stiffness(mesh.q0).toarray()[np.ix_(free, free)]
+    M = body.mass_matrix.toarray()[np.ix_(free, free)]
+    w2 = sl.eigh(K, M, eigvals_only=True, subset_by_index=[0, 3])
+    assert modes.frequencies == pytest.approx(np.sqrt(w2) / (2 * np.pi), rel=1e-6)
+    d1 = modes.displacements[0][0]                                      # first mode: tip up, unit max
+    x = mesh.positions(mesh.q0)[:mesh.n_corner_nodes, 0]
+    assert np.abs(d1).max() == pytest.approx(1.0) and d1[np.argmax(x), 2] == pytest.approx(1.0, abs=1e-3)
+    assert np.allclose(d1[x < 1e-9], 0.0)                               # clamped edge at rest
+    files = modes.write_vtu(tmp_path)
+    back = meshio.read(files[0])
+    assert len(files) == 4 and np.allclose(back.point_data["displacement"], d1)
+    assert np.allclose(back.cell_data["frequency_hz"][0], modes.frequencies[0])
+
+
+def test_modes_translate_spherical_joints_to_ground_and_refuse_other_constraints():
+    import exudyn as exu
+    import exudyn.graphics  # noqa: F401
+
+    from exudyn_ancf_tri.exudyn_bridge import add_plate
+    from exudyn_ancf_tri.modes import fixed_ode2_coordinates, plate_modes
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=1)
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7860.0))
+    body.add_revolute_support([0, 0, 0], [0, 0.1, 0])
+    mbs.Assemble()
+    fixed = fixed_ode2_coordinates(mbs)
+    expect = [body.ode2_indices()[3 * mesh.offsets[mesh.node_at(p)] + i] for p in ([0, 0, 0], [0, 0.1, 0])
+              for i in range(3)]
+    assert sorted(fixed.tolist()) == sorted(expect)
+    modes = plate_modes(mbs, 2)
+    assert modes.frequencies[0] < 1e-3 * modes.frequencies[1]          # the free swing about the hinge
+    mbs2, bodies, link = _two_plates_and_a_link()
+    mbs2.Assemble()
+    with pytest.raises(ValueError, match=r"body object \d+ \(RigidBody\).*Euler.*RotationRotationVector"):
+        plate_modes(mbs2, 2)
+    mbs3, bodies, link = _two_plates_and_a_link(nodeType=exu.NodeType.RotationRotationVector)
+    bodies[0].add_spherical_joint([0.1, 0, 0], body=link)
+    mbs3.Assemble()
+    with pytest.raises(ValueError, match=r"constraint object \d+ \(JointSpherical"):
+        plate_modes(mbs3, 2)
