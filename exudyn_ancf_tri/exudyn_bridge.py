@@ -467,8 +467,15 @@ class PlateBody:
         which returns the same numbers in a reused buffer)."""
         return self._force_callback(mbs, t, itemNumber, q, q_t).copy()
 
+    def _force_for_exudyn(self, mbs, t, itemNumber, q, q_t) -> memoryview:
+        """The forceUserFunction given to Exudyn: :meth:`_force_callback`'s buffer as a
+        memoryview. Exudyn 1.13.6 reads the returned sequence item by item into a std::vector;
+        from an ndarray each item becomes a numpy scalar, from a memoryview a plain float:
+        measured 0.1 ms less per call at 1356 coordinates (benchmarks/RESULTS.md, main_job)."""
+        return memoryview(self._force_callback(mbs, t, itemNumber, q, q_t))
+
     def _force_callback(self, mbs, t, itemNumber, q, q_t) -> np.ndarray:
-        """The forceUserFunction given to Exudyn. ``q``, ``q_t``: Exudyn's displacements and
+        """The force behind :meth:`_force_for_exudyn`. ``q``, ``q_t``: Exudyn's displacements and
         velocities of the active coordinates (Python lists). Returns a buffer that the next call
         overwrites (Exudyn copies it at once): without damping a call allocates nothing that
         scales with the mesh (list -> buffer by item assignment, the kernel writes into the
@@ -661,7 +668,7 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     body.object_number = mbs.AddObject(ei.ObjectGenericODE2(
         nodeNumbers=node_numbers,
         massMatrix=exu.MatrixContainer(sp.csr_matrix(M)),
-        forceUserFunction=body._force_callback,
+        forceUserFunction=body._force_for_exudyn,
         jacobianUserFunction=body._jacobian,
         visualization=ei.VObjectGenericODE2(triangleMesh=_drawing_triangles(body, pinned_nodes),
                                             color=list(color), showNodes=show_nodes)))
