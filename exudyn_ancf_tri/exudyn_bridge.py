@@ -767,10 +767,11 @@ RENEW_JACOBIAN_AT = 0.25
 def default_settings(end_time: float, step: float, *, spectral_radius: float = 1.0,
                      solver=exu.DynamicSolverType.GeneralizedAlpha, write_period: float | None = None,
                      modified_newton: bool = True, newton_tolerance: float | None = None,
-                     renew_jacobian_at: float = RENEW_JACOBIAN_AT) -> exu.SimulationSettings:
-    """Simulation settings that suit these bodies: sparse linear solver, no solution
-    file, sensors stored every ``write_period`` (default: every step), and this Newton policy
-    for the implicit solvers:
+                     renew_jacobian_at: float = RENEW_JACOBIAN_AT, solution_file: bool | str = True,
+                     solution_period: float | None = None) -> exu.SimulationSettings:
+    """Simulation settings that suit these bodies: sparse linear solver, sensors stored every
+    ``write_period`` (default: every step), Exudyn's solution file for its ``SolutionViewer``
+    (below), and this Newton policy for the implicit solvers:
 
     - modified Newton (``modified_newton``): the jacobian is kept across iterations and steps;
     - it is renewed when an iteration from the third on shrinks the residual by less than a
@@ -788,6 +789,12 @@ def default_settings(end_time: float, step: float, *, spectral_radius: float = 1
     2x starts the step over): the clamped 30 rad/s blade needs 15 % fewer force calls and
     13 % fewer jacobians, the Sec. 9.3 pendulum 10 % fewer force calls, the steel cantilever
     15 % fewer force calls for 25 % more jacobians (the same time), all at unchanged accuracy.
+    Solution file: ``solution_file=True`` (default) writes Exudyn's binary
+    ``solution/coordinatesSolution.sol`` (relative to the working directory; a str names the
+    file, False writes none) every ``solution_period`` [s] (default end_time / 100, at least one
+    step): the system's coordinates, which ``mbs.SolutionViewer()`` replays with each plate's
+    triangle mesh, and :func:`~exudyn_ancf_tri.fileio.animate_solution` turns into a gif.
+
     The tolerance stays Exudyn's: no looser setting kept every case within 1e-4 of the tip's
     range (the blade drifts by 1e-4 at relative 1e-6, the stiff hub blade by 5e-4 at 1e-4), and
     a test on the Newton correction instead of the residual (Exudyn's ``residualMode = 1``)
@@ -809,8 +816,17 @@ def default_settings(end_time: float, step: float, *, spectral_radius: float = 1
     s.timeIntegration.solverType = solver
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     s.staticSolver.verboseMode = 0
-    s.solution.file.write = False
     s.solution.sensors.writePeriod = write_period or step
+    # Exudyn's solution file (replayed by mbs.SolutionViewer(), or fileio.animate_solution): binary,
+    # coordinates only (no velocities/accelerations), about 100 frames per run
+    s.solution.file.write = bool(solution_file)
+    if solution_file:
+        if isinstance(solution_file, str):
+            s.solution.file.name = solution_file
+        s.solution.file.binary = True
+        s.solution.file.export.velocities = False
+        s.solution.file.export.accelerations = False
+        s.solution.file.writePeriod = float(solution_period or max(step, end_time / 100))
     return s
 
 

@@ -236,3 +236,28 @@ def test_modes_translate_spherical_joints_to_ground_and_refuse_other_constraints
     mbs3.Assemble()
     with pytest.raises(ValueError, match=r"constraint object \d+ \(JointSpherical"):
         plate_modes(mbs3, 2)
+
+
+def test_default_settings_write_a_solution_file_that_replays_the_plates(tmp_path):
+    import exudyn as exu
+    from exudyn.utilities import LoadSolutionFile, SetSolutionState
+
+    from exudyn_ancf_tri.exudyn_bridge import default_settings, solve_dynamic
+    mbs, bodies, link = _two_plates_and_a_link()
+    mbs.Assemble()
+    assert not default_settings(0.01, 1e-3, solution_file=False).solution.file.write
+    settings = default_settings(0.02, 1e-3, solution_file=str(tmp_path / "run.sol"))
+    assert settings.solution.file.write and settings.solution.file.writePeriod == pytest.approx(1e-3)
+    assert default_settings(1.0, 1e-3).solution.file.writePeriod == pytest.approx(0.01)   # ~100 frames
+    assert solve_dynamic(mbs, settings)
+    sol = LoadSolutionFile(str(tmp_path / "run.sol"), verbose=False)
+    assert sol["nRows"] == 21 and sol["data"][-1, 0] == pytest.approx(0.02)
+    vis = exu.ConfigurationType.Visualization
+    SetSolutionState(mbs, sol, sol["nRows"] - 1, vis)                # what SolutionViewer does per frame
+    for body in bodies:
+        q = body.coordinates()
+        assert np.allclose(body.coordinates(vis), q, rtol=0, atol=1e-12)
+        assert np.abs(q - body.mesh.q0).max() > 1e-6                    # it moved
+        k = body.mesh.n_corner_nodes - 1                                # a drawn corner node
+        drawn = mbs.GetNodeOutput(body.point_nodes[k], exu.OutputVariableType.Position, configuration=vis)
+        assert np.allclose(drawn, body.mesh.positions(q)[k], atol=1e-12)
