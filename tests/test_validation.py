@@ -1,5 +1,4 @@
-"""Every validation study in --quick mode checks one physical number; the notebooks execute headless."""
-import json
+"""Every validation study in --quick mode checks one physical number (the notebooks: tests/test_notebooks.py)."""
 import sys
 from pathlib import Path
 
@@ -132,24 +131,6 @@ def test_report_is_generated_from_summaries(results, tmp_path):
     assert text.count("\n## ") == len(report.STUDIES)
 
 
-@pytest.mark.parametrize("study", ["rigid_body_motion", "patch_test", "convergence", "continuity",
-                                   "quasi_periodic", "shell_geometry", "sze_cantilever", "sze_annular",
-                                   "sze_pullout", "locking", "closed_shells", "rotating_blade",
-                                   "obstacle_course"])
-def test_notebook_executes_headless(study, results, monkeypatch):
-    """Run the notebook's code cells in order (quick mode; the stored cases are reused)."""
-    nb = json.loads((VALIDATION / f"{study}.ipynb").read_text())
-    monkeypatch.setenv("VALIDATION_QUICK", "1")
-    monkeypatch.setenv("VALIDATION_RESULTS", str(results / study))
-    monkeypatch.setenv("MPLBACKEND", "Agg")
-    monkeypatch.chdir(VALIDATION)
-    ns = {"__name__": "notebook"}
-    for cell in nb["cells"]:
-        if cell["cell_type"] == "code":
-            exec(compile("".join(cell["source"]), f"{study}.ipynb", "exec"), ns)
-    assert ns["summary"]["study"] == study
-
-
 def test_interrupted_study_resumes_without_recomputing(results):
     """Finished cases are kept: delete one, rerun, only that one is computed again."""
     import rigid_body_motion
@@ -175,3 +156,10 @@ def test_dask_scheduler_runs_the_same_code_path(tmp_path):
         params = dict(model="rigid", length=0.1, width=0.1, thickness=0.01, end_time=0.01, step=1e-3)
         res = _study.run_cases(args, {"rigid": params}, _study.run_pendulum_case, _study.CaseStore(tmp_path))
     assert len(res["rigid"]["t"]) == 11 and (tmp_path / "cases" / "rigid.json").exists()
+
+
+def test_committed_report_is_what_report_py_renders():
+    """validation/REPORT.md is report.py's rendering of the committed results (no hand edits,
+    no stale numbers): rerun `python validation/report.py` after a study."""
+    import report
+    assert report.render() == (VALIDATION / "REPORT.md").read_text()
