@@ -142,20 +142,47 @@ def free_motions(G: np.ndarray, tol: float = 1e-6) -> np.ndarray:
         return np.eye(G.shape[1])
     _, s, Vt = np.linalg.svd(G, full_matrices=True)
     s = np.r_[s, np.zeros(G.shape[1] - len(s))]
-    return Vt[s <= tol].T
+    return canonical_motions(Vt[s <= tol].T) if G.shape[1] == 6 else Vt[s <= tol].T
+
+
+def canonical_motions(N: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+    """A readable basis (6, k) of the span of the rigid motions N (6, k) (translation t, scaled
+    rotation w): reduced column echelon form on the rows (w, t), so that rotations come first with
+    the translations that the pure translations of the span can remove removed, then the pure
+    translations along the coordinate axes where the span allows (span{x, y}: x and y)."""
+    M = np.vstack([N[3:], N[:3]]).T.copy()                # (k, 6): rows are motions, columns w then t
+    row = 0
+    for col in range(6):
+        if row == len(M):
+            break
+        i = row + int(np.argmax(np.abs(M[row:, col])))
+        if abs(M[i, col]) <= tol:
+            continue
+        M[[row, i]] = M[[i, row]]
+        M[row] /= M[row, col]
+        others = np.arange(len(M)) != row
+        M[others] -= np.outer(M[others, col], M[row])
+        row += 1
+    M[np.abs(M) < tol] = 0.0
+    return np.vstack([M[:, 3:].T, M[:, :3].T])
 
 
 def describe_motion(a: np.ndarray, c, L: float) -> str:
     """Words for the rigid motion with coefficients a (6,) on :func:`rigid_body_motions`' columns."""
-    a = np.asarray(a, float) / np.abs(a).max()
+    a = np.asarray(a, float)
+    a = a / a[np.argmax(np.abs(a))]                # largest coefficient +1: a sign-free description
     t, w = a[:3], a[3:] / L
+    if np.linalg.norm(w) * L >= 1e-8:               # a rotation: its axis' largest component positive
+        s = np.sign(w[np.argmax(np.abs(w))])
+        t, w = t * s, w * s
     if np.linalg.norm(w) * L < 1e-8:
         d = t / np.linalg.norm(t)
-        return f"translation along {np.round(d, 3).tolist()}"
+        return f"translation along {(np.round(d, 3) + 0.0).tolist()}"
     # r -> t + w x (r - c): the axis through p with w x (p - c) = -t (the point nearest c)
     p = np.asarray(c, float) + np.cross(w, t) / (w @ w)
     along = t @ w / np.linalg.norm(w)
-    s = f"rotation about the axis {np.round(w / np.linalg.norm(w), 3).tolist()} through {np.round(p, 6).tolist()}"
+    s = (f"rotation about the axis {(np.round(w / np.linalg.norm(w), 3) + 0.0).tolist()} "
+         f"through {(np.round(p, 6) + 0.0).tolist()}")
     return s + (" (with a slide along it)" if abs(along) > 1e-8 else "")
 
 
