@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import exudyn as exu
 import exudyn.itemInterface as ei
@@ -757,6 +758,52 @@ def add_vtu_output(mbs, folder, name: str = "model", period: float = 0.0, bodies
     mbs.sys.setdefault("exudyn_ancf_tri_series", []).append(series)
     return mbs.AddSensor(ei.SensorUserFunction(sensorNumbers=[], factors=[], sensorUserFunction=frame,
                                                storeInternal=True, writeToFile=False))
+
+
+def model_parts(mbs, configuration=exu.ConfigurationType.Current, bodies=None, rigid=None,
+                field: str | None = "von_mises_top", component: int = 0, frame_size: float | None = None) -> list:
+    """Picture parts (:mod:`~exudyn_ancf_tri.pictures`) of every plate body (coloured by the nodal
+    ``field``, None: by displacement) and rigid body (its triangle graphics, else its frame) of
+    ``mbs`` in ``configuration``; for :func:`~exudyn_ancf_tri.pictures.render_png` / ``animate``."""
+    from .pictures import mesh_part
+    bodies = plate_bodies(mbs) if bodies is None else list(bodies)
+    rigid = rigid_bodies(mbs) if rigid is None else [int(r) for r in rigid]
+    if frame_size is None:
+        frame_size = 0.1 * max((np.ptp(b.mesh.positions(b.mesh.q0), axis=0).max() for b in bodies), default=1.0)
+    parts = [mesh_part(b.mesh, b.coordinates(configuration), b.kernels if field else None, field or "", component,
+                       label=f"plate {k}") for k, b in enumerate(bodies)]
+    for r in rigid:
+        local, tris, lines = rigid_body_shape(mbs, r, frame_size)
+        x = np.asarray(mbs.GetObjectOutputBody(r, exu.OutputVariableType.Position, [0.0, 0.0, 0.0], configuration))
+        R = np.asarray(mbs.GetObjectOutputBody(r, exu.OutputVariableType.RotationMatrix, [0.0, 0.0, 0.0],
+                                               configuration)).reshape(3, 3)
+        pts = x + local @ R.T
+        parts.append(dict(points=pts, ref=pts, triangles=tris, lines=lines, values=None, label=f"rigid body {r}"))
+    return parts
+
+
+def solution_frames(mbs, solution=None, every: int = 1, **kwargs) -> tuple[np.ndarray, list]:
+    """Times (F,) [s] and picture parts of every ``every``-th row of Exudyn's solution file, as
+    ``mbs.SolutionViewer`` replays it (each row set as the Visualization state; the mbs must be
+    the model that wrote it). solution: a dict of ``exudyn.utilities.LoadSolutionFile``, a file
+    name, or None for the file of the last solve (``mbs.sys['simulationSettings']``). kwargs: as
+    :func:`model_parts`. For :func:`~exudyn_ancf_tri.pictures.animate`."""
+    from exudyn.utilities import LoadSolutionFile, SetSolutionState
+    if solution is None:
+        sims = mbs.sys.get("simulationSettings")
+        if sims is None or not sims.solution.file.write:
+            raise ValueError("solution_frames: no solution file of a previous solve (solution file off?)")
+        name = sims.solution.file.name
+        solution = name if "." in Path(name).name else name + (".sol" if sims.solution.file.binary else ".txt")
+    if isinstance(solution, (str, Path)):
+        solution = LoadSolutionFile(str(solution), verbose=False)
+    vis = exu.ConfigurationType.Visualization
+    rows = range(0, int(solution["nRows"]), max(int(every), 1))
+    frames = []
+    for row in rows:
+        SetSolutionState(mbs, solution, row, vis)
+        frames.append(model_parts(mbs, vis, **kwargs))
+    return np.asarray(solution["data"])[list(rows), 0], frames
 
 
 # ---------------------------------------------------------------- solving

@@ -394,35 +394,19 @@ class ModelSeries:
 
 
 def render_png(path, mesh: Mesh, q, kernels=None, field: str = "pk2_stress", component: int = 0,
-               title: str = "") -> Path:
+               title: str = "", *, scale: float = 1.0, z_scale="auto", others=()) -> Path:
     """A matplotlib picture of configuration ``q`` for docs: the corner-node triangulation in
-    3D, coloured by a nodal field (``field`` from :func:`nodal_fields`, Voigt ``component``
-    0..5 = xx, yy, zz, yz, xz, xy; without ``kernels``: the displacement magnitude)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    nc = mesh.n_corner_nodes
-    x = mesh.positions(q)[:nc]
-    cells = mesh.connectivity[:, :mesh.element.n_corners()]
-    tris = cells if cells.shape[1] == 3 else np.r_[cells[:, [0, 1, 2]], cells[:, [0, 2, 3]]]
-    if kernels is not None:
-        values = nodal_fields(kernels, q)[field][:, component]
-        label = f"{field} [{['xx', 'yy', 'zz', 'yz', 'xz', 'xy'][component]}]"
-    else:
-        values = np.linalg.norm(x - mesh.positions(mesh.q0)[:nc], axis=1)
-        label = "displacement [m]"
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-    fig = plt.figure(figsize=(7, 5.5))
-    ax = fig.add_subplot(projection="3d")
-    faces = Poly3DCollection(x[tris], cmap="viridis", linewidths=0.2, edgecolors="k")
-    faces.set_array(values[tris].mean(axis=1))
-    ax.add_collection3d(faces)
-    lo, hi = x.min(axis=0), x.max(axis=0)
-    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(lo[2], hi[2] + 1e-9))
-    fig.colorbar(faces, ax=ax, shrink=0.6, label=label, pad=0.12)
-    ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", title=title or f"{mesh.element.name}, {mesh.n_elements} elements")
-    ax.set_box_aspect(np.ptp(x, axis=0) + 1e-9 * np.ptp(x).max())
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return Path(path)
+    3D, coloured by a nodal field (``field`` from :func:`nodal_fields`, e.g. ``pk2_stress_top``,
+    ``von_mises_top``, ``bending_moment``; ``component`` of a multi-component one, Voigt 0..5 =
+    xx, yy, zz, yz, xz, xy; without ``kernels``: the displacement magnitude).
+
+    scale: displacement scale factor (said in the title); z_scale: "auto" (the box's z axis
+    drawn stretched by a round factor when the plate is much flatter than wide, said on the
+    axis; tick labels stay true) or a factor; others: more parts (several bodies), e.g.
+    :func:`~exudyn_ancf_tri.pictures.mesh_part` of other meshes or
+    :func:`~exudyn_ancf_tri.exudyn_bridge.model_parts` of a model. See :mod:`exudyn_ancf_tri.pictures`."""
+    from .pictures import mesh_part
+    from .pictures import render_png as render
+    parts = [mesh_part(mesh, q, kernels, field, component)] + list(others)
+    return render(path, parts, title=title or f"{mesh.element.name}, {mesh.n_elements} elements",
+                  scale=scale, z_scale=z_scale)

@@ -261,3 +261,43 @@ def test_default_settings_write_a_solution_file_that_replays_the_plates(tmp_path
         k = body.mesh.n_corner_nodes - 1                                # a drawn corner node
         drawn = mbs.GetNodeOutput(body.point_nodes[k], exu.OutputVariableType.Position, configuration=vis)
         assert np.allclose(drawn, body.mesh.positions(q)[k], atol=1e-12)
+
+
+def test_pictures_stretch_a_flat_z_axis_and_draw_several_bodies(tmp_path):
+    from PIL import Image
+
+    from exudyn_ancf_tri.fileio import render_png
+    from exudyn_ancf_tri.pictures import mesh_part, z_stretch
+    mesh, kern, clamp, tip = _strip(nm=4)
+    u = solve_linear(kern, clamp, _tip_load(mesh, tip, [0, 0, -1.0]))       # tip deflection 0.19 mm
+    pts = mesh.positions(mesh.q0 + u)
+    f = z_stretch(pts)
+    assert f in (1000.0, 2000.0, 5000.0) and f * np.ptp(pts[:, 2]) >= 0.2 * L   # deflection visible
+    assert z_stretch(pts, 1) == 1.0 and z_stretch(np.array([[0, 0, 0], [1, 1, 1.0]])) == 1.0
+    other = plate("TN1", 0.5, 0.1, 0.01, nm=2, origin=(0.0, 0.3, 0.0))
+    png = render_png(tmp_path / "two.png", mesh, mesh.q0 + u, kern, "pk2_stress_top", 0, scale=10.0,
+                     others=[mesh_part(other, other.q0)])
+    with Image.open(png) as im:
+        assert im.format == "PNG" and im.size[0] > 400
+    with pytest.raises(ValueError, match="field must be one of"):
+        render_png(tmp_path / "x.png", mesh, mesh.q0, kern, "sigma")
+
+
+def test_animation_of_a_stored_run_from_exudyns_solution_file(tmp_path):
+    from PIL import Image
+
+    from exudyn_ancf_tri.exudyn_bridge import default_settings, solution_frames, solve_dynamic
+    from exudyn_ancf_tri.pictures import animate
+    mbs, bodies, link = _two_plates_and_a_link()
+    mbs.Assemble()
+    assert solve_dynamic(mbs, default_settings(0.02, 2e-3, solution_file=str(tmp_path / "run.sol")))
+    times, frames = solution_frames(mbs, every=2)                      # the file of the last solve
+    assert len(frames) == 6 and times[-1] == pytest.approx(0.02)
+    assert [len(f) for f in frames] == [3] * 6                          # two plates and the brick
+    drop = frames[0][2]["points"][:, 2] - frames[-1][2]["points"][:, 2]
+    assert np.allclose(drop, 0.5 * 9.81 * 0.02**2, rtol=1e-3)          # the brick as stored, frame by frame
+    gif = animate(tmp_path / "run.gif", frames, times, title="two plates and a brick", dpi=40)
+    with Image.open(gif) as im:
+        assert im.n_frames == 6
+    with pytest.raises(ValueError, match="gif or .mp4"):
+        animate(tmp_path / "run.avi", frames)
