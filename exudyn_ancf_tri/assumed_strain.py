@@ -54,17 +54,40 @@ def _monomials(points: np.ndarray, degree: int) -> np.ndarray:
 class AssumedStrainKernels(MeshKernels):
     """:class:`~exudyn_ancf_tri.kernels.MeshKernels` with the assumed strains above.
 
+    remedy:          a name of :data:`REMEDIES` ("ansz-ams1", ...) instead of the three options;
+                     default: the mesh element's ``assumed_strain`` (variants "FNMC-AS", ...),
+                     for a plain element none (the options below)
     membrane_degree: degree of the assumed membrane strain per element (None: compatible)
     project_shear:   project the transverse shears with the membrane strain
     thickness_tying: E_zz tied at the corner nodes (ANS)
     Other arguments as MeshKernels (``rule``: a triangle rule of in-plane points x two
-    symmetric thickness points, default the element's, Table 2). With neither option the
-    plain element comes back exactly.
+    symmetric thickness points, default the element's, Table 2; ``shear_rule`` must be None:
+    the assumed strains replace it; ``backend`` "auto" or "numpy": numpy only). With no
+    option the plain element comes back exactly. ``MeshKernels(mesh, ...)`` of a variant mesh
+    returns this class.
     """
 
-    def __init__(self, mesh, material, rule=None, *, membrane_degree: int | None = None,
-                 project_shear: bool = False, thickness_tying: bool = False):
+    def __init__(self, mesh, material, rule=None, shear_rule=None, backend=None, *, remedy: str | None = None,
+                 membrane_degree: int | None = None, project_shear: bool = False, thickness_tying: bool = False):
+        explicit = membrane_degree is not None or project_shear or thickness_tying
+        if remedy is None and not explicit:
+            remedy = getattr(mesh.element, "assumed_strain", None)
+        if remedy is not None:
+            if explicit:
+                raise ValueError(f"give either remedy={remedy!r} or membrane_degree / project_shear / "
+                                 "thickness_tying, not both")
+            if remedy not in REMEDIES:
+                raise ValueError(f"unknown remedy {remedy!r}; known: {sorted(REMEDIES)}")
+            opts = REMEDIES[remedy]
+            membrane_degree = opts.get("membrane_degree")
+            project_shear, thickness_tying = opts.get("project_shear", False), opts.get("thickness_tying", False)
+        if shear_rule is not None:
+            raise ValueError("AssumedStrainKernels takes no shear_rule (the assumed strains replace the "
+                             "reduced shear integration); pass shear_rule=None")
+        if backend not in (None, "auto", "numpy"):
+            raise ValueError(f"AssumedStrainKernels runs on numpy only, got backend={backend!r}")
         super().__init__(mesh, material, rule, backend="numpy")
+        self.remedy = remedy
         C = np.asarray(self._law.tangent_voigt(np.zeros((3, 3))), float)
         if C.shape != (6, 6):
             raise TypeError("AssumedStrainKernels needs a law with a constant Voigt tangent (SVK, "
@@ -116,6 +139,7 @@ class AssumedStrainKernels(MeshKernels):
         x = self._element_vectors(self._displacement(q, u))                    # (E, A, 3)
         H = np.einsum("eai,ekaJ->ekiJ", x, self._Gall)                         # (E, K, 3, 3)
         F = self._F0all + H
+        self._check(F[:, :self.dV.shape[1]])                                   # names element and rule point
         RH = self._F0all.swapaxes(-1, -2) @ H
         E = 0.5 * (RH + RH.swapaxes(-1, -2) + H.swapaxes(-1, -2) @ H)
         return F, _voigt_strain(E)
@@ -134,23 +158,65 @@ class AssumedStrainKernels(MeshKernels):
         Ev = self.assumed_strain(q, u=u)
         return float(0.5 * np.einsum("eq,eqi,ij,eqj->", self.dV, Ev, self.C, Ev))
 
-    def _force(self, F, Ev):
-        St = np.einsum("veqk,eqv->ekv", self.M,
-                       (np.einsum("veqk,ekv->eqv", self.M, Ev) @ self.C) * self.dV[..., None])   # (E, K, 6)
+    def _stress_tilde(self, Ev, Edot=None, eta: float = 0.0):
+        """S~ (E, K, 6) = sum_q M[q, k] dV_q S*_q with S* = C E* (+ eta C0 Edot*), Voigt."""
+        Sq = np.einsum("veqk,ekv->eqv", self.M, Ev) @ self.C
+        if Edot is not None:
+            Sq = Sq + eta * (np.einsum("veqk,ekv->eqv", self.M, Edot) @ self.reference_tangent)
+        return np.einsum("veqk,eqv->ekv", self.M, Sq * self.dV[..., None])
+
+    def _force(self, F, Ev, Edot=None, eta: float = 0.0):
+        St = self._stress_tilde(Ev, Edot, eta)                                 # (E, K, 6)
         B = self._B_all(F)
         return -np.einsum("emkv,ekv->em", B, St).reshape(self.nE, self.nA, 3), St, B
 
-    def elastic_force(self, q=None, *, u=None) -> np.ndarray:
-        return self._scatter(self._force(*self._state_all(q, u))[0])
+    def elastic_force(self, q=None, *, u=None, out=None) -> np.ndarray:
+        """Q_s = -dU/dq (n,) [N] of the assumed-strain energy; ``out`` as in MeshKernels."""
+        Q = self._scatter(self._force(*self._state_all(q, u))[0])
+        if out is not None:
+            out[...] = Q
+            return out
+        return Q
 
-    def force_and_tangent(self, q=None, *, u=None) -> tuple[np.ndarray, sp.csr_matrix]:
-        force, St, B = self._force(*self._state_all(q, u))
+    def _tangent(self, force, St, B, Bdot=None, eta: float = 0.0):
+        """(Q, K, D): material B*^T C B* dV, geometric S~ part, viscous eta B*^T C0 Bdot* dV and
+        D = eta B*^T C0 B* dV (Bdot: strain operator of Fdot at all points, or None)."""
         Bs = np.einsum("veqk,emkv->emqv", self.M, B)                           # B* (E, 3A, Q, 6)
         CB = (Bs @ self.C) * self.dV[:, None, :, None]
         Kmat = np.einsum("emqv,enqv->emn", Bs, CB)
         S = _from_voigt_stress(St)                                             # (E, K, 3, 3), dV in
         Kgeo = np.einsum("ekaI,ekIJ,ekbJ->eab", self._Gall, S, self._Gall)
-        return self._scatter(force), self._assemble(Kmat + self._expand(Kgeo))
+        Ke = Kmat + self._expand(Kgeo)
+        if Bdot is None:
+            return self._scatter(force), self._assemble(Ke), None
+        C0B = CB if np.array_equal(self.C, self.reference_tangent) else \
+            (Bs @ self.reference_tangent) * self.dV[:, None, :, None]
+        Bds = np.einsum("veqk,emkv->emqv", self.M, Bdot)
+        Ke = Ke + eta * np.einsum("emqv,enqv->emn", C0B, Bds)
+        return self._scatter(force), self._assemble(Ke), self._assemble(eta * np.einsum("emqv,enqv->emn", Bs, C0B))
+
+    def force_and_tangent(self, q=None, *, u=None) -> tuple[np.ndarray, sp.csr_matrix]:
+        return self._tangent(*self._force(*self._state_all(q, u)))[:2]
+
+    # ------------------------------------------------ Kelvin-Voigt damping on the assumed strains
+    def _rates(self, F, v):
+        """Fdot (E, K, 3, 3) and Edot = sym(F^T Fdot) in Voigt form (E, K, 6) from velocities v (n,)."""
+        Fd = np.einsum("eai,ekaJ->ekiJ", self._element_vectors(v), self._Gall)
+        FtFd = F.swapaxes(-1, -2) @ Fd
+        return Fd, _voigt_strain(0.5 * (FtFd + FtFd.swapaxes(-1, -2)))
+
+    def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
+        """Elastic plus Kelvin-Voigt force with the assumed strain rate Edot* = M Edot (the same
+        fixed map as E*): S* = C E* + eta C0 Edot*, zero for any rigid velocity field."""
+        F, Ev = self._state_all(q, u)
+        return self._scatter(self._force(F, Ev, self._rates(F, v)[1], eta)[0])
+
+    def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float):
+        """(Q, K = -dQ/dq, D = -dQ/dv) of :meth:`viscoelastic_force`, the kernels' fixed pattern."""
+        F, Ev = self._state_all(q, u)
+        Fd, Edot = self._rates(F, v)
+        force, St, B = self._force(F, Ev, Edot, eta)
+        return self._tangent(force, St, B, self._B_all(Fd), eta)
 
 
 #: remedy names for the studies: name -> keyword arguments of AssumedStrainKernels
@@ -165,6 +231,4 @@ REMEDIES = {
 
 def remedy_kernels(mesh, material, name: str, rule=None) -> AssumedStrainKernels:
     """Kernels of a named remedy (:data:`REMEDIES`)."""
-    if name not in REMEDIES:
-        raise ValueError(f"unknown remedy {name!r}; known: {sorted(REMEDIES)}")
-    return AssumedStrainKernels(mesh, material, rule, **REMEDIES[name])
+    return AssumedStrainKernels(mesh, material, rule, remedy=name)

@@ -165,6 +165,14 @@ class MeshKernels:
         Qs = kern.elastic_force(mesh.q0 + dq)       # (n,) [N]
     """
 
+    def __new__(cls, mesh=None, *args, **kwargs):
+        """A mesh of an assumed-strain variant (``mesh.element.assumed_strain``, e.g. "FNMC-AS")
+        gets :class:`~exudyn_ancf_tri.assumed_strain.AssumedStrainKernels` with that remedy."""
+        if cls is MeshKernels and getattr(getattr(mesh, "element", None), "assumed_strain", None):
+            from .assumed_strain import AssumedStrainKernels
+            cls = AssumedStrainKernels
+        return super().__new__(cls)
+
     def __init__(self, mesh: Mesh, material: SaintVenantKirchhoff, rule: Rule | None = None,
                  shear_rule: Rule | None = None, backend: str | None = None):
         if backend is None:

@@ -3,16 +3,19 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import ELEMENTS, SaintVenantKirchhoff
+from exudyn_ancf_tri.elements import VARIANTS
 
 ALL_ELEMENTS = sorted(ELEMENTS)
 TRIANGLES = [n for n in ALL_ELEMENTS if ELEMENTS[n].cell == "triangle"]
+#: the assumed-strain variants ("FNMC-AS", ...; issue 12): the element_name invariants run on them too
+ALL_VARIANTS = sorted(VARIANTS)
 
 # Sec. 9.1 data
 PLATE_91 = dict(length=0.1, width=0.1, thickness=0.01)
 STEEL_91 = dict(youngs_modulus=2.1e9, poisson_ratio=0.27, density=7860.0)
 
 
-@pytest.fixture(params=ALL_ELEMENTS)
+@pytest.fixture(params=ALL_ELEMENTS + ALL_VARIANTS)
 def element_name(request):
     return request.param
 

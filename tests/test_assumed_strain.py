@@ -55,3 +55,109 @@ def test_thickness_tying_unlocks_the_quick_hemisphere():
     import obstacle_course as oc
     r = oc.run_case(dict(benchmark="hemisphere", law="corrected", element="FNMC", n=4, remedy="ansz"))
     assert r["ratio"] == pytest.approx(0.815, rel=0.02)
+
+
+# ---------------------------------------------------------------- selectable: variants and add_plate
+def _curved(element, nm=1):
+    from exudyn_ancf_tri import cylindrical_panel, plate
+    return plate(element, 0.1, 0.1, 0.01, nm=nm, reference=cylindrical_panel(0.2))
+
+
+@pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
+def test_variant_mesh_gets_the_assumed_strain_kernels(element):
+    """MeshKernels of an "-AS" mesh is the remedy "ansz-ams1" on the plain element's mesh, and not the plain one."""
+    from exudyn_ancf_tri.elements import VARIANTS
+    var, plain = _curved(element + "-AS"), _curved(element)
+    assert VARIANTS[element + "-AS"].assumed_strain == "ansz-ams1"
+    kern = MeshKernels(var, MAT)
+    assert isinstance(kern, AssumedStrainKernels) and kern.remedy == "ansz-ams1"
+    u = 1e-3 * np.random.default_rng(2).standard_normal(var.n_coordinates)
+    f = kern.elastic_force(u=u)
+    np.testing.assert_allclose(f, remedy_kernels(plain, MAT, "ansz-ams1").elastic_force(u=u), rtol=0, atol=1e-12 * np.abs(f).max())
+    assert np.abs(f - MeshKernels(plain, MAT).elastic_force(u=u)).max() > 1e-3 * np.abs(f).max()
+    np.testing.assert_array_equal(kern.mass_matrix().toarray(), MeshKernels(plain, MAT).mass_matrix().toarray())
+
+
+def test_refusals_name_the_option():
+    from exudyn_ancf_tri.quadrature import triangle_prism_rule
+    mesh = _curved("FNMC")
+    with pytest.raises(ValueError, match="unknown remedy 'ansz-xx'"):
+        AssumedStrainKernels(mesh, MAT, remedy="ansz-xx")
+    with pytest.raises(ValueError, match="either remedy='ansz'"):
+        AssumedStrainKernels(mesh, MAT, remedy="ansz", membrane_degree=1)
+    with pytest.raises(ValueError, match="no shear_rule"):
+        MeshKernels(_curved("FNMC-AS"), MAT, shear_rule=triangle_prism_rule(1, 2))
+    with pytest.raises(ValueError, match="numpy only"):
+        MeshKernels(_curved("FNMC-AS"), MAT, backend="compiled")
+
+
+def test_kelvin_voigt_on_the_assumed_strain_rate():
+    """eta = 0: the elastic force; rigid velocity field at a rotated state: no viscous force;
+    K = -dQ/dq and D = -dQ/dv by central differences."""
+    kern = MeshKernels(_curved("FNMC-AS"), MAT)
+    mesh, rng, eta = kern.mesh, np.random.default_rng(4), 1e-3
+    q = mesh.q0 + 1e-3 * rng.standard_normal(mesh.n_coordinates)
+    v = rng.standard_normal(mesh.n_coordinates)
+    Q, K, D = kern.viscoelastic_force_and_tangents(q, v=v, eta=eta)
+    np.testing.assert_allclose(kern.viscoelastic_force(q, v=v, eta=0.0), kern.elastic_force(q), rtol=1e-14, atol=0)
+    assert np.abs(Q - kern.elastic_force(q)).max() > 1e-3 * np.abs(Q).max()          # the viscous part is there
+    d, h = rng.standard_normal(len(q)), 1e-7
+    fq = -(kern.viscoelastic_force(q + h * d, v=v, eta=eta) - kern.viscoelastic_force(q - h * d, v=v, eta=eta)) / (2 * h)
+    fv = -(kern.viscoelastic_force(q, v=v + h * d, eta=eta) - kern.viscoelastic_force(q, v=v - h * d, eta=eta)) / (2 * h)
+    assert np.linalg.norm(K @ d - fq) < 1e-6 * np.linalg.norm(fq)
+    assert np.linalg.norm(D @ d - fv) < 1e-6 * np.linalg.norm(fv)
+    R, W = rotation_matrix([1, 2, 3], 0.7), np.array([[0, -3, 2], [3, 0, -1], [-2, 1, 0.0]])
+    qr = transform_coordinates(mesh, mesh.q0, lambda X: X @ R.T, lambda X: np.broadcast_to(R, (len(X), 3, 3)))
+    WR = W @ R
+    vr = transform_coordinates(mesh, mesh.q0, lambda X: X @ WR.T, lambda X: np.broadcast_to(WR, (len(X), 3, 3)))
+    assert np.abs(kern.viscoelastic_force(qr, v=vr, eta=eta)).max() < 1e-10 * np.abs(Q).max()
+
+
+def _exudyn_cantilever(mbs, strain, damping=None):
+    """Curved panel (R = 2, 1 x 0.5, h = 0.02) clamped at x = 0, under gravity, FNMC 2 x 1 macro-elements."""
+    from exudyn_ancf_tri import cylindrical_panel, plate
+    from exudyn_ancf_tri.exudyn_bridge import add_plate
+    mesh = plate("FNMC", 1.0, 0.5, 0.02, nm=2, ny=1, pattern="symmetric", reference=cylindrical_panel(2.0))
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e8, 0.3, 7860), gravity=[0, 0, -9.81], strain=strain,
+                     damping=damping)
+    clamped = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0))
+    fixed = np.concatenate([np.arange(mesh.n_coordinates)[mesh.node_coordinates(k)] for k in clamped])
+    body.fix_coordinates(fixed)
+    mbs.Assemble()
+    return body, fixed
+
+
+def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
+    """add_plate(strain="ansz-ams1"): Exudyn's static solve (force + jacobian callbacks) equals the
+    kernels' Newton; undamped dynamics conserves energy; Kelvin-Voigt damping dissipates it."""
+    import exudyn as exu
+    from exudyn_ancf_tri.damping import KelvinVoigtDamping
+    from exudyn_ancf_tri.exudyn_bridge import default_settings, solve_dynamic, solve_static
+    from exudyn_ancf_tri.statics import solve_static as newton_static
+    mbs = exu.SystemContainer().AddSystem()
+    body, fixed = _exudyn_cantilever(mbs, "ansz-ams1")
+    assert isinstance(body.kernels, AssumedStrainKernels) and body.kernels.remedy == "ansz-ams1"
+    s = default_settings(1.0, 1.0)
+    s.staticSolver.numberOfLoadSteps = 2
+    assert solve_static(mbs, s)
+    q_ref, _ = newton_static(body.kernels, body.mesh.q0, fixed, body.gravity_force, load_steps=2)
+    tip = body.mesh.position_indices[body.mesh.node_at([1.0, 0.0, 0.0]), 2]
+    sag = q_ref[tip] - body.mesh.q0[tip]
+    assert sag < -1e-3
+    np.testing.assert_allclose(body.coordinates(), q_ref, atol=1e-8 * abs(sag))
+    plain_mbs = exu.SystemContainer().AddSystem()
+    plain, _ = _exudyn_cantilever(plain_mbs, None)
+    q_plain, _ = newton_static(plain.kernels, plain.mesh.q0, fixed, plain.gravity_force, load_steps=2)
+    assert abs(q_plain[tip] - plain.mesh.q0[tip] - sag) > 1e-3 * abs(sag)     # the remedy changed the answer
+    for eta, check in [(0.0, "conserved"), (2e-3, "dissipated")]:
+        mbs = exu.SystemContainer().AddSystem()
+        body, _ = _exudyn_cantilever(mbs, "ansz-ams1", KelvinVoigtDamping(eta) if eta else None)
+        e0 = body.energies().sum()
+        assert solve_dynamic(mbs, default_settings(0.05, 1e-3))
+        en = body.energies()
+        moved = abs(body.coordinates()[tip] - body.mesh.q0[tip])
+        assert moved > 1e-4 and body.times.n_force > 0 and body.times.n_jacobian > 0
+        if check == "conserved":
+            assert abs(en.sum() - e0) < 1e-5 * en[0]
+        else:
+            assert en.sum() < e0 - 5e-3 * en[0]             # 0.075 J of 6.3 J kinetic

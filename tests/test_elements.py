@@ -27,14 +27,14 @@ def test_registry_lists_all_elements():
 
 def test_nodal_interpolation_identity(element_name):
     """Each nodal functional (value, side gradient, transverse gradient) picks out one shape function."""
-    et = ELEMENTS[element_name]
+    et = element(element_name)
     M = et.apply_functionals(et.shape())
     np.testing.assert_allclose(M, np.eye(et.n_shape()), atol=1e-14)
 
 
 def test_partition_of_unity(element_name):
     """Position shape functions sum to one; gradient ones sum to zero derivative-wise."""
-    et = ELEMENTS[element_name]
+    et = element(element_name)
     pts = random_parametric_points(et)
     vals, _ = et.tabulate(pts)
     is_position = np.array([v == "r" for vecs in et.node_vectors() for v in vecs])
@@ -57,7 +57,7 @@ def _random_element(et, thickness=0.013):
 
 def test_isoparametric_property(element_name, steel):
     """Eq. (40): with the straight-configuration coordinates p_s, S T p_s = xi v1 + eta v2 + zeta v3 + chi w."""
-    et = ELEMENTS[element_name]
+    et = element(element_name)
     mesh, v = _random_element(et)
     kern = MeshKernels(mesh, steel)
     pts = random_parametric_points(et)
@@ -73,7 +73,7 @@ def test_isoparametric_property(element_name, steel):
 
 
 def test_quadrature_integrates_element_volume(element_name, steel):
-    et = ELEMENTS[element_name]
+    et = element(element_name)
     mesh, v = _random_element(et, thickness=0.013)
     kern = MeshKernels(mesh, steel)
     if et.cell == "triangle":
@@ -84,7 +84,7 @@ def test_quadrature_integrates_element_volume(element_name, steel):
 
 
 def test_mass_matrix_constant_symmetric_positive_definite(element_name, steel):
-    et = ELEMENTS[element_name]
+    et = element(element_name)
     mesh, _ = _random_element(et)
     kern = MeshKernels(mesh, steel)
     M = kern.mass_matrix().toarray()

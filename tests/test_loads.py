@@ -96,7 +96,7 @@ def test_virtual_work_equals_exact_integral(element_name, kind):
     """f . delta q = int t . delta r for fields the elements represent exactly: a point force
     (at chi = 0.6), a line load on a polyline crossing elements and running along an edge, a
     traction and a dead pressure on the whole plate."""
-    if kind == "quadratic" and element_name not in QUADRATIC:
+    if kind == "quadratic" and element_name.removesuffix("-AS") not in QUADRATIC:
         pytest.skip(f"{element_name} does not reproduce quadratic fields")
     mesh = plate(element_name, LX, LY, H, nm=2)
     field, grad, exact = linear_field() if kind == "linear" else quadratic_field()

@@ -1,5 +1,6 @@
-"""Element registry: ``ELEMENTS['FNMC']`` etc.; :func:`element` looks one up by name."""
-from .base import ELEMENTS, ElementType
+"""Element registry: ``ELEMENTS['FNMC']`` etc., the assumed-strain variants in ``VARIANTS``
+(``"FNMC-AS"``, ...); :func:`element` looks one up by name in both."""
+from .base import ELEMENTS, VARIANTS, ElementType
 from .fnmc import FNMC
 from .tn1 import TN1
 from .tn2 import TN2
@@ -7,22 +8,25 @@ from .tn1q import TN1Q
 from .tnl import TNL
 from .snq import SNQ
 from .rectangle import ANCFRectangle
+from .assumed import FNMC_AS, SNQ_AS, TN1Q_AS
 
 #: the paper's ANCF triangles
 ANCF_TRIANGLES = ("FNMC", "TN1", "TN2")
 
 
 def element(name: str | type[ElementType]) -> type[ElementType]:
-    """The element class registered as ``name`` (case-insensitive)."""
+    """The element class registered as ``name`` (case-insensitive), a variant too ("FNMC-AS")."""
     if isinstance(name, type) and issubclass(name, ElementType):
         return name
     key = str(name).upper()
     aliases = {"RECTANGLE": "RECT", "ANCF_RECTANGLE": "RECT", "ANCF3443": "RECT"}
     key = aliases.get(key, key)
+    if key in VARIANTS:
+        return VARIANTS[key]
     if key not in ELEMENTS:
-        raise KeyError(f"unknown element {name!r}; known: {sorted(ELEMENTS)}")
+        raise KeyError(f"unknown element {name!r}; known: {sorted(ELEMENTS) + sorted(VARIANTS)}")
     return ELEMENTS[key]
 
 
-__all__ = ["ELEMENTS", "ElementType", "element", "ANCF_TRIANGLES",
-           "FNMC", "TN1", "TN2", "TN1Q", "TNL", "SNQ", "ANCFRectangle"]
+__all__ = ["ELEMENTS", "VARIANTS", "ElementType", "element", "ANCF_TRIANGLES",
+           "FNMC", "TN1", "TN2", "TN1Q", "TNL", "SNQ", "ANCFRectangle", "FNMC_AS", "TN1Q_AS", "SNQ_AS"]

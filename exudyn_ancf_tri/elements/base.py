@@ -32,6 +32,10 @@ from ..quadrature import Rule
 
 #: name -> element class, filled by subclassing :class:`ElementType`.
 ELEMENTS: dict[str, type["ElementType"]] = {}
+#: name -> assumed-strain variant of an element (same shape functions, ``assumed_strain`` names the
+#: remedy of :mod:`exudyn_ancf_tri.assumed_strain` that MeshKernels then uses), e.g. "FNMC-AS";
+#: kept out of ELEMENTS so that the paper's studies, which loop over ELEMENTS, stay as they are.
+VARIANTS: dict[str, type["ElementType"]] = {}
 
 NODE_VECTORS = {"full": ("r", "r_x", "r_y", "r_z"), "director": ("r", "r_z"), "position": ("r",)}
 
@@ -68,11 +72,13 @@ class ElementType:
     node_roles: ClassVar[tuple[str, ...]]
     node_kinds: ClassVar[tuple[str, ...]]
     description: ClassVar[str] = ""
+    #: remedy name of :data:`exudyn_ancf_tri.assumed_strain.REMEDIES` (variants only), else None
+    assumed_strain: ClassVar[str | None] = None
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
         if "name" in cls.__dict__:
-            ELEMENTS[cls.name] = cls
+            (VARIANTS if cls.__dict__.get("assumed_strain") else ELEMENTS)[cls.name] = cls
 
     # ---------------------------------------------------------- declared data
     @classmethod

@@ -1,0 +1,38 @@
+"""Assumed-strain variants of the ANCF triangles (issue 12, ours; not in the paper).
+
+``FNMC-AS``, ``TN1Q-AS`` and ``SNQ-AS`` are FNMC, TN1Q and SNQ with the same shape functions,
+nodes and coordinates (and so the same constant mass matrix); only the strain that enters the
+strain energy differs: :class:`~exudyn_ancf_tri.kernels.MeshKernels` of a mesh of a variant is an
+:class:`~exudyn_ancf_tri.assumed_strain.AssumedStrainKernels` with the remedy named by
+``assumed_strain`` (E_zz tied at the corner nodes, P1 membrane and transverse-shear strain). They
+live in :data:`~exudyn_ancf_tri.elements.base.VARIANTS`, not in ``ELEMENTS`` (the paper's studies
+loop over ELEMENTS); :func:`~exudyn_ancf_tri.elements.element` finds both, and the registry-wide
+invariant tests (tests/conftest.py ``element_name``) run on both.
+
+    mesh = plate("FNMC-AS", 1.0, 1.0, 0.01, nm=4, reference=cylindrical_panel(2.0))
+    kern = MeshKernels(mesh, law)          # -> AssumedStrainKernels, remedy "ansz-ams1"
+"""
+from .fnmc import FNMC
+from .snq import SNQ
+from .tn1q import TN1Q
+
+#: the remedy the variants use (exudyn_ancf_tri.assumed_strain.REMEDIES)
+VARIANT_REMEDY = "ansz-ams1"
+
+
+class FNMC_AS(FNMC):
+    name = "FNMC-AS"
+    assumed_strain = VARIANT_REMEDY
+    description = "FNMC with assumed strains (E_zz tied at the corners, P1 membrane + shear strain)"
+
+
+class TN1Q_AS(TN1Q):
+    name = "TN1Q-AS"
+    assumed_strain = VARIANT_REMEDY
+    description = "TN1Q with assumed strains (E_zz tied at the corners, P1 membrane + shear strain)"
+
+
+class SNQ_AS(SNQ):
+    name = "SNQ-AS"
+    assumed_strain = VARIANT_REMEDY
+    description = "SNQ with assumed strains (E_zz tied at the corners, P1 membrane + shear strain)"
