@@ -28,24 +28,27 @@ def rigid_91():
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1", "TN2", "TNL", "SNQ", "RECT"])
 def test_stiff_pendulum_follows_rigid_body(element, rigid_91):
-    """Sec. 9.1: vertical displacement of B within 0.5 % of L of the rigid model over 0.25 s."""
+    """Sec. 9.1: vertical displacement of B follows the rigid model over 0.25 s. The difference is
+    the plate's own elastic deflection (E = 2.1e9; same integrator and step for both), measured
+    4.7e-6 m (TNL) .. 6.7e-6 m (TN2) max; bound 2e-5 m (3x; the paper's 0.5 % of L would be 5e-4)."""
     args = args_for(*SEC91_ARGS, "--element", element, "--end-time", "0.25", "--step", "1e-3")
     res = common.simulate(flexible_pendulum.build(args), args)
     assert len(res["t"]) == 251                         # every output step recorded
     dz = np.abs(res["B"][:, 2] - rigid_91["B"][:, 2])
     assert rigid_91["B"][:, 2].min() < -0.08             # it really swung down (L = 0.1)
-    assert dz.max() < 0.005 * 0.1, f"max deviation {dz.max():.2e} m"
+    assert dz.max() < 2e-5, f"max deviation {dz.max():.2e} m"
 
 
 def test_energy_conserved_undamped():
-    """spectral radius 1 (no numerical damping): total energy drift below 1e-4 of the energy exchanged."""
+    """spectral radius 1 (no numerical damping): total energy drift against the energy exchanged is
+    time-step error, measured 9.9e-6 at h = 1e-3 and 2.6e-6 at h = 5e-4 (O(h^2)); bound 3e-5 (3x)."""
     args = args_for("--nm", "1", "--end-time", "0.3", "--step", "1e-3", "--spectral-radius", "1.0")
     res = common.simulate(flexible_pendulum.build(args), args)
     en = np.asarray(res["energy"])
     total = en.sum(axis=1)
     exchanged = en[:, 0].max()                           # kinetic energy reached [J]
     assert exchanged > 100.0
-    assert np.abs(total - total[0]).max() < 1e-4 * exchanged
+    assert np.abs(total - total[0]).max() < 3e-5 * exchanged
 
 
 def test_exudyn_body_inertia_equals_rigid_body():
@@ -127,7 +130,7 @@ def test_rigid_flexible_double_pendulum_keeps_joints_and_energy():
     en = np.asarray(res["energy"])
     total = en.sum(axis=1)
     assert en[:, 0].max() > 100
-    assert np.abs(total - total[0]).max() < 1e-4 * en[:, 0].max()
+    assert np.abs(total - total[0]).max() < 1.5e-5 * en[:, 0].max()     # time-step error, measured 4.4e-6
     # both bodies moved: the link swung and the plate bent relative to it
     assert np.asarray(res["energy_link"])[-1, 0] > 1.0 and np.asarray(res["strain_C"])[:, 0].max() > 1e-4
 
@@ -194,6 +197,8 @@ def test_tube_cantilever_model_matches_beam_theory(tmp_path):
     res = tube_cantilever.main(["--n-around", "4", "--n-along", "5", "--end-time", "0.012", "--out", str(out)])
     m = res["meta"]
     assert m["status"] == "completed" and out.exists()
-    assert m["eigenfrequencies_hz"][0] == pytest.approx(m["beam"]["f1_hz"], rel=0.03)
+    # discretization error of this coarse mesh: f1 measured +1.84 %, sag -5.06 % from beam theory;
+    # bounds +-0.5 / +-1 points around them (a regression shows; rel=0.03 / 0.08 was 1.6x the error)
+    assert m["eigenfrequencies_hz"][0] / m["beam"]["f1_hz"] - 1 == pytest.approx(0.0184, abs=0.005)
     assert m["eigenfrequencies_hz"][1] == pytest.approx(m["eigenfrequencies_hz"][0], rel=1e-6)   # the other plane
-    assert m["sag_estimate_m"] == pytest.approx(m["beam"]["sag_m"], rel=0.08)
+    assert m["sag_estimate_m"] / m["beam"]["sag_m"] - 1 == pytest.approx(-0.0506, abs=0.01)

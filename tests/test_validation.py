@@ -22,7 +22,9 @@ def run(study, results):
 def test_rigid_body_motion(results):
     s = run("rigid_body_motion", results)
     assert {r["element"] for r in s["rows"]} == {"TNL", "SNQ", "TN1", "TN2", "FNMC", "RECT"}
-    assert max(r["max_deviation_over_L"] for r in s["rows"]) < 0.005     # 0.5 % of L
+    # the flexible plates' own elastic deflection (E = 2.1e9): measured 4.7e-5 (TNL) .. 6.7e-5 L
+    # (TN2, FNMC) on the quick run; bound 2e-4 L (3x; the paper's 0.5 % of L is 75x above it)
+    assert max(r["max_deviation_over_L"] for r in s["rows"]) < 2e-4
 
 
 def test_patch_test(results):
@@ -40,6 +42,23 @@ def test_convergence(results):
     assert s["timestep"] and all(np.isfinite(t["vs_smallest_step"]["B_z"]) for t in s["timestep"])
 
 
+def test_committed_convergence_rates_against_the_paper():
+    """Tables 4-7 (validation/paper_data.py) against the committed full study: the fitted B rate of
+    TN1, TN2 and TNL (vs own finest mesh) is the paper's within 0.3 (measured gaps 0.15, 0.28,
+    0.13; the signals differ, REPORT's 'Differences'); every error of ours at the paper's meshes
+    lies above the paper's (ours 1.1 to 4.2 x, SNQ 23 to 160 x: not reproduced, REPORT says why)."""
+    import json
+    from paper_data import TABLES
+    s = json.loads((VALIDATION / "results" / "convergence" / "summary.json").read_text())
+    for element in ("TN1", "TN2", "TNL"):
+        assert s["rates"][element]["B_z"] == pytest.approx(s["paper_rates"][element]["B_z"], abs=0.3), element
+    for element, table in TABLES.items():
+        for row in s["tables"].get(element, []):
+            paper = table.get(row["elements"])
+            if paper and "vs_own" in row:
+                assert row["vs_own"]["B_z"] > paper[0], (element, row["elements"])
+
+
 def test_continuity(results):
     s = run("continuity", results)
     spread = {r["element"]: r["max_relative_spread"] for r in s["rows"]}
@@ -50,19 +69,31 @@ def test_continuity(results):
 def test_quasi_periodic(results):
     s = run("quasi_periodic", results)
     for r in s["rows"]:
-        assert r["relative_energy_drift"] < 1e-3, r["element"]
+        # time-step error of GeneralizedAlpha (rho_inf 1, h = 1e-3): quick run 2.3e-5 .. 2.5e-5
+        # (the full 10 s run 1.3e-5 .. 1.5e-5); bound 7e-5 (3x)
+        assert r["relative_energy_drift"] < 7e-5, r["element"]
 
 
 def test_shell_geometry(results):
     s = run("shell_geometry", results)
-    assert max(r["max_reference_strain"] for r in s["rows"]) < 1e-12
-    assert all(r["dynamic"]["energy_drift_J"] < 1e-4 * r["dynamic"]["kinetic_max_J"] for r in s["rows"] if "dynamic" in r)
+    # (max_reference_strain is zero by construction, u = q - q0: not a check; the references
+    # themselves are tests/test_generators.py.) Energy drift / kinetic energy: time-step error,
+    # measured 0.8e-6 (twisted) .. 2.2e-6 (cap) on the quick run; bound 5e-6 (2.3x)
+    assert all(r["dynamic"]["energy_drift_J"] < 5e-6 * r["dynamic"]["kinetic_max_J"] for r in s["rows"] if "dynamic" in r)
 
 
 def test_sze_cantilever(results):
     s = run("sze_cantilever", results)
-    fnmc = [r for r in s["rows"] if r["element"] == "FNMC"][0]
-    assert abs(fnmc["P1.0"]["error_w"]) < 0.01 and abs(fnmc["P0.5"]["error_w"]) < 0.01   # Sze et al. w
+    rows = {r["element"]: r for r in s["rows"]}
+    # against Sze et al.'s tip (-u, w): the quick mesh's discretization error, measured FNMC
+    # w -0.42 % / -0.28 %, u -0.76 % / -0.43 % at P = 1 / 0.5 (SNQ, TN1Q alike); bounds 2x that
+    for element, (bw, bu) in {"FNMC": (0.009, 0.015), "SNQ": (0.005, 0.008), "TN1Q": (0.01, 0.018)}.items():
+        for level in ("P1.0", "P0.5"):
+            assert -bw < rows[element][level]["error_w"] < 0, (element, level)
+            assert -bu < rows[element][level]["error_u"] < 0, (element, level)
+    # the locking elements, as REPORT shows them: TN1 w -33.5 %, TNL -82 % at P = 1
+    assert rows["TN1"]["P1.0"]["error_w"] == pytest.approx(-0.335, abs=0.02)
+    assert rows["TNL"]["P1.0"]["error_w"] == pytest.approx(-0.818, abs=0.02)
 
 
 def test_sze_annular(results):
@@ -70,6 +101,11 @@ def test_sze_annular(results):
     r = s["rows"][0]
     assert r["status"] == "completed" and r["load_reached"] == pytest.approx(1.0)
     assert 5 < r["wA"] < r["wB"]                    # large lift, the outer corner rises more
+    # against Sze et al.'s S4R curve: the quick FNMC 1 x 12 mesh is measured -30.0 % (w_A) and
+    # -26.4 % (w_B) at P_max, -25.3 % / -22.8 % at P_max / 2: discretization error, the full study's
+    # FNMC w_A converges -10.1 % (2 x 24), -3.8 % (3 x 36), -1.9 % (4 x 48), -1.1 % (5 x 60)
+    for key, measured in (("wA", -0.300), ("wB", -0.264), ("wA_half", -0.253), ("wB_half", -0.228)):
+        assert r[f"error_{key}"] == pytest.approx(measured, abs=0.015), key
 
 
 def test_sze_pullout(results):
@@ -80,6 +116,12 @@ def test_sze_pullout(results):
     assert at["wA"] is not None
     # the ring ovalizes: B and C, a quarter turn from A, move inwards by more than A moves out
     assert at["minus_uB"] > at["wA"] > 0 and at["minus_uC"] > at["wA"]
+    # against Sze et al.'s S4R curve: the quick FNMC 3 x 2 octant is measured -36.8 / -36.6 / -36.6 %
+    # (w_A, -u_B, -u_C) at P = 0.1 P_max and -33.0 / -31.1 / -32.1 % at 0.25: discretization error,
+    # the full study's FNMC w_A at 0.25 converges -9.2 % (6 x 4), -2.0 % (12 x 8), -0.7 % (24 x 16)
+    for level, measured in (("P0.1", (-0.368, -0.366, -0.366)), ("P0.25", (-0.330, -0.311, -0.321))):
+        for q, m in zip(("wA", "minus_uB", "minus_uC"), measured):
+            assert r[level][f"error_{q}"] == pytest.approx(m, abs=0.02), (level, q)
 
 
 def test_locking(results):
@@ -163,3 +205,46 @@ def test_committed_report_is_what_report_py_renders():
     no stale numbers): rerun `python validation/report.py` after a study."""
     import report
     assert report.render() == (VALIDATION / "REPORT.md").read_text()
+
+
+#: summary keys that measure the machine, not the result
+_TIMING = ("wall", "time_s", "clock", "elapsed", "seconds", "jobs")
+
+
+def _same_numbers(new, old, where="summary", rtol=1e-4):
+    """Every number of ``old`` (the committed summary) is in ``new`` to ``rtol``, timings aside.
+    rtol: a rerun differs by round-off and the solvers' tolerances (Newton 1e-8 relative), printed
+    by README/REPORT to 3-4 digits."""
+    if isinstance(old, dict):
+        for k, v in old.items():
+            if any(t in str(k) for t in _TIMING):
+                continue
+            assert k in new, f"{where}.{k} missing from the rerun"
+            _same_numbers(new[k], v, f"{where}.{k}", rtol)
+    elif isinstance(old, list):
+        assert len(new) == len(old), f"{where}: {len(new)} entries, committed {len(old)}"
+        for i, (a, b) in enumerate(zip(new, old)):
+            _same_numbers(a, b, f"{where}[{i}]", rtol)
+    elif isinstance(old, bool) or old is None or isinstance(old, str):
+        assert new == old, f"{where}: {new!r}, committed {old!r}"
+    elif isinstance(old, (int, float)):
+        assert new == pytest.approx(old, rel=rtol, abs=1e-12 * max(1.0, abs(old))), f"{where}: {new}, committed {old}"
+
+
+def _studies():
+    sys.path.insert(0, str(VALIDATION))
+    import report
+    return report.STUDIES
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("study", _studies())
+def test_full_study_reproduces_the_committed_numbers(study, tmp_path):
+    """`pytest -m slow`: rerun the full study and compare with validation/results/<study>/summary.json,
+    from which REPORT.md (test_committed_report_is_what_report_py_renders) and README quote."""
+    import json
+    module = __import__(study)
+    module.main(["--jobs", "2", "--results", str(tmp_path / study)])
+    new = json.loads((tmp_path / study / "summary.json").read_text())
+    old = json.loads((VALIDATION / "results" / study / "summary.json").read_text())
+    _same_numbers(new, old, study)
