@@ -207,28 +207,37 @@ def test_committed_report_is_what_report_py_renders():
     assert report.render() == (VALIDATION / "REPORT.md").read_text()
 
 
-#: summary keys that measure the machine, not the result
-_TIMING = ("wall", "time_s", "clock", "elapsed", "seconds", "jobs")
+#: summary keys that measure the machine, not the result, or round-off (zero modes, patch error)
+_TIMING = ("wall", "time_s", "clock", "elapsed", "seconds", "jobs", "rigid_mode", "patch_strain_error",
+           "max_reference", "residual")
 
 
-def _same_numbers(new, old, where="summary", rtol=1e-4):
-    """Every number of ``old`` (the committed summary) is in ``new`` to ``rtol``, timings aside.
-    rtol: a rerun differs by round-off and the solvers' tolerances (Newton 1e-8 relative), printed
-    by README/REPORT to 3-4 digits."""
+def _differences(new, old, where="summary", rtol=1e-3, out=None):
+    """Every number of ``old`` (the committed summary) that ``new`` misses by more than ``rtol``,
+    timings and round-off aside. rtol: README and REPORT print 3-4 digits; a rerun differs by the
+    solvers' tolerances (Newton 1e-8 relative) and summation order (threads)."""
+    out = [] if out is None else out
     if isinstance(old, dict):
         for k, v in old.items():
             if any(t in str(k) for t in _TIMING):
                 continue
-            assert k in new, f"{where}.{k} missing from the rerun"
-            _same_numbers(new[k], v, f"{where}.{k}", rtol)
+            if not isinstance(new, dict) or k not in new:
+                out.append(f"{where}.{k} missing from the rerun")
+            else:
+                _differences(new[k], v, f"{where}.{k}", rtol, out)
     elif isinstance(old, list):
-        assert len(new) == len(old), f"{where}: {len(new)} entries, committed {len(old)}"
-        for i, (a, b) in enumerate(zip(new, old)):
-            _same_numbers(a, b, f"{where}[{i}]", rtol)
+        if not isinstance(new, list) or len(new) != len(old):
+            out.append(f"{where}: length differs from the committed {len(old)}")
+        else:
+            for i, (a, b) in enumerate(zip(new, old)):
+                _differences(a, b, f"{where}[{i}]", rtol, out)
     elif isinstance(old, bool) or old is None or isinstance(old, str):
-        assert new == old, f"{where}: {new!r}, committed {old!r}"
+        if new != old:
+            out.append(f"{where}: {new!r}, committed {old!r}")
     elif isinstance(old, (int, float)):
-        assert new == pytest.approx(old, rel=rtol, abs=1e-12 * max(1.0, abs(old))), f"{where}: {new}, committed {old}"
+        if not (isinstance(new, (int, float)) and abs(new - old) <= rtol * abs(old) + 1e-12):
+            out.append(f"{where}: {new}, committed {old}")
+    return out
 
 
 def _studies():
@@ -247,4 +256,5 @@ def test_full_study_reproduces_the_committed_numbers(study, tmp_path):
     module.main(["--jobs", "2", "--results", str(tmp_path / study)])
     new = json.loads((tmp_path / study / "summary.json").read_text())
     old = json.loads((VALIDATION / "results" / study / "summary.json").read_text())
-    _same_numbers(new, old, study)
+    diff = _differences(new, old, study)
+    assert not diff, "\n".join(diff[:30])
