@@ -104,7 +104,7 @@ def _hub_system(node_type, flexible, torque=5.0, E=2.1e12, R0=np.eye(3)):
 @pytest.mark.parametrize("kind", ["RigidBodyEP", "RigidBodyRotVecLG"])
 def test_stiff_plate_clamped_to_hub_moves_as_one_rigid_body(kind):
     """Hub + stiff blade driven by a torque: angular velocity and angle histories equal to one
-    rigid body with the combined inertia (1e-4 relative), so the clamp transmits the moment."""
+    rigid body with the combined inertia, so the clamp transmits the moment."""
     hist = {}
     for flexible in (False, True):
         mbs, sensor, _, _ = _hub_system(NODE_TYPES[kind], flexible)
@@ -112,11 +112,15 @@ def test_stiff_plate_clamped_to_hub_moves_as_one_rigid_body(kind):
         hist[flexible] = [np.asarray(mbs.GetSensorStoredData(s))[:, 3] for s in sensor]
     (w_rigid, a_rigid), (w_flex, a_flex) = hist[False], hist[True]
     assert a_rigid[-1] > 0.1                          # rad
-    assert np.abs(a_flex - a_rigid).max() < 1e-4 * np.abs(a_rigid).max()
+    # the stiff blade's own elastic lag: angle measured 1.3e-7 (EP) / 1.5e-7 (RotVecLG) relative,
+    # angular velocity 4.0e-7 (EP) / 3.5e-5 (RotVecLG: its Lie-group step differs from the
+    # rigid body's); bounds ~3x
+    assert np.abs(a_flex - a_rigid).max() < 5e-7 * np.abs(a_rigid).max()
     assert w_rigid[-1] > 1.0                          # it spun up (rad/s)
     hub_only = 5.0 * (0.2 - 0.025) / InertiaCuboid(HUB_RHO, HUB_SIZE).Inertia()[2, 2]
     assert w_rigid[-1] < 0.5 * hub_only               # the blade's inertia matters (a lot)
-    assert np.abs(w_flex - w_rigid).max() < 1e-4 * np.abs(w_rigid).max()
+    w_bound = {"RigidBodyEP": 1.5e-6, "RigidBodyRotVecLG": 1e-4}[kind]
+    assert np.abs(w_flex - w_rigid).max() < w_bound * np.abs(w_rigid).max()
 
 
 def test_clamped_nodes_follow_the_hub_exactly():
@@ -286,7 +290,7 @@ def test_plate_to_plate_hinge_keeps_the_line_and_lets_the_panels_fold():
     en = np.asarray(mbs.GetSensorStoredData(eA))[:, 1:] + np.asarray(mbs.GetSensorStoredData(eB))[:, 1:]
     total = en.sum(axis=1)
     assert en[:, 0].max() > 1.0
-    assert np.abs(total - total[0]).max() < 1e-3 * en[:, 0].max()
+    assert np.abs(total - total[0]).max() < 1e-5 * en[:, 0].max()     # time-step error, measured 2.4e-6
 
 
 # ------------------------------------------------------------------ prescribed motion
