@@ -434,6 +434,43 @@ class PlateBody:
         """Elements of the straight mesh that contain ``point``."""
         return [h[0] for h in self.kernels.locate(point)]
 
+    def show_field(self, field: str = "von_mises_top", component: int = 0, limits=None, cmap: str = "viridis") -> None:
+        """Colour Exudyn's own drawing of this plate (renderer and ``SolutionViewer``) by a nodal
+        shell field of :func:`~exudyn_ancf_tri.fileio.nodal_fields` (``component`` of a
+        multi-component one, Voigt 0..5 for strain/stress), at the drawn (Visualization) state:
+        a ``graphicsDataUserFunction`` draws the corner-node triangles (those at pinned nodes
+        too) with per-node colours of matplotlib's ``cmap`` over ``limits`` (lo, hi) (default:
+        each frame's range, written beside the plate) and replaces the plain ``triangleMesh``."""
+        import matplotlib
+        import exudyn.graphics as graphics
+        from .fileio import nodal_fields
+        values = nodal_fields(self.kernels, self.mesh.q0)
+        if field not in values:
+            raise ValueError(f"field must be one of {sorted(values)}, got {field!r}")
+        if not 0 <= component < values[field].shape[1]:
+            raise ValueError(f"component of {field!r} must lie in 0..{values[field].shape[1] - 1}, got {component!r}")
+        colormap = matplotlib.colormaps[cmap]
+        nc = self.mesh.n_corner_nodes
+        c = self.mesh.connectivity[:, :self.mesh.element.n_corners()]
+        tris = c if c.shape[1] == 3 else np.r_[c[:, [0, 1, 2]], c[:, [0, 2, 3]]]
+        edges = np.unique(np.sort(np.stack([tris, np.roll(tris, -1, axis=1)], axis=2).reshape(-1, 2), axis=1), axis=0)
+        vis = exu.ConfigurationType.Visualization
+
+        def draw(mbs, itemNumber):
+            q = self.coordinates(vis)
+            x = self.mesh.positions(q)[:nc]
+            v = nodal_fields(self.kernels, q)[field][:, component]
+            lo, hi = limits if limits is not None else (float(v.min()), float(v.max()))
+            colors = colormap(np.clip((v - lo) / (hi - lo if hi > lo else 1.0), 0.0, 1.0))
+            corner = x[np.argmin(x[:, 0] + x[:, 1])] + [0.0, 0.0, 0.15 * np.ptp(x, axis=0).max()]
+            label = graphics.Text(point=list(corner), color=[0, 0, 0, 1],
+                                  text=f"{field}[{component}]: {lo:.3g} .. {hi:.3g}")
+            return [{"type": "TriangleList", "points": x, "colors": colors, "triangles": tris,
+                     "edges": edges, "edgeColor": np.array([0.15, 0.15, 0.15, 1.0])}, label]
+        self.field_drawing = draw                      # (mbs, itemNumber) -> graphics data list
+        self.mbs.SetObjectParameter(self.object_number, "VgraphicsDataUserFunction", draw)
+        self.mbs.SetObjectParameter(self.object_number, "VtriangleMesh", [])
+
     def add_energy_sensor(self) -> int:
         """Sensor of [kinetic, gravity potential, strain] energy [J] of this body."""
         return self._user_sensor(lambda mbs, t, s, f, configuration: list(self.energies(configuration)))
@@ -804,6 +841,43 @@ def solution_frames(mbs, solution=None, every: int = 1, **kwargs) -> tuple[np.nd
         SetSolutionState(mbs, solution, row, vis)
         frames.append(model_parts(mbs, vis, **kwargs))
     return np.asarray(solution["data"])[list(rows), 0], frames
+
+
+def save_exudyn_image(SC, path, mbs=None, *, state=exu.ConfigurationType.Current, view=(30.0, -35.0),
+                      size=(800, 600), show_connectors: bool = False, show_nodes: bool = False) -> Path:
+    """Open Exudyn's renderer (it needs a display: a desktop or Xvfb), draw ``mbs`` (default the
+    container's first system) in configuration ``state`` (copied into the Visualization state;
+    None: draw the Visualization state as it is, e.g. after SetSolutionState), from elevation /
+    azimuth ``view`` [deg] with z up, zoomed to fit, save it as PNG ``path`` and close the
+    renderer. ``show_connectors``/``show_nodes``: Exudyn's constraint and node symbols (off: a
+    clamp is 12 coordinate constraints per node, each drawn as a circle). Returns the file."""
+    from exudyn.utilities import RotationMatrixX, RotationMatrixZ
+    mbs = SC.GetSystem(0) if mbs is None else mbs
+    if state is not None:
+        mbs.systemData.SetSystemState(mbs.systemData.GetSystemState(state), configuration=exu.ConfigurationType.Visualization)
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise ValueError(f"save_exudyn_image writes PNG: path must end in .png, got {path.name!r}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    vs = SC.visualizationSettings
+    vs.view0.window.renderWindowSize = [int(size[0]), int(size[1])]
+    elev, azim = np.radians(view)                  # screen = S model; Exudyn takes S^T
+    vs.openGL.initialModelRotation = (RotationMatrixX(elev - np.pi / 2) @ RotationMatrixZ(azim)).T.tolist()
+    vs.connectors.show = show_connectors
+    vs.nodes.show = show_nodes
+    vs.exportImages.saveImageFileName = str(path.with_suffix(""))
+    vs.exportImages.saveImageSingleFile = True
+    vs.exportImages.saveImageFormat = "PNG"
+    if not SC.renderer.Start():
+        raise RuntimeError("Exudyn's renderer did not start (no display? run under xvfb-run)")
+    try:
+        SC.renderer.DoIdleTasks(waitSeconds=0.2)
+        SC.renderer.ZoomAll()
+        SC.renderer.DoIdleTasks(waitSeconds=0.2)
+        SC.renderer.RedrawAndSaveImage()
+    finally:
+        SC.renderer.Stop()
+    return path
 
 
 # ---------------------------------------------------------------- solving

@@ -301,3 +301,75 @@ def test_animation_of_a_stored_run_from_exudyns_solution_file(tmp_path):
         assert im.n_frames == 6
     with pytest.raises(ValueError, match="gif or .mp4"):
         animate(tmp_path / "run.avi", frames)
+
+
+def _bent_plate_script(folder):
+    """A clamped plate sagging under gravity, drawn by Exudyn's renderer three times:
+    the reference and the solution from the side (elevation 0), the solution from above."""
+    return f"""
+import numpy as np, exudyn as exu
+from exudyn_ancf_tri import plate, SaintVenantKirchhoff
+from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, save_exudyn_image, solve_static
+from exudyn_ancf_tri.supports import clamped_coordinates, nodes_where
+SC = exu.SystemContainer(); mbs = SC.AddSystem()
+mesh = plate("FNMC", 1.0, 0.4, 0.01, nm=3, ny=1)
+body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7860.0), gravity=[0, 0, -9.81])
+body.fix_coordinates(clamped_coordinates(mesh, nodes_where(mesh, lambda p: np.abs(p[:, 0]) < 1e-9)))
+body.show_field("pk2_stress_top", 0)
+mbs.Assemble()
+assert solve_static(mbs, default_settings(1.0, 1.0, solution_file=False))
+save_exudyn_image(SC, "{folder}/side0.png", mbs, state=exu.ConfigurationType.Initial, view=(0.0, 0.0))
+save_exudyn_image(SC, "{folder}/side.png", mbs, view=(0.0, 0.0))
+save_exudyn_image(SC, "{folder}/iso.png", mbs)
+"""
+
+
+def test_show_field_draws_the_visualization_state_in_colour():
+    import exudyn as exu
+    from exudyn.utilities import LoadSolutionFile  # noqa: F401
+
+    from exudyn_ancf_tri.exudyn_bridge import default_settings, solve_static
+    exu_, mbs, body, mesh, tip, *_ = _exudyn_cantilever(nm=2)
+    body.show_field("von_mises_top")
+    with pytest.raises(ValueError, match="field must be one of"):
+        body.show_field("mises")
+    with pytest.raises(ValueError, match="component"):
+        body.show_field("bending_moment", 3)
+    import exudyn.itemInterface as ei
+    for k in tip:
+        mbs.AddLoad(ei.LoadForceVector(markerNumber=mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=body.point_nodes[k])),
+                                       loadVector=[0, 0, -10.0]))
+    mbs.Assemble()
+    assert solve_static(mbs, default_settings(1.0, 1.0, solution_file=False))
+    sd, vis = mbs.systemData, exu.ConfigurationType.Visualization
+    sd.SetSystemState(sd.GetSystemState(exu.ConfigurationType.Current), configuration=vis)
+    assert mbs.GetObjectParameter(body.object_number, "VgraphicsDataUserFunction")   # set in Exudyn
+    tri, label = body.field_drawing(mbs, body.object_number)
+    assert np.allclose(tri["points"], mesh.positions(body.coordinates())[:mesh.n_corner_nodes])
+    assert len(tri["triangles"]) == mesh.n_elements and np.ptp(tri["colors"][:, :3]) > 0.5   # a colour range
+    assert "von_mises_top" in label["text"]
+    assert len(mbs.GetObjectParameter(body.object_number, "VtriangleMesh")) == 0
+
+
+@pytest.mark.skipif(__import__("shutil").which("xvfb-run") is None, reason="needs Xvfb (Debian package xvfb)")
+def test_exudyn_renderer_screenshot_of_a_bent_plate_under_xvfb(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from PIL import Image
+    root = Path(__file__).resolve().parents[1]
+    subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable, "-c",
+                    _bent_plate_script(tmp_path)], cwd=root, check=True, timeout=120, capture_output=True)
+
+    def image(name):
+        return np.asarray(Image.open(tmp_path / name).convert("RGB")).astype(int)
+
+    def sag_rows(rgb):                        # dark (edge-on plate) pixels right of the labels
+        region = rgb[130:560, 450:]
+        return np.ptp(np.argwhere(region.sum(axis=2) < 3 * 150)[:, 0])
+    assert sag_rows(image("side.png")) > 100 > 5 > sag_rows(image("side0.png"))   # deformed drawn, reference flat
+    iso = image("iso.png")
+    purple = np.abs(iso - [68, 1, 84]).sum(axis=2) < 90          # viridis ends: low stress (tip) ...
+    yellow = np.abs(iso - [253, 231, 37]).sum(axis=2) < 90       # ... and high stress (clamp)
+    assert purple.sum() > 500 and yellow.sum() > 500
