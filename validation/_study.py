@@ -258,8 +258,43 @@ def save_figure(fig, path: Path, caption: str) -> Path:
     return path
 
 
+def captioned(fig, caption: str):
+    """``fig`` with the setup that made it written under the axes (as the saved PNGs have it)."""
+    fig.text(0.01, 0.005, caption, fontsize=7, va="bottom", ha="left", wrap=True)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    return fig
+
+
+def save_figures(figures: dict, folder: Path) -> dict:
+    """Save a study's ``plot(summary, cases)`` figures ({file name: captioned Figure}) as PNGs
+    in ``folder``, atomically, and close them. Returns {file name: path}."""
+    from exudyn_ancf_tri.results import atomic_path
+    import matplotlib.pyplot as plt
+    paths = {}
+    for name, fig in figures.items():
+        with atomic_path(Path(folder) / name) as tmp:
+            fig.savefig(tmp, dpi=110, format="png")
+        plt.close(fig)
+        paths[name] = Path(folder) / name
+    return paths
+
+
+def load_results(folder: Path) -> tuple[dict, dict]:
+    """(summary, cases) of a results folder: ``summary.json`` and {key: case} from
+    ``cases/<key>.json`` (empty for the studies that store no cases). What the notebooks and
+    ``plot(summary, cases)`` of each study read."""
+    folder = Path(folder)
+    if not (folder / "summary.json").exists():
+        raise FileNotFoundError(f"no summary.json in {folder}: run the study first (python validation/<study>.py)")
+    cases = {p.stem: read_json(p) for p in sorted((folder / "cases").glob("*.json"))}
+    return read_json(folder / "summary.json"), cases
+
+
 def pyplot():
+    """matplotlib.pyplot, on the Agg backend unless pyplot was imported already (a notebook's
+    inline backend is kept)."""
     import matplotlib
-    matplotlib.use("Agg")
+    if "matplotlib.pyplot" not in sys.modules:
+        matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt

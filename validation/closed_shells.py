@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 RING = dict(R=1.0, b=0.2, h=0.02, E=1e7, P=0.05)
@@ -89,6 +89,26 @@ def run_case(p: dict) -> dict:
     return ring_case(p) if p["kind"] == "ring" else tube_case(p)
 
 
+def plot(summary: dict, cases: dict) -> dict:
+    """The ring deflection and tube frequency over theory against mesh size, from a summary (the
+    cases are not needed): {file name: Figure}."""
+    rows = summary["rows"]
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for a, kind, what in ((ax[0], "ring", "pinched ring: deflection / thin-ring theory"),
+                          (ax[1], "tube", "tube cantilever: f1 / Euler-Bernoulli")):
+        for el in dict.fromkeys(r["element"] for r in rows if r["kind"] == kind):
+            rr = sorted((r for r in rows if r["kind"] == kind and r["element"] == el), key=lambda r: r["n_around"])
+            a.semilogx([r["n_around"] for r in rr], [r["ratio"] for r in rr], "o-", base=2, label=el)
+        a.axhline(1.0, color="k", lw=0.8)
+        a.set(xlabel="macro-elements around", title=what)
+        a.legend(fontsize=8)
+    return {"closed_shells.png": captioned(
+        fig, "ring R = 1, b = 0.2, h = 0.02 (R/h = 50), E = 1e7, nu = 0, P = 0.05, "
+             "SolveStatic; tube R = 0.05, h = 0.002, L = 1 m, aluminium, (around, along) = (4, 5), (6, 8), (8, 10), "
+             "ComputeODE2Eigenvalues; seams tied by CoordinateConstraints")}
+
+
 def main(argv=None):
     args = _study.parser("closed_shells", __doc__.split("\n")[0]).parse_args(argv)
     out = results_dir(args)
@@ -108,23 +128,11 @@ def main(argv=None):
                  n_along=c["params"].get("n_along", 1),
                  elements=c["elements"], ratio=c["ratio"], wall_time_s=c["wall_time_s"],
                  **({"mass_ratio": c["mass_ratio"]} if "mass_ratio" in c else {})) for c in res.values()]
-    plt = pyplot()
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    for a, kind, what in ((ax[0], "ring", "pinched ring: deflection / thin-ring theory"),
-                          (ax[1], "tube", "tube cantilever: f1 / Euler-Bernoulli")):
-        for el in dict.fromkeys(r["element"] for r in rows if r["kind"] == kind):
-            rr = sorted((r for r in rows if r["kind"] == kind and r["element"] == el), key=lambda r: r["n_around"])
-            a.semilogx([r["n_around"] for r in rr], [r["ratio"] for r in rr], "o-", base=2, label=el)
-        a.axhline(1.0, color="k", lw=0.8)
-        a.set(xlabel="macro-elements around", title=what)
-        a.legend(fontsize=8)
-    save_figure(fig, out / "closed_shells.png", "ring R = 1, b = 0.2, h = 0.02 (R/h = 50), E = 1e7, nu = 0, P = 0.05, "
-                "SolveStatic; tube R = 0.05, h = 0.002, L = 1 m, aluminium, (around, along) = (4, 5), (6, 8), (8, 10), "
-                "ComputeODE2Eigenvalues; seams tied by CoordinateConstraints")
     summary = dict(study="closed_shells", quick=args.quick, rows=rows, figures={"closed": "closed_shells.png"},
                    setup=dict(ring="tube(element, 1, 0.2, 0.02, n, 1), bottom line supported, pinched at the top",
                               tube="models/tube_cantilever.py, (around x along) macro-elements 4 x 5, 6 x 8, 8 x 10"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     for r in rows:
         extra = f", mass {r['mass_ratio']:.4f}" if "mass_ratio" in r else ""
         print(f"{r['kind']:4s} {r['element']:7s} n {r['n_around']:3d} ({r['elements']:4d} triangles): "

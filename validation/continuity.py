@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 ELEMENTS = ["FNMC", "TN1", "TN2", "TNL", "SNQ"]
@@ -48,6 +48,30 @@ def element_values(case) -> np.ndarray:
     return np.array(out)
 
 
+def plot(summary: dict, cases: dict) -> dict:
+    """The figures (FNMC, SNQ: each element's values at C over time) from a summary and its
+    cases: {file name: Figure}."""
+    T, h, res = summary["end_time"], summary["step"], cases
+    spread = {r["element"]: r["max_relative_spread"] for r in summary["rows"]}
+    plt = pyplot()
+    figs = {}
+    for e in ("FNMC", "SNQ"):
+        v = element_values(res[e])
+        t = np.asarray(res[e]["t"])
+        fig, axs = plt.subplots(2, 3, figsize=(14, 6.5))
+        for j, ax in enumerate(axs.ravel()):
+            for k in range(v.shape[0]):
+                ax.plot(t, v[k, :, j], lw=1.0, ls=["-", "--", ":", "-."][k % 4], label=f"element {k + 1}")
+            ax.set(xlabel="t [s]", ylabel=LABELS[j] + (" [Pa]" if "sigma" in LABELS[j] else ""))
+        axs[0, 0].legend(fontsize=7, ncol=2)
+        fig.suptitle(f"{e}: strain and stress at C from each of the 8 elements (paper Figs. 26-31 for FNMC)")
+        name = f"continuity_{e}.png"
+        figs[name] = captioned(fig, f"Sec. 9.3 plate, 1 symmetric macro-element (8 {e} triangles); "
+                               f"GeneralizedAlpha rho_inf 0.9, h = {h} s, T = {T} s; relative spread "
+                               f"{spread[e]:.1e}")
+    return figs
+
+
 def main(argv=None):
     args = _study.parser("continuity", __doc__.split("\n")[0]).parse_args(argv)
     out = results_dir(args)
@@ -64,28 +88,13 @@ def main(argv=None):
         rows.append(dict(element=e, n_elements_at_C=int(v.shape[0]),
                          relative_spread={q: float(s) for q, s in zip(LABELS, spread)},
                          max_relative_spread=float(spread.max()), peak={q: float(s) for q, s in zip(LABELS, scale)}))
-    plt = pyplot()
-    figs = {}
-    for e in ("FNMC", "SNQ"):
-        v = element_values(res[e])
-        t = np.asarray(res[e]["t"])
-        fig, axs = plt.subplots(2, 3, figsize=(14, 6.5))
-        for j, ax in enumerate(axs.ravel()):
-            for k in range(v.shape[0]):
-                ax.plot(t, v[k, :, j], lw=1.0, ls=["-", "--", ":", "-."][k % 4], label=f"element {k + 1}")
-            ax.set(xlabel="t [s]", ylabel=LABELS[j] + (" [Pa]" if "sigma" in LABELS[j] else ""))
-        axs[0, 0].legend(fontsize=7, ncol=2)
-        fig.suptitle(f"{e}: strain and stress at C from each of the 8 elements (paper Figs. 26-31 for FNMC)")
-        name = f"continuity_{e}.png"
-        save_figure(fig, out / name, f"Sec. 9.3 plate, 1 symmetric macro-element (8 {e} triangles); "
-                    f"GeneralizedAlpha rho_inf 0.9, h = {h} s, T = {T} s; relative spread "
-                    f"{rows[ELEMENTS.index(e)]['max_relative_spread']:.1e}")
-        figs[e] = name
+    figs = {e: f"continuity_{e}.png" for e in ("FNMC", "SNQ")}
     summary = dict(study="continuity", quick=args.quick, rows=rows, figures=figs, end_time=T, step=h,
                    total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
                    setup=dict(mesh="symmetric 1x1 (8 triangles)", solver="GeneralizedAlpha rho_inf 0.9", step=h,
                               end_time=T, spread="max over time of (max - min over the 8 elements) / max |mean|"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     for r in rows:
         print(f"{r['element']:5s} largest relative spread at C between the {r['n_elements_at_C']} elements: "
               f"{r['max_relative_spread']:.2e}")

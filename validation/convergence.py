@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, normalized_rms, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, normalized_rms, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 from paper_data import REFERENCE_NM, TABLES
 
@@ -109,7 +109,7 @@ def main(argv=None):
              for el, rows in tables.items()}
     paper_rates = {el: fitted_rates([(n, dict(zip(QUANTITIES, v))) for n, v in t.items()])
                    for el, t in TABLES.items() if t}
-    figures = make_figures(out, p, res, finest, tables, timestep, spatial)
+    figures = dict({q: f"history_{q}.png" for q in QUANTITIES}, errors="errors.png", timestep="timestep.png")
     summary = dict(study="convergence", quick=args.quick, plan={k: v for k, v in p.items()},
                    finest=finest, common_reference=f"FNMC N_m = {finest['FNMC']}", tables=tables,
                    paper_tables={e: {str(n): v for n, v in t.items()} for e, t in TABLES.items()},
@@ -120,6 +120,7 @@ def main(argv=None):
                    setup=dict(solver="GeneralizedAlpha, rho_inf = 0.9, modified Newton, EigenSparse",
                               step=p["h"], end_time=p["T"], pattern="symmetric"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     print_tables(summary)
     return summary
 
@@ -132,7 +133,11 @@ def fitted_rates(pairs) -> dict:
     return {q: float(-np.polyfit(n, np.log([max(b[q], 1e-300) for _, b in pairs]), 1)[0]) for q in QUANTITIES}
 
 
-def make_figures(out, p, res, finest, tables, timestep, spatial) -> dict:
+def plot(summary: dict, cases: dict) -> dict:
+    """The figures (histories of the finest meshes, errors, time step) from a summary and its
+    cases (as run, or ``_study.load_results``): {file name: Figure}."""
+    p, res, finest, tables = summary["plan"], cases, summary["finest"], summary["tables"]
+    timestep, spatial = summary["timestep"], summary["spatial_error_at_timestep_mesh"]
     plt = pyplot()
     figs = {}
     labels = {"B_z": "vertical displacement of B [m]", "eps_xx": "eps_xx at C", "eps_yy": "eps_yy at C",
@@ -148,9 +153,8 @@ def make_figures(out, p, res, finest, tables, timestep, spatial) -> dict:
         ax.set(xlabel="t [s]", ylabel=labels[q], title=f"Converged meshes (paper Figs. {paper_fig[q]})")
         ax.legend(fontsize=8)
         name = f"history_{q}.png"
-        save_figure(fig, out / name, f"Sec. 9.3 pendulum, symmetric meshes (RECT: square grid), finest mesh of "
-                    f"each element; GeneralizedAlpha rho_inf 0.9, h = {p['h']} s, T = {p['T']} s")
-        figs[q] = name
+        figs[name] = captioned(fig, f"Sec. 9.3 pendulum, symmetric meshes (RECT: square grid), finest mesh of "
+                               f"each element; GeneralizedAlpha rho_inf 0.9, h = {p['h']} s, T = {p['T']} s")
     fig, axs = plt.subplots(1, 3, figsize=(14, 4))
     for element, rows in tables.items():
         own = [r for r in rows if "vs_own" in r]
@@ -163,9 +167,8 @@ def make_figures(out, p, res, finest, tables, timestep, spatial) -> dict:
     axs[1].set(xlabel="coordinates", title="against finest FNMC")
     axs[2].set(xlabel="wall time [s]", title="against finest FNMC")
     axs[0].legend(fontsize=8)
-    save_figure(fig, out / "errors.png", f"Normalized RMS error of the vertical displacement of B over 0..{p['T']} s; "
-                f"GeneralizedAlpha rho_inf 0.9, h = {p['h']} s")
-    figs["errors"] = "errors.png"
+    figs["errors.png"] = captioned(fig, f"Normalized RMS error of the vertical displacement of B over 0..{p['T']} s; "
+                                   f"GeneralizedAlpha rho_inf 0.9, h = {p['h']} s")
     fig, ax = plt.subplots(figsize=(6, 4))
     for q in QUANTITIES:
         ax.loglog([r["h"] for r in timestep], [r["vs_smallest_step"][q] for r in timestep], "o-", label=f"time error {q}")
@@ -173,9 +176,8 @@ def make_figures(out, p, res, finest, tables, timestep, spatial) -> dict:
             ax.axhline(spatial[q], ls=":", color=ax.lines[-1].get_color())
     ax.set(xlabel="time step h [s]", ylabel="normalized RMS error", title=f"FNMC N_m = {p['ts_nm']}: time vs space")
     ax.legend(fontsize=7)
-    save_figure(fig, out / "timestep.png", "Solid: against the smallest step; dotted: spatial error of the same "
-                "mesh against the finest FNMC at h = 1e-3 s")
-    figs["timestep"] = "timestep.png"
+    figs["timestep.png"] = captioned(fig, "Solid: against the smallest step; dotted: spatial error of the same "
+                                     "mesh against the finest FNMC at h = 1e-3 s")
     return figs
 
 

@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 ELEMENTS = ["FNMC", "TN1", "TN2", "SNQ", "TNL", "TN1Q"]
@@ -64,19 +64,13 @@ def run_case(p: dict) -> dict:
                 elements=mesh.n_elements, wall_time_s=time.perf_counter() - t0)
 
 
-def main(argv=None):
-    args = _study.parser("locking", __doc__.split("\n")[0]).parse_args(argv)
-    out = results_dir(args)
-    slender = [100, 1000] if args.quick else [100, 300, 1000]
-    elements = ["FNMC", "TN2", "TNL"] if args.quick else ELEMENTS
-    nx = 10 if args.quick else 20
-    variants = [("svk", 0.0), ("svk", 0.3), ("corrected", 0.3), ("svk-reduced-shear", 0.0)]
-    cases = {f"{e}-Lh{s}-{law}-nu{nu}": dict(element=e, nx=nx, h=L / s, nu=nu, law=law)
-             for e in elements for s in slender for law, nu in variants
-             if law != "svk-reduced-shear" or e in REDUCED_SHEAR_DEGREE}
-    res = run_cases(args, cases, run_case, CaseStore(out))
-    rows = [dict(element=c["params"]["element"], slenderness=round(L / c["params"]["h"]), nu=c["params"]["nu"],
-                 law=c["params"]["law"], ratio=c["ratio"], elements=c["elements"]) for c in res.values()]
+def plot(summary: dict, cases: dict) -> dict:
+    """The tip deflection over the beam's against slenderness, per element and law, from a summary
+    (the cases are not needed): {file name: Figure}."""
+    rows = summary["rows"]
+    elements = [e for e in ELEMENTS if any(r["element"] == e for r in rows)]
+    variants = list(dict.fromkeys((r["law"], r["nu"]) for r in rows))
+    nx = rows[0]["elements"] // 8
     plt = pyplot()
     fig, axs = plt.subplots(1, len(elements), figsize=(3.2 * len(elements), 3.8), sharey=True)
     for ax, e in zip(np.atleast_1d(axs), elements):
@@ -91,11 +85,27 @@ def main(argv=None):
     np.atleast_1d(axs)[0].set(ylabel="w / w_beam")
     for ax in np.atleast_1d(axs):
         ax.legend(fontsize=6)
-    save_figure(fig, out / "locking.png", f"cantilever strip L = 10, b = 1, {8 * nx} triangles (symmetric {nx} x 1), "
-                "small end shear; dotted: 1 - nu^2 (wide-plate bound for nu = 0.3)")
+    return {"locking.png": captioned(fig, f"cantilever strip L = 10, b = 1, {8 * nx} triangles (symmetric {nx} x 1), "
+                                          "small end shear; dotted: 1 - nu^2 (wide-plate bound for nu = 0.3)")}
+
+
+def main(argv=None):
+    args = _study.parser("locking", __doc__.split("\n")[0]).parse_args(argv)
+    out = results_dir(args)
+    slender = [100, 1000] if args.quick else [100, 300, 1000]
+    elements = ["FNMC", "TN2", "TNL"] if args.quick else ELEMENTS
+    nx = 10 if args.quick else 20
+    variants = [("svk", 0.0), ("svk", 0.3), ("corrected", 0.3), ("svk-reduced-shear", 0.0)]
+    cases = {f"{e}-Lh{s}-{law}-nu{nu}": dict(element=e, nx=nx, h=L / s, nu=nu, law=law)
+             for e in elements for s in slender for law, nu in variants
+             if law != "svk-reduced-shear" or e in REDUCED_SHEAR_DEGREE}
+    res = run_cases(args, cases, run_case, CaseStore(out))
+    rows = [dict(element=c["params"]["element"], slenderness=round(L / c["params"]["h"]), nu=c["params"]["nu"],
+                 law=c["params"]["law"], ratio=c["ratio"], elements=c["elements"]) for c in res.values()]
     summary = dict(study="locking", quick=args.quick, rows=rows, figures={"locking": "locking.png"},
                    setup=dict(mesh=f"symmetric {nx} x 1 ({8 * nx} triangles)", solver="kernels' Newton (linear regime)"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     for e in elements:
         line = "; ".join(f"L/h {r['slenderness']} {r['law']} nu {r['nu']}: {r['ratio']:.3f}"
                          for r in rows if r["element"] == e)

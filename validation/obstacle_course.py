@@ -43,7 +43,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 ROOF = dict(R=25.0, half_length=25.0, angle_deg=40.0, h=0.25, E=4.32e8, nu=0.0, weight=90.0, reference=0.3024,
@@ -181,6 +181,27 @@ def table(rows) -> str:
     return "\n".join(lines)
 
 
+def plot(summary: dict, cases: dict) -> dict:
+    """The displacement over the reference against mesh size, per benchmark, from a summary (the
+    cases are not needed): {file name: Figure}."""
+    rows = summary["rows"]
+    plt = pyplot()
+    fig, axs = plt.subplots(1, 3, figsize=(13, 4.2), sharey=True)
+    for ax, bench in zip(axs, BENCHMARKS):
+        for key in dict.fromkeys((r["law"], r["element"], r["remedy"]) for r in rows if r["benchmark"] == bench):
+            rr = sorted((r for r in rows if r["benchmark"] == bench and (r["law"], r["element"], r["remedy"]) == key),
+                        key=lambda r: r["n"])
+            ax.semilogx([r["elements"] for r in rr], [r["ratio"] for r in rr], "o-" if not key[2] else "s--",
+                        label=f"{key[1]}{' + ' + key[2] if key[2] else ''} {key[0]}")
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set(title=f"{bench} (ref. {BENCHMARKS[bench]['reference']:g})", xlabel="triangles (symmetric part)")
+        ax.legend(fontsize=6)
+    axs[0].set(ylabel="displacement / reference", ylim=(0, 1.15))
+    return {"obstacle_course.png": captioned(
+        fig, "linear K(q0) u = f on the symmetric part; n x n symmetric "
+             "macro-elements (8 n^2 triangles); roof 0.3024, pinched cylinder 1.8248e-5, hemisphere 0.094")}
+
+
 def main(argv=None):
     ap = _study.parser("obstacle_course", __doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[4, 8], help="macro-elements per side")
@@ -194,24 +215,11 @@ def main(argv=None):
                  remedy=c["params"].get("remedy"), n=c["params"]["n"], elements=c["elements"], ratio=c["ratio"],
                  value=c["value"], reference=c["reference"], residual=c["residual"],
                  tangent_us_per_element=c["tangent_us_per_element"], solve_s=c["solve_s"]) for c in res.values()]
-    plt = pyplot()
-    fig, axs = plt.subplots(1, 3, figsize=(13, 4.2), sharey=True)
-    for ax, bench in zip(axs, BENCHMARKS):
-        for key in dict.fromkeys((r["law"], r["element"], r["remedy"]) for r in rows if r["benchmark"] == bench):
-            rr = sorted((r for r in rows if r["benchmark"] == bench and (r["law"], r["element"], r["remedy"]) == key),
-                        key=lambda r: r["n"])
-            ax.semilogx([r["elements"] for r in rr], [r["ratio"] for r in rr], "o-" if not key[2] else "s--",
-                        label=f"{key[1]}{' + ' + key[2] if key[2] else ''} {key[0]}")
-        ax.axhline(1.0, color="k", lw=0.8)
-        ax.set(title=f"{bench} (ref. {BENCHMARKS[bench]['reference']:g})", xlabel="triangles (symmetric part)")
-        ax.legend(fontsize=6)
-    axs[0].set(ylabel="displacement / reference", ylim=(0, 1.15))
-    save_figure(fig, out / "obstacle_course.png", "linear K(q0) u = f on the symmetric part; n x n symmetric "
-                "macro-elements (8 n^2 triangles); roof 0.3024, pinched cylinder 1.8248e-5, hemisphere 0.094")
     summary = dict(study="obstacle_course", quick=args.quick, rows=rows, table=table(rows),
                    figures={"obstacle_course": "obstacle_course.png"},
                    setup=dict(benchmarks=BENCHMARKS, solver="statics.solve_linear (K(q0) u = f, MMD-ordered LU)"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     print(summary["table"])
     return summary
 

@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import pyplot, results_dir, save_figure
+from _study import captioned, pyplot, results_dir, save_figures
 from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, patch_triangulation
 from exudyn_ancf_tri.mesh import patch_mesh as _patch_mesh
 from exudyn_ancf_tri.results import write_json
@@ -32,6 +32,29 @@ W = 0.01
 
 def patch_mesh(name):
     return _patch_mesh(name, L, H, W)
+
+
+def plot(summary: dict, cases: dict | None = None) -> dict:
+    """The figure from a summary (this study stores no cases): the mesh and the supported
+    frequencies. {file name: Figure}."""
+    rows = summary["rows"]
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
+    pts, tris = patch_triangulation(L, H)
+    ax[0].triplot(pts[:, 0], pts[:, 1], tris, color="k")
+    for i, t in enumerate(tris):
+        c = pts[t].mean(0)
+        ax[0].text(c[0], c[1], str(i), ha="center", va="center", fontsize=8)
+    ax[0].plot([0, 0], [0, H], "ro")
+    ax[0].text(0.002, 0.002, "A1", color="r")
+    ax[0].text(0.002, H - 0.006, "A2", color="r")
+    ax[0].set(aspect="equal", title="patch-test mesh (10 triangles)", xlabel="x [m]", ylabel="y [m]")
+    for r in rows:
+        ax[1].semilogy(range(1, 11), r["first_supported_hz"], "o-", label=r["element"], ms=3)
+    ax[1].set(xlabel="mode", ylabel="frequency [Hz]", title="supported plate: lowest 10 modes")
+    ax[1].legend(fontsize=8)
+    return {"patch_test.png": captioned(fig, "Sec. 9.2: irregular 10-triangle mesh (RECT: uneven 3x3 grid), "
+                                        "0.1 x 0.1 x 0.01 m, E = 2.1e9 Pa; M and K at the reference, scipy eigh")}
 
 
 def main(argv=None):
@@ -52,27 +75,11 @@ def main(argv=None):
                          rigid_mode_hz=hz(free[:6]),
                          patch_residual=pt["residual"], patch_coordinate_error=pt["coordinate_error"],
                          patch_strain_error=pt["strain_error"], patch_strain=pt["strain"].tolist()))
-    plt = pyplot()
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
-    pts, tris = patch_triangulation(L, H)
-    ax[0].triplot(pts[:, 0], pts[:, 1], tris, color="k")
-    for i, t in enumerate(tris):
-        c = pts[t].mean(0)
-        ax[0].text(c[0], c[1], str(i), ha="center", va="center", fontsize=8)
-    ax[0].plot([0, 0], [0, H], "ro")
-    ax[0].text(0.002, 0.002, "A1", color="r")
-    ax[0].text(0.002, H - 0.006, "A2", color="r")
-    ax[0].set(aspect="equal", title="patch-test mesh (10 triangles)", xlabel="x [m]", ylabel="y [m]")
-    for r in rows:
-        ax[1].semilogy(range(1, 11), r["first_supported_hz"], "o-", label=r["element"], ms=3)
-    ax[1].set(xlabel="mode", ylabel="frequency [Hz]", title="supported plate: lowest 10 modes")
-    ax[1].legend(fontsize=8)
-    save_figure(fig, out / "patch_test.png", "Sec. 9.2: irregular 10-triangle mesh (RECT: uneven 3x3 grid), "
-                "0.1 x 0.1 x 0.01 m, E = 2.1e9 Pa; M and K at the reference, scipy eigh")
     summary = dict(study="patch_test", quick=args.quick, rows=rows, figures={"patch": "patch_test.png"},
                    setup=dict(mesh="patch_triangulation (9 nodes, 10 triangles)", solver="dense generalized eigh",
                               zero_threshold_hz=1.0))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary), out)
     for r in rows:
         print(f"{r['element']:5s} zero modes free {r['zero_modes_free']}, supported {r['zero_modes_supported']}; "
               f"first supported {r['first_supported_hz'][0]:.1f} Hz; patch strain error {r['patch_strain_error']:.1e}")

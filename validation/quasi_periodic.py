@@ -17,7 +17,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 ELEMENTS = ["FNMC", "TN1", "TN2"]
@@ -39,6 +39,47 @@ def peaks(f, Y, count=4, floor=0.02):
     return sorted((float(f[k]), float(Y[k])) for k in i)
 
 
+NAMES = ["B_z [m]", "eps_xx at C", "eps_yy at C", "eps_zz at C"]
+
+
+def signals(case: dict):
+    """(t [s], [B_z - B_z(0) [m], eps_xx, eps_yy, eps_zz at C]) of one case."""
+    t = np.asarray(case["t"])
+    B, E = np.asarray(case["B"]), np.asarray(case["strain_C"])
+    return t, [B[:, 2] - B[0, 2], E[:, 0], E[:, 1], E[:, 2]]
+
+
+def plot(summary: dict, cases: dict) -> dict:
+    """The figures (histories and spectra, energy balance) from a summary and its cases:
+    {file name: Figure}."""
+    T, h, res = summary["end_time"], summary["step"], cases
+    elements = [r["element"] for r in summary["rows"]]
+    plt = pyplot()
+    fig, axs = plt.subplots(4, 2, figsize=(13, 11))
+    for e in elements:
+        t, sig = signals(res[e])
+        for j, (name, y) in enumerate(zip(NAMES, sig)):
+            axs[j, 0].plot(t, y, lw=0.8, label=e)
+            f, Y = spectrum(t, y)
+            axs[j, 1].semilogy(f, Y + 1e-30, lw=0.8, label=e)
+            axs[j, 0].set(xlabel="t [s]", ylabel=name)
+            axs[j, 1].set(xlabel="frequency [Hz]", ylabel="amplitude", xlim=(0, 12))
+    axs[0, 0].legend(fontsize=8)
+    axs[0, 0].set_title("time histories (paper Figs. 32-35: FNMC)")
+    axs[0, 1].set_title("amplitude spectra")
+    figs = {"quasi_periodic.png": captioned(fig, f"Sec. 9.5: 1 x 1 x 0.1 m, E = 2.1e7 Pa, 1 symmetric macro-element "
+                                                 f"(8 triangles); GeneralizedAlpha rho_inf 1, h = {h} s, T = {T} s")}
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for e in elements:
+        en = np.asarray(res[e]["energy"])
+        ax.plot(res[e]["t"], en.sum(axis=1) - en.sum(axis=1)[0], label=e)
+    ax.set(xlabel="t [s]", ylabel="total energy - initial [J]", title="energy balance")
+    ax.legend()
+    figs["energy.png"] = captioned(fig, f"kinetic + gravity potential + strain energy; GeneralizedAlpha rho_inf 1, "
+                                        f"h = {h} s")
+    return figs
+
+
 def main(argv=None):
     args = _study.parser("quasi_periodic", __doc__.split("\n")[0]).parse_args(argv)
     out = results_dir(args)
@@ -47,54 +88,31 @@ def main(argv=None):
                      end_time=T, step=h, spectral_radius=1.0, sensors=["B", "strain_C", "energy"])
              for e in ELEMENTS}
     res = run_cases(args, cases, _study.run_pendulum_case, CaseStore(out))
-    plt = pyplot()
-    rows, figs = [], {}
-    fig, axs = plt.subplots(4, 2, figsize=(13, 11))
-    names = ["B_z [m]", "eps_xx at C", "eps_yy at C", "eps_zz at C"]
+    rows = []
     for e in ELEMENTS:
         c = res[e]
-        t = np.asarray(c["t"])
-        B = np.asarray(c["B"])
-        E = np.asarray(c["strain_C"])
-        sig = [B[:, 2] - B[0, 2], E[:, 0], E[:, 1], E[:, 2]]
+        t, sig = signals(c)
         en = np.asarray(c["energy"])
         total = en.sum(axis=1)
         row = dict(element=e, energy_drift_J=float(np.abs(total - total[0]).max()),
                    kinetic_max_J=float(en[:, 0].max()),
                    relative_energy_drift=float(np.abs(total - total[0]).max() / en[:, 0].max()),
                    wall_time_s=c["meta"]["case_wall_time_s"], peaks={})
-        for j, (name, y) in enumerate(zip(names, sig)):
-            axs[j, 0].plot(t, y, lw=0.8, label=e)
+        for name, y in zip(NAMES, sig):
             f, Y = spectrum(t, y)
-            axs[j, 1].semilogy(f, Y + 1e-30, lw=0.8, label=e)
             row["peaks"][name] = peaks(f, Y)
             base = row["peaks"][name][0][0] if row["peaks"][name] else f[1]
             high = f > 2.5 * base                        # above the swing and its first harmonic
             row.setdefault("elastic_peaks", {})[name] = peaks(f[high], Y[high], count=3, floor=0.0)
             row.setdefault("elastic_over_swing", {})[name] = [p_[0] / base for p_ in row["elastic_peaks"][name]]
-            axs[j, 0].set(xlabel="t [s]", ylabel=name)
-            axs[j, 1].set(xlabel="frequency [Hz]", ylabel="amplitude", xlim=(0, 12))
         rows.append(row)
-    axs[0, 0].legend(fontsize=8)
-    axs[0, 0].set_title("time histories (paper Figs. 32-35: FNMC)")
-    axs[0, 1].set_title("amplitude spectra")
-    save_figure(fig, out / "quasi_periodic.png", f"Sec. 9.5: 1 x 1 x 0.1 m, E = 2.1e7 Pa, 1 symmetric macro-element "
-                f"(8 triangles); GeneralizedAlpha rho_inf 1, h = {h} s, T = {T} s")
-    figs["histories"] = "quasi_periodic.png"
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for e in ELEMENTS:
-        en = np.asarray(res[e]["energy"])
-        ax.plot(res[e]["t"], en.sum(axis=1) - en.sum(axis=1)[0], label=e)
-    ax.set(xlabel="t [s]", ylabel="total energy - initial [J]", title="energy balance")
-    ax.legend()
-    save_figure(fig, out / "energy.png", f"kinetic + gravity potential + strain energy; GeneralizedAlpha rho_inf 1, "
-                f"h = {h} s")
-    figs["energy"] = "energy.png"
+    figs = {"histories": "quasi_periodic.png", "energy": "energy.png"}
     summary = dict(study="quasi_periodic", quick=args.quick, rows=rows, figures=figs, end_time=T, step=h,
                    total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
                    setup=dict(mesh="symmetric 1x1 (8 triangles)", solver="GeneralizedAlpha rho_inf 1.0", step=h,
                               end_time=T, E=2.1e7))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     for r in rows:
         pk = ", ".join(f"{f:.2f}" for f, _ in r["peaks"]["B_z [m]"])
         el = ", ".join(f"{f:.2f}" for f, _ in r["elastic_peaks"]["eps_xx at C"])

@@ -17,11 +17,31 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 ELEMENTS = ["TNL", "SNQ", "TN1", "TN2", "FNMC", "RECT"]
 SEC91 = dict(length=0.1, width=0.1, thickness=0.01, youngs_modulus=2.1e9, poisson=0.27, density=7860.0)
+
+
+def plot(summary: dict, cases: dict) -> dict:
+    """The figure from a summary and its cases (as run, or ``_study.load_results``): {file name: Figure}."""
+    plt = pyplot()
+    T, h, res = summary["end_time"], summary["step"], cases
+    elements = [r["element"] for r in summary["rows"]]
+    zr = np.asarray(res["rigid"]["B"])[:, 2]
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4))
+    t = np.asarray(res["rigid"]["t"])
+    ax[0].plot(t, zr, "k*", ms=3, markevery=max(1, len(t) // 60), label="rigid body")
+    for e in elements:
+        ax[0].plot(t, np.asarray(res[e]["B"])[:, 2], label=e, lw=1)
+        ax[1].plot(t, np.asarray(res[e]["B"])[:, 2] - zr, label=e, lw=1)
+    ax[0].set(xlabel="t [s]", ylabel="vertical position of B [m]", title="Stiff pendulum (paper Fig. 12)")
+    ax[1].set(xlabel="t [s]", ylabel="flexible - rigid [m]", title="deviation from the rigid model")
+    ax[0].legend(fontsize=8)
+    return {"tip_displacement.png": captioned(
+        fig, f"Sec. 9.1 plate; triangles: 1 asymmetric macro-element (2 triangles), RECT: 1 element; "
+             f"GeneralizedAlpha rho_inf 0.9, h = {h} s, T = {T} s; rigid: ObjectRigidBody + revolute joint")}
 
 
 def main(argv=None):
@@ -41,25 +61,13 @@ def main(argv=None):
                          max_deviation_m=float(np.abs(d).max()), rms_deviation_m=float(np.sqrt(np.mean(d**2))),
                          max_deviation_over_L=float(np.abs(d).max() / SEC91["length"]),
                          wall_time_s=res[e]["meta"]["case_wall_time_s"]))
-    plt = pyplot()
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4))
-    t = np.asarray(res["rigid"]["t"])
-    ax[0].plot(t, zr, "k*", ms=3, markevery=max(1, len(t) // 60), label="rigid body")
-    for e in ELEMENTS:
-        ax[0].plot(t, np.asarray(res[e]["B"])[:, 2], label=e, lw=1)
-        ax[1].plot(t, np.asarray(res[e]["B"])[:, 2] - zr, label=e, lw=1)
-    ax[0].set(xlabel="t [s]", ylabel="vertical position of B [m]", title="Stiff pendulum (paper Fig. 12)")
-    ax[1].set(xlabel="t [s]", ylabel="flexible - rigid [m]", title="deviation from the rigid model")
-    ax[0].legend(fontsize=8)
-    save_figure(fig, out / "tip_displacement.png",
-                f"Sec. 9.1 plate; triangles: 1 asymmetric macro-element (2 triangles), RECT: 1 element; "
-                f"GeneralizedAlpha rho_inf 0.9, h = {h} s, T = {T} s; rigid: ObjectRigidBody + revolute joint")
     summary = dict(study="rigid_body_motion", quick=args.quick, rows=rows, end_time=T, step=h,
                    figures={"tip": "tip_displacement.png"},
                    total_wall_time_s=sum(c["meta"]["case_wall_time_s"] for c in res.values()),
                    setup=dict(mesh="asymmetric 1x1 (2 triangles); RECT 1 element", solver="GeneralizedAlpha rho_inf 0.9",
                               step=h, end_time=T, paper="explicit Adams-Bashforth 4, dt = 5e-6 s"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     for r in rows:
         print(f"{r['element']:5s} max |dz| = {r['max_deviation_m']:.3e} m ({100 * r['max_deviation_over_L']:.4f} % of L), "
               f"RMS {r['rms_deviation_m']:.3e} m")

@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 
@@ -96,7 +96,9 @@ def summarize(results: dict) -> dict:
                 rows=rows)
 
 
-def figure(summary: dict, folder: Path) -> None:
+def plot(summary: dict, cases: dict | None = None) -> dict:
+    """The figure (flap frequency and sag against hub speed, plate and rotating beam) from a
+    summary (the cases are not needed): {file name: Figure}."""
     from models import spinning_blade
     plt = pyplot()
     rows = summary["rows"]
@@ -119,9 +121,9 @@ def figure(summary: dict, folder: Path) -> None:
     for a in ax:
         a.legend(fontsize=8)
     s = summary["setup"]
-    save_figure(fig, folder / "stiffening.png",
-                f"spinning blade: {s['element']} {s['mesh']}, {s['law']}; {s['solver']}, h = {s['step']} s, "
-                f"T = {s['end_time']} s, fit over the last {s['fit_window']} s")
+    return {"stiffening.png": captioned(
+        fig, f"spinning blade: {s['element']} {s['mesh']}, {s['law']}; {s['solver']}, h = {s['step']} s, "
+             f"T = {s['end_time']} s, fit over the last {s['fit_window']} s")}
 
 
 def main(argv=None) -> dict:
@@ -131,9 +133,9 @@ def main(argv=None) -> dict:
     store = CaseStore(folder)
     results = run_cases(args, cases(args.quick), run_case, store)
     summary = summarize(results)
-    summary["study"], summary["figures"] = "rotating_blade", {"stiffening": "stiffening.png"}
+    summary.update(study="rotating_blade", quick=args.quick, figures={"stiffening": "stiffening.png"})
     write_json(folder / "summary.json", summary)
-    figure(summary, folder)
+    save_figures(plot(summary), folder)
     for r in summary["rows"]:
         k = f", Southwell {r['southwell']:.3f} (beam {r['beam_southwell']:.3f})" if "southwell" in r else ""
         print(f"Omega {r['omega']:5.1f} rad/s: flap {r['flap_frequency']:.3f} rad/s ({r['ratio_flap']:.4f} of beam), "

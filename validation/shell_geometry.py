@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import pyplot, results_dir, save_figure
+from _study import captioned, pyplot, results_dir, save_figures
 from exudyn_ancf_tri import (MeshKernels, SaintVenantKirchhoff, cylindrical_panel, plate, spherical_cap,
                              twisted_plate)
 from exudyn_ancf_tri.kernels import green_lagrange
@@ -71,15 +71,29 @@ def dynamic_run(mesh, T, h=1e-3):
                 energy_drift_J=float(np.abs(total - total[0]).max()), kinetic_max_J=float(en[:, 0].max()))
 
 
+def plot(summary: dict | None = None, cases: dict | None = None) -> dict:
+    """The figure: the reference configuration of each shell, drawn from the FNMC element field
+    (the geometry is the study's input; this study stores no cases). {file name: Figure}."""
+    plt = pyplot()
+    fig = plt.figure(figsize=(14, 4.8))
+    for k, (name, surface) in enumerate(SHELLS.items()):
+        ax = fig.add_subplot(1, 3, k + 1, projection="3d")
+        mesh = plate("FNMC", 1.0, 1.0, 0.05, nm=1, pattern="asymmetric", reference=surface)
+        P, tri = sample_surface(MeshKernels(mesh, MAT), mesh.q0)
+        ax.plot_trisurf(P[:, 0], P[:, 1], P[:, 2], triangles=tri, cmap="viridis", alpha=0.9, lw=0)
+        nodes = mesh.positions(mesh.q0)[:mesh.n_corner_nodes]
+        ax.scatter(*nodes.T, color="r", s=12)
+        ax.set_title(f"{name}\n2 FNMC triangles", fontsize=9)
+    return {"shells.png": captioned(fig, "Sec. 7.2: the reference configuration of one asymmetric macro-element "
+                                         "(2 FNMC triangles) per shell, drawn from the element field; red: corner nodes")}
+
+
 def main(argv=None):
     args = _study.parser("shell_geometry", __doc__.split("\n")[0]).parse_args(argv)
     out = results_dir(args)
     T = 0.1 if args.quick else 0.5
-    plt = pyplot()
-    fig = plt.figure(figsize=(14, 4.8))
     rows = []
-    for k, (name, surface) in enumerate(SHELLS.items()):
-        ax = fig.add_subplot(1, 3, k + 1, projection="3d")
+    for name, surface in SHELLS.items():
         for element in ELEMENTS:
             mesh = plate(element, 1.0, 1.0, 0.05, nm=1, pattern="asymmetric", reference=surface)
             kern = MeshKernels(mesh, MAT)
@@ -89,19 +103,13 @@ def main(argv=None):
                        max_reference_force_N=float(np.abs(kern.elastic_force(mesh.q0)).max()),
                        volume_m3=float(kern.dV.sum()))
             if element == "FNMC":
-                P, tri = sample_surface(kern, mesh.q0)
-                ax.plot_trisurf(P[:, 0], P[:, 1], P[:, 2], triangles=tri, cmap="viridis", alpha=0.9, lw=0)
-                nodes = mesh.positions(mesh.q0)[:mesh.n_corner_nodes]
-                ax.scatter(*nodes.T, color="r", s=12)
-                ax.set_title(f"{name}\n2 FNMC triangles", fontsize=9)
                 row["dynamic"] = dynamic_run(mesh, T)
             rows.append(row)
-    save_figure(fig, out / "shells.png", "Sec. 7.2: the reference configuration of one asymmetric macro-element "
-                "(2 FNMC triangles) per shell, drawn from the element field; red: corner nodes")
     summary = dict(study="shell_geometry", quick=args.quick, rows=rows, figures={"shells": "shells.png"},
                    end_time=T, setup=dict(mesh="asymmetric 1x1 (2 triangles), thickness 0.05 m",
                                           solver="GeneralizedAlpha rho_inf 1", step=1e-3, end_time=T))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary), out)
     for r in rows:
         dyn = r.get("dynamic")
         extra = (f"; {T} s run: energy drift {dyn['energy_drift_J']:.1e} J of {dyn['kinetic_max_J']:.1f} J kinetic"

@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 #: Sze, Liu and Lo (2004), benchmark 3.3 reference (ABAQUS S4R, 10 x 80 mesh), as tabulated
@@ -79,6 +79,24 @@ def run_case(p: dict) -> dict:
                 coordinates=mesh.n_coordinates, wall_time_s=wall, status=status)
 
 
+def plot(summary: dict, cases: dict) -> dict:
+    """The load-displacement curves of every case against Sze et al.'s from a summary and its cases:
+    {file name: Figure}."""
+    res = cases
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.3))
+    for k, c in res.items():
+        line, = ax.plot(c["wA"], c["load_factor"], "-", label=f"{k}: A")
+        ax.plot(c["wB"], c["load_factor"], "--", color=line.get_color(), label=f"{k}: B")
+    ax.plot(REFERENCE[:, 1], REFERENCE[:, 0], "k*", ms=6, label="Sze et al. (S4R 10 x 80): A")
+    ax.plot(REFERENCE[:, 2], REFERENCE[:, 0], "kx", ms=6, label="Sze et al.: B")
+    ax.set(xlabel="transverse displacement w", ylabel="P / P_max", title="Sze 3.3 slit annular plate")
+    ax.legend(fontsize=6, ncol=2)
+    return {"load_displacement.png": captioned(
+        fig, "R_i = 6, R_o = 10, h = 0.03, E = 21e6, nu = 0; line force 0.8; "
+             "Exudyn SolveStatic, 80 load steps; solid: inner corner A, dashed: outer corner B")}
+
+
 def main(argv=None):
     args = _study.parser("sze_annular", __doc__.split("\n")[0]).parse_args(argv)
     out = results_dir(args)
@@ -102,23 +120,13 @@ def main(argv=None):
         for key, level, col in (("wA_half", 0.5, 1), ("wB_half", 0.5, 2), ("wA", 1.0, 1), ("wB", 1.0, 2)):
             ref = REFERENCE[np.isclose(REFERENCE[:, 0], level), col][0]
             r[f"error_{key}"] = float(r[key] / ref - 1) if r["load_reached"] >= level - 1e-9 else None
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4.3))
-    for k, c in res.items():
-        line, = ax.plot(c["wA"], c["load_factor"], "-", label=f"{k}: A")
-        ax.plot(c["wB"], c["load_factor"], "--", color=line.get_color(), label=f"{k}: B")
-    ax.plot(REFERENCE[:, 1], REFERENCE[:, 0], "k*", ms=6, label="Sze et al. (S4R 10 x 80): A")
-    ax.plot(REFERENCE[:, 2], REFERENCE[:, 0], "kx", ms=6, label="Sze et al.: B")
-    ax.set(xlabel="transverse displacement w", ylabel="P / P_max", title="Sze 3.3 slit annular plate")
-    ax.legend(fontsize=6, ncol=2)
-    save_figure(fig, out / "load_displacement.png", "R_i = 6, R_o = 10, h = 0.03, E = 21e6, nu = 0; line force 0.8; "
-                "Exudyn SolveStatic, 80 load steps; solid: inner corner A, dashed: outer corner B")
     summary = dict(study="sze_annular", quick=args.quick, rows=rows, figures={"curves": "load_displacement.png"},
                    reference=REFERENCE.tolist(),
                    total_wall_time_s=sum(c["wall_time_s"] for c in res.values()),
                    setup=dict(mesh="(r, theta) rectangle in symmetric macro-elements (nr x nt), mapped",
                               solver="SolveStatic, 80 load steps"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     for r in rows:
         print(f"{r['element']:5s} {r['mesh']:8s} {r['elements']:4d} triangles: w_A {r['wA']:.3f}, w_B {r['wB']:.3f} "
               f"at P/P_max = {r['load_reached']:.3f} (ref 13.891, 17.528; {r['status']}, {r['wall_time_s']:.0f} s)")

@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 ELEMENTS = ["FNMC", "TN1", "TN2", "SNQ", "TNL", "TN1Q"]
@@ -64,6 +64,29 @@ def run_case(params: dict) -> dict:
                 coordinates=mesh.n_coordinates, wall_time_s=time.perf_counter() - t0, params=params)
 
 
+def plot(summary: dict, cases: dict) -> dict:
+    """The load-displacement curves of the finest meshes against Sze et al.'s from a summary and its
+    cases: {file name: Figure}."""
+    res, steps = cases, summary["load_steps"]
+    finest = max(r["nx"] for r in summary["rows"])
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.3))
+    for e in ELEMENTS + ["TNL-rs"]:
+        c = res[f"{e}-nx{finest:02d}"]
+        name = _study.case_label(c["params"])
+        ax[0].plot(c["w"], c["load_factor"], "-", label=f"{name} w")
+        ax[1].plot(c["minus_u"], c["load_factor"], "-", label=f"{name} -u")
+    for f, (ru, rw) in REFERENCE.items():
+        ax[0].plot(rw, f, "k*", ms=10)
+        ax[1].plot(ru, f, "k*", ms=10)
+    ax[0].set(xlabel="tip w", ylabel="P / P_max", title=f"Sze 3.1 cantilever, {finest} x 1 symmetric macro-elements")
+    ax[1].set(xlabel="tip -u", title="stars: Sze et al. (2004)")
+    ax[0].legend(fontsize=8)
+    return {"load_displacement.png": captioned(
+        fig, f"L = 10, b = 1, h = 0.1, E = 1.2e6, nu = 0; clamped at x = 0; "
+             f"Exudyn SolveStatic, {steps} load steps; {8 * finest} triangles per element type")}
+
+
 def main(argv=None):
     args = _study.parser("sze_cantilever", __doc__.split("\n")[0]).parse_args(argv)
     out = results_dir(args)
@@ -87,27 +110,12 @@ def main(argv=None):
             row[f"P{f}"] = dict(minus_u=float(c["minus_u"][i]), w=float(c["w"][i]),
                                 error_u=float(c["minus_u"][i] / ru - 1), error_w=float(c["w"][i] / rw - 1))
         rows.append(row)
-    plt = pyplot()
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.3))
-    finest = max(meshes)
-    for e in ELEMENTS + ["TNL-rs"]:
-        c = res[f"{e}-nx{finest:02d}"]
-        name = _study.case_label(c["params"])
-        ax[0].plot(c["w"], c["load_factor"], "-", label=f"{name} w")
-        ax[1].plot(c["minus_u"], c["load_factor"], "-", label=f"{name} -u")
-    for f, (ru, rw) in REFERENCE.items():
-        ax[0].plot(rw, f, "k*", ms=10)
-        ax[1].plot(ru, f, "k*", ms=10)
-    ax[0].set(xlabel="tip w", ylabel="P / P_max", title=f"Sze 3.1 cantilever, {finest} x 1 symmetric macro-elements")
-    ax[1].set(xlabel="tip -u", title="stars: Sze et al. (2004)")
-    ax[0].legend(fontsize=8)
-    save_figure(fig, out / "load_displacement.png", f"L = 10, b = 1, h = 0.1, E = 1.2e6, nu = 0; clamped at x = 0; "
-                f"Exudyn SolveStatic, {steps} load steps; {8 * finest} triangles per element type")
     summary = dict(study="sze_cantilever", quick=args.quick, rows=rows, reference={str(k): v for k, v in REFERENCE.items()},
                    figures={"curves": "load_displacement.png"}, load_steps=steps,
                    total_wall_time_s=sum(c["wall_time_s"] for c in res.values()),
                    setup=dict(mesh="symmetric nx x 1 macro-elements (8 nx triangles)", solver=f"SolveStatic, {steps} load steps"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     for r in rows:
         print(f"{r['element']:5s} {r['elements']:4d} triangles: P/Pmax 1: -u {r['P1.0']['minus_u']:.3f} (ref 3.286), "
               f"w {r['P1.0']['w']:.3f} (ref 6.698)")

@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
-from _study import CaseStore, pyplot, results_dir, run_cases, save_figure
+from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
 from exudyn_ancf_tri.results import write_json
 
 RADIUS, LENGTH, THICKNESS = 4.953, 10.35, 0.094
@@ -117,6 +117,26 @@ def table_row(c) -> dict:
     return row
 
 
+def plot(summary: dict, cases: dict) -> dict:
+    """The load-displacement curves of every case against Sze et al.'s from a summary and its cases:
+    {file name: Figure}."""
+    res = cases
+    steps = next(iter(res.values()))["params"]["load_steps"]
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5), sharey=True)
+    for k, c in res.items():
+        for a, q in zip(ax, QUANTITIES):
+            a.plot(c[q], c["P_ratio"], "-", lw=1.2, label=k)
+    for a, q, col, name in zip(ax, QUANTITIES, (1, 2, 3), ("w_A", "-u_B", "-u_C")):
+        a.plot(REFERENCE[:, col], REFERENCE[:, 0], "k*", ms=6, label="Sze et al. (S4R 24 x 36)")
+        a.set(xlabel=name, ylim=(0, 1.2), title=f"Sze 3.5 pull-out: {name}")
+    ax[0].set_ylabel("P / P_max")
+    ax[0].legend(fontsize=6)
+    return {"load_displacement.png": captioned(
+        fig, f"R = 4.953, L = 10.35, h = 0.094, E = 10.5e6, nu = 0.3125; octant, "
+             f"(arc x axial) symmetric macro-elements; w_A prescribed, Exudyn SolveStatic, {steps} steps")}
+
+
 def main(argv=None):
     args = _study.parser("sze_pullout", __doc__.split("\n")[0]).parse_args(argv)
     out = results_dir(args)
@@ -134,25 +154,14 @@ def main(argv=None):
     cost = {k: p["n_arc"] * p["n_axial"] * (3 if p["element"] == "SNQ" else 1) for k, p in cases.items()}
     res = run_cases(args, cases, run_case, CaseStore(out), cost)
     rows = [table_row(c) for c in res.values()]
-    plt = pyplot()
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5), sharey=True)
-    for k, c in res.items():
-        for a, q in zip(ax, QUANTITIES):
-            a.plot(c[q], c["P_ratio"], "-", lw=1.2, label=k)
-    for a, q, col, name in zip(ax, QUANTITIES, (1, 2, 3), ("w_A", "-u_B", "-u_C")):
-        a.plot(REFERENCE[:, col], REFERENCE[:, 0], "k*", ms=6, label="Sze et al. (S4R 24 x 36)")
-        a.set(xlabel=name, ylim=(0, 1.2), title=f"Sze 3.5 pull-out: {name}")
-    ax[0].set_ylabel("P / P_max")
-    ax[0].legend(fontsize=6)
     steps = plan[0][4]
-    save_figure(fig, out / "load_displacement.png", f"R = 4.953, L = 10.35, h = 0.094, E = 10.5e6, nu = 0.3125; octant, "
-                f"(arc x axial) symmetric macro-elements; w_A prescribed, Exudyn SolveStatic, {steps} steps")
     summary = dict(study="sze_pullout", quick=args.quick, rows=rows, figures={"curves": "load_displacement.png"},
                    reference=REFERENCE.tolist(), table_levels=list(TABLE_LEVELS),
                    total_wall_time_s=sum(c["wall_time_s"] for c in res.values()),
                    setup=dict(mesh="octant, (arc x axial) symmetric macro-elements mapped onto the cylinder",
                               solver=f"SolveStatic, displacement control of w_A in {steps} equal steps"))
     write_json(out / "summary.json", summary, indent=1)
+    save_figures(plot(summary, res), out)
     for r in rows:
         at1 = r["P1.0"]
         vals = ", ".join(f"{q} {at1[q]:.3f}" if at1[q] is not None else f"{q} -" for q in QUANTITIES)
