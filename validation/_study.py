@@ -246,18 +246,6 @@ def normalized_rms(y, y_ref, t=None, t_ref=None) -> float:
 
 
 # -------------------------------------------------------------------- figures
-def save_figure(fig, path: Path, caption: str) -> Path:
-    """Save with the setup that made it written under the axes; atomically."""
-    from exudyn_ancf_tri.results import atomic_path
-    fig.text(0.01, 0.005, caption, fontsize=7, va="bottom", ha="left", wrap=True)
-    fig.tight_layout(rect=(0, 0.06, 1, 1))
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    import matplotlib.pyplot as plt
-    plt.close(fig)
-    return path
-
-
 def captioned(fig, caption: str):
     """``fig`` with the setup that made it written under the axes (as the saved PNGs have it)."""
     fig.text(0.01, 0.005, caption, fontsize=7, va="bottom", ha="left", wrap=True)
