@@ -201,12 +201,16 @@ def observations(s) -> str:
         common = [ours[n] / v[0] for n, v in ((int(k), v) for k, v in table.items()) if n in ours]
         if common:
             ratio[el] = (min(common), max(common))
+    tri = [el for el in s["rates"] if el != "RECT"]
+    lo_b, hi_b = (f(s["rates"][el]["B_z"] for el in tri) for f in (min, max))
+    strains = [s["rates"][el][k] for el in tri for k in ("eps_xx", "eps_yy", "eps_zz")]
+    lo_e, hi_e = min(strains), max(strains)
     text = ("Against the finest FNMC, at 1152 triangles the B error ranks " +
             ", ".join(f"{el} {at[el]:.1e}" for el in order) +
             ". Against each element's own finest mesh our B errors are "
             + "; ".join(f"{el} {lo:.1f} to {hi:.1f} times the paper's" for el, (lo, hi) in ratio.items()) +
-            ". Our fitted rates are 1.1 to 1.4 for all triangles (RECT about 2.3 over its three grids): "
-            "we do not see the paper's ordering (TNL slowest, FNMC fastest) in the rates; FNMC and SNQ "
+            f". Our fitted rates are {lo_b:.1f} to {hi_b:.1f} for B and {lo_e:.1f} to {hi_e:.1f} for the strains over "
+            f"all triangles (RECT about {s['rates']['RECT']['B_z']:.1f} over its three grids): we do not see the paper's ordering (TNL slowest, FNMC fastest) in the rates; FNMC and SNQ "
             "reach a given error with the fewest triangles, TNL is clearly the least accurate per triangle.")
     return text
 
