@@ -258,3 +258,37 @@ def test_full_study_reproduces_the_committed_numbers(study, tmp_path):
     old = json.loads((VALIDATION / "results" / study / "summary.json").read_text())
     diff = _differences(new, old, study)
     assert not diff, "\n".join(diff[:30])
+
+
+def test_readme_results_at_a_glance_are_the_committed_numbers():
+    """README's 'Results at a glance' quotes the committed summaries (rounded as printed there)."""
+    import json
+    import re
+    readme = re.sub(r"\s+", " ", (VALIDATION.parent / "README.md").read_text())
+    S = lambda study: json.loads((VALIDATION / "results" / study / "summary.json").read_text())
+    pct = lambda x: f"{100 * x:+.1f} %"
+
+    def sci(x):
+        m, ex = f"{x:.1e}".split("e")
+        return f"{m}e{int(ex)}"
+    rows = lambda study, **kw: [r for r in S(study)["rows"] if all(r.get(k) == v for k, v in kw.items())]
+    rates = S("convergence")["rates"]
+    paper = S("convergence")["paper_rates"]
+    tri = [el for el in rates if el != "RECT"]
+    annular = rows("sze_annular", element="FNMC", mesh="5 x 60")[0]
+    pullout = rows("sze_pullout", element="FNMC", mesh="24 x 16")[0]["P1.0"]
+    cantilever = [r for r in rows("sze_cantilever", element="FNMC")][-1]["P1.0"]
+    ring = max(abs(r["ratio"] - 1) for r in rows("closed_shells", kind="ring", n_around=64) if r["element"] in ("FNMC", "SNQ"))
+    claims = [
+        f"rigid-body motion within {100 * max(r['max_deviation_over_L'] for r in S('rigid_body_motion')['rows']):.2f} % of L",
+        f"patch test to {max(r['patch_strain_error'] for r in S('patch_test')['rows']):.0e}",
+        f"convergence rates of B {min(rates[e]['B_z'] for e in tri):.1f}-{max(rates[e]['B_z'] for e in tri):.1f} "
+        f"(paper {min(paper[e]['B_z'] for e in ('TN1', 'TN2', 'TNL')):.1f}-{max(paper[e]['B_z'] for e in ('TN1', 'TN2', 'TNL')):.1f}",
+        f"energy drift at most {sci(max(r['relative_energy_drift'] for r in S('quasi_periodic')['rows']))}",
+        f"3.1 cantilever w {pct(cantilever['error_w'])}",
+        f"3.3 slit annular plate w_A {pct(annular['error_wA'])}, w_B {pct(annular['error_wB'])}",
+        f"w_A {pct(pullout['error_wA'])}, -u_B {pct(pullout['error_minus_uB'])}, -u_C {pct(pullout['error_minus_uC'])}",
+        f"pinched ring within {100 * ring:.1f} % of thin-ring theory",
+    ]
+    missing = [c for c in claims if c not in readme]
+    assert not missing, missing
