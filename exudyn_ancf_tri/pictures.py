@@ -107,7 +107,7 @@ def _value_range(frames):
     return (lo, hi if hi > lo else lo + 1e-30)
 
 
-def _draw(ax, parts, scale, lo, hi, zf, norm, cmap):
+def _draw(ax, parts, scale, lo, hi, zf, norm, cmap, zoom=1.25):
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
     ax.cla()
     mappable = None
@@ -131,7 +131,7 @@ def _draw(ax, parts, scale, lo, hi, zf, norm, cmap):
                                                                     (0.1, 0.2, 0.8)][:len(lines)], linewidths=2))
     ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(lo[2], hi[2]))
     ext = hi - lo
-    ax.set_box_aspect((ext[0], ext[1], ext[2] * zf))
+    ax.set_box_aspect((ext[0], ext[1], ext[2] * zf), zoom=zoom)
     from matplotlib.ticker import MaxNLocator
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(4))
@@ -152,6 +152,7 @@ def _figure(frames, scale, z_scale, size):
     rng = _value_range(frames)
     fig = plt.figure(figsize=size)
     ax = fig.add_subplot(projection="3d")
+    fig.subplots_adjust(left=0.0, right=0.95, bottom=0.2, top=0.85)
     norm = Normalize(*rng) if rng else None
     return plt, fig, ax, lo, hi, zf, norm
 
@@ -172,7 +173,7 @@ def render_png(path, parts, *, title: str = "", scale: float = 1.0, z_scale="aut
     mappable = _draw(ax, parts, scale, lo, hi, zf, norm, "viridis")
     ax.view_init(*view)
     if mappable is not None:
-        fig.colorbar(mappable, ax=ax, shrink=0.6, pad=0.04, orientation="horizontal", label=_primary(parts))
+        fig.colorbar(mappable, cax=fig.add_axes([0.25, 0.11, 0.5, 0.025]), orientation="horizontal", label=_primary(parts))
     ax.set_title(_title(title, scale, parts), fontsize=11)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=dpi, format="png", bbox_inches="tight")
@@ -181,10 +182,11 @@ def render_png(path, parts, *, title: str = "", scale: float = 1.0, z_scale="aut
 
 
 def animate(path, frames, times=None, *, title: str = "", scale: float = 1.0, z_scale="auto", fps: int = 15,
-            size=(6.4, 4.6), dpi: int = 70, view=(25, -60)) -> Path:
+            size=(6.4, 4.6), dpi: int = 70, view=(25, -60), zoom: float = 1.25) -> Path:
     """An animation of ``frames`` (a list of part lists, one per frame) at ``times`` (s, shown in
     the title). ``path`` ending in .gif: matplotlib's PillowWriter; .mp4: ffmpeg (ValueError if
-    matplotlib finds no ffmpeg). Axis limits and colour range are fixed over all frames."""
+    matplotlib finds no ffmpeg). Axis limits and colour range are fixed over all frames; zoom: of the
+    3D box (matplotlib's set_box_aspect)."""
     path = Path(path)
     frames = [list(f) for f in frames]
     if not frames:
@@ -205,10 +207,10 @@ def animate(path, frames, times=None, *, title: str = "", scale: float = 1.0, z_
     with atomic_path(path) as tmp:
         with writer.saving(fig, tmp, dpi):
             for k, parts in enumerate(frames):
-                mappable = _draw(ax, parts, scale, lo, hi, zf, norm, "viridis")
+                mappable = _draw(ax, parts, scale, lo, hi, zf, norm, "viridis", zoom)
                 ax.view_init(*view)
                 if cbar is None and mappable is not None:
-                    cbar = fig.colorbar(mappable, ax=ax, shrink=0.6, pad=0.04, orientation="horizontal",
+                    cbar = fig.colorbar(mappable, cax=fig.add_axes([0.25, 0.11, 0.5, 0.025]), orientation="horizontal",
                                         label=_primary(parts))
                 when = f"t = {times[k]:.3f} s" if times is not None else f"frame {k}"
                 ax.set_title(_title(title, scale, parts) + f"\n{when}", fontsize=10)
