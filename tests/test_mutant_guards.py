@@ -161,6 +161,26 @@ def test_jacobian_callback_scales_with_exudyns_factors():
         np.testing.assert_allclose(J, a * K, rtol=0, atol=1e-12 * abs(a) * np.abs(K).max())
 
 
+def test_jacobian_callback_scales_the_damping_part_with_fODE2_t():
+    """Mutant: fODE2_t ignored (or used for the stiffness part). With Rayleigh damping
+    D = alpha M + beta K0, J(a, b) = a K(q) + b D on the active coordinates."""
+    from exudyn_ancf_tri.damping import RayleighDamping
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("TN1", 0.2, 0.1, 0.01, nm=1, pattern="asymmetric")
+    alpha, beta = 3.0, 2e-4
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e8, 0.27, 7860), damping=RayleighDamping(alpha, beta))
+    body.add_spherical_joint([0, 0, 0])
+    mbs.Assemble()
+    act = body.active
+    u = 1e-3 * np.random.default_rng(5).standard_normal(len(act))
+    K = body.kernels.tangent_stiffness(u=body.full_displacement(u))[act][:, act].toarray()
+    D = (alpha * body.kernels.mass_matrix() + beta * body.kernels.tangent_stiffness(mesh.q0))[act][:, act].toarray()
+    for a, b in ((2.77e-7, 5.53e-4), (1.0, 0.0), (0.0, 1.0)):
+        J = body._jacobian(mbs, 0.0, 0, u, 0 * u, a, b)
+        J = J.toarray() if hasattr(J, "toarray") else np.asarray(J)
+        np.testing.assert_allclose(J, a * K + b * D, rtol=0, atol=1e-12 * np.abs(a * K + b * D).max())
+
+
 # ------------------------------------------------------- seam nodal fields
 @pytest.mark.parametrize("name", ["SNQ", "FNMC"])
 def test_seam_nodal_fields_average_over_both_sides(name, steel):
