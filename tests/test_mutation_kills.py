@@ -1,0 +1,122 @@
+"""Tests written for the survivors of tools/mutation.py (issue 14, item 4): each one fails
+against the mutant named in its docstring (checked by hand and by ``python tools/mutation.py
+--only ID``) and passes on the clean code."""
+import exudyn as exu
+import numpy as np
+import pytest
+
+from exudyn_ancf_tri import SaintVenantKirchhoff, plate, rectangle_triangulation
+from exudyn_ancf_tri.exudyn_bridge import add_plate
+
+
+@pytest.mark.parametrize("point", [[0.3, 0.12, 0.0], [0.71, 0.05, 0.0], [0.18, 0.33, 0.0]])
+def test_weighted_marker_of_a_rectangle_sits_at_its_point(point):
+    """Mutant bridge-quad-marker-order (bilinear weights of RECT corners 3 and 4 swapped): the
+    marker between nodes of a RECT plate must sit at the straight-mesh point it was made for.
+    The weights are exact for a flat reference (bilinear interpolation of a parallelogram's
+    corners reproduces any point in it), so the tolerance is round-off."""
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("RECT", 1.0, 0.4, 0.01, nm=2)                     # 0.5 x 0.2 cells
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    node, corners, w = body._marker_weights(point)
+    assert node is None and len(corners) == 4                      # really between nodes
+    np.testing.assert_allclose(body.marker_reference_position(point), point, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("nx, ny", [(1, 1), (3, 2)])
+def test_asymmetric_pattern_cuts_along_the_rising_diagonal(nx, ny):
+    """Mutant mesh-asymmetric-diagonal: Fig. 11's asymmetric pattern cuts every macro square by
+    its diagonal from the lower-left to the upper-right corner (the module's and the paper's
+    mesh; mass and rigid-body checks cannot see the other diagonal). Each triangle then has a
+    right angle at the lower-right or upper-left corner, and both triangles of a square hold
+    its lower-left and upper-right corners."""
+    L, H = 1.2, 0.8
+    pts, tris = rectangle_triangulation(L, H, nx, ny, "asymmetric")
+    dx, dy = L / nx, H / ny
+    v = pts[tris]                                                  # (2 nx ny, 3, 3)
+    lo = v.min(axis=1)                                             # lower-left corner of its square
+    for tri, low in zip(v, lo):
+        rel = np.round((tri - low)[:, :2] / [dx, dy]).astype(int)
+        corners = {tuple(r) for r in rel}
+        assert (0, 0) in corners and (1, 1) in corners, f"triangle {tri[:, :2].tolist()} misses the diagonal"
+
+
+def _sheared(xy):
+    """Flat but sheared stress-free reference X = (x + 0.3 y, y, 0): J0 is not orthogonal, so a
+    line direction s and J0^-1 s differ (on J0 = I, the plates of the other tests, they agree)."""
+    x, y = xy[:, 0], xy[:, 1]
+    return np.c_[x + 0.3 * y, y, 0 * x], np.c_[1 + 0 * x, 0 * x, 0 * x], np.c_[0.3 + 0 * x, 1 + 0 * x, 0 * x]
+
+
+def test_hinge_line_lets_a_sheared_reference_turn_about_the_line():
+    """Mutant conn-hinge-line-coefficients (hinge coefficients J0 s instead of J0^-1 s): a rigid
+    rotation about the hinge line satisfies every hinge equation; a rotation about another axis
+    does not. The equations are evaluated through the connectors' own callbacks at the rotated
+    nodal coordinates (positions on the line unchanged, gradient vectors g -> R g); both are
+    exact, so the tolerance is round-off."""
+    from exudyn_ancf_tri.connections import add_hinge
+    from tests.conftest import rotation
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("FNMC", 1.0, 0.5, 0.01, nm=1, reference=_sheared)
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    line = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.0))
+    cons = add_hinge(body, line)
+    s = np.array([0.3, 1.0, 0.0]) / np.hypot(0.3, 1.0)             # the line in the reference
+
+    def residuals(R):
+        out = []
+        for c in cons:
+            obj = mbs.GetObject(c)
+            fn = obj["constraintUserFunction"]["function"]
+            k = int(obj["name"].split("node ")[1].split()[0])
+            block = mesh.q0[mesh.node_coordinates(k)].reshape(-1, 3)
+            q = block[0] if obj["name"].endswith("position") else (block[1:] @ R.T).ravel()
+            out.append(np.asarray(fn(mbs, 0.0, c, list(q), [0.0] * len(q), False)))
+        return np.abs(np.concatenate(out)).max()
+
+    assert residuals(rotation(s, 0.7)) < 1e-12
+    assert residuals(rotation([0, 0, 1], 0.7)) > 0.1                # the check can tell
+
+
+def test_midside_directors_of_a_fitted_surface_are_as_good_as_the_fits():
+    """Mutant fileio-fit-dv-factor (the fitted surface's dX/dv without the 2 of its dv^2 term):
+    SNQ's mid-side nodes take their director from the nearest corner's quadratic fit evaluated
+    half an edge away, so a wrong derivative of the fit shows there (at the corners du = dv = 0
+    and the fit's own gradients are used). A spherical cap (radius 1, 0.8 x 0.8, 4 x 4 squares)
+    from points: measured max director error at the mid-side nodes 1.0x that at the corners
+    (0.7-1.3x on 2 x 2 ... 8 x 8), the mutant 3.7x (4.5-5.2x); bound 2x."""
+    from exudyn_ancf_tri.fileio import curved_mesh
+    pts, tris = rectangle_triangulation(0.8, 0.8, 4, 4, "asymmetric")
+    x, y = pts[:, 0] - 0.4, pts[:, 1] - 0.4
+    P = np.c_[x, y, np.sqrt(1.0 - x**2 - y**2) - 1.0]                # sphere about (0, 0, -1)
+    mesh = curved_mesh(P, tris, "SNQ", 0.01)
+
+    def director_error(nodes):
+        X = mesh.positions(mesh.q0)[nodes]
+        d = np.array([mesh.q0[mesh.node_coordinates(k)][3:] for k in nodes])
+        n = (X - [0.0, 0.0, -1.0]) / np.linalg.norm(X - [0.0, 0.0, -1.0], axis=1)[:, None]
+        return np.abs(d - n).max()
+
+    corner = director_error(np.arange(mesh.n_corner_nodes))
+    midside = director_error(np.unique(mesh.connectivity[:, 3:]))
+    assert midside < 2.0 * corner, (midside, corner)
+
+
+def test_mass_of_a_twisted_plate_is_density_thickness_area_of_the_helicoid():
+    """Mutant mesh-map-normal-not-unit (map_reference's r_z = X_x x X_y, not normalized): the
+    reference fibre then has length |X_x x X_y| h, so the shell is thicker than h wherever the
+    map stretches area (on the cylinder, an isometry, nothing shows). A twisted plate (1 x 0.5 x
+    0.01 m, 1.5 rad/m) is a piece of a helicoid, area L (W/2 sqrt(1 + t^2 W^2) + asinh(t W)/(2 t));
+    its mass is rho h area (the h^3 Gaussian-curvature term of a shell's volume is 1e-6 here).
+    Measured FNMC error -1.21e-2 (2 x 2 macro-elements) and -3.04e-3 (4 x 4): the interpolation
+    error of the reference, converging as h^2 (ratio 0.251); the mutant +8.2 % and +9.0 %."""
+    from exudyn_ancf_tri import MeshKernels, twisted_plate
+    L, W, h, t, rho = 1.0, 0.5, 0.01, 1.5, 7800.0
+    area = L * (0.5 * W * np.sqrt(1 + t**2 * W**2) + np.arcsinh(t * W) / (2 * t))
+    err = []
+    for nm in (2, 4):
+        mesh = plate("FNMC", L, W, h, nm=nm, reference=twisted_plate(t))
+        m = MeshKernels(mesh, SaintVenantKirchhoff(2e9, 0.0, rho)).mass_properties()["mass"]
+        err.append(m / (rho * h * area) - 1)
+    assert abs(err[1]) < 4e-3, err
+    assert 0.2 < err[1] / err[0] < 0.3, err                          # h^2 convergence, same sign
