@@ -6,7 +6,10 @@
   that is a graph over its best-fit plane gets nodal gradients from local surface fits
   (:func:`curved_mesh`).
 * :func:`write_vtu`: one configuration as VTU: corner-node positions, displacement, and the
-  element-averaged nodal Green-Lagrange strain and 2nd Piola-Kirchhoff stress at the mid-surface.
+  shell results of :mod:`~exudyn_ancf_tri.shell_results` (strain and 2nd Piola-Kirchhoff stress
+  at the top, mid and bottom surfaces, von Mises, resultants N, M, Q) as point data (averaged at
+  the nodes) and cell data (element centroids).
+* :class:`ModelSeries`: one PVD for several bodies (a VTU part per body per frame).
 * :class:`VTUSeries`: numbered VTU frames plus a PVD index that is rewritten (atomically)
   after every frame, so a stopped run leaves a readable series.
 """
@@ -18,7 +21,6 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from .elements import element as element_type
-from .material import to_voigt
 from .mesh import Mesh, _check_cells, coincident_pairs, map_reference
 from .results import atomic_path, write_text
 
