@@ -54,10 +54,13 @@ def main(argv=None):
     from exudyn_ancf_tri.modes import plate_modes
     mbs, body, mesh, clamp = build(args.element)
     t0 = time.perf_counter()
+    modes = plate_modes(mbs, args.modes)          # first call: includes compiling the kernels (numba)
+    t_first = time.perf_counter() - t0
+    t0 = time.perf_counter()
     modes = plate_modes(mbs, args.modes)
     t_sparse = time.perf_counter() - t0
     out = dict(machine=machine(), element=args.element, triangles=mesh.n_elements, coordinates=mesh.n_coordinates,
-               constraints=len(clamp), sparse_seconds=t_sparse, sparse_solver_seconds=modes.seconds,
+               constraints=len(clamp), sparse_first_call_seconds=t_first, sparse_seconds=t_sparse,
                sparse_hz=modes.frequencies.tolist())
     import scipy.linalg as sl
     free = np.setdiff1d(np.arange(mesh.n_coordinates), clamp)
@@ -76,7 +79,7 @@ def main(argv=None):
     here = Path(__file__).with_name("modes.json")
     from exudyn_ancf_tri.results import write_json
     write_json(here, out, indent=1)
-    rows = [f"| sparse (plate_modes, constrainedCoordinates) | {t_sparse:.2f} | "
+    rows = [f"| sparse (plate_modes, constrainedCoordinates; first call {t_first:.2f} s with the kernels' compilation) | {t_sparse:.2f} | "
             f"{', '.join(f'{f:.3f}' for f in out['sparse_hz'])} |",
             f"| scipy eigh on the free coordinates (dense, our K, M) | {out['scipy_dense_seconds']:.2f} | "
             f"{', '.join(f'{f:.3f}' for f in out['scipy_hz'])} |"]
