@@ -304,8 +304,9 @@ def test_animation_of_a_stored_run_from_exudyns_solution_file(tmp_path):
 
 
 def _bent_plate_script(folder):
-    """A clamped plate sagging under gravity, drawn by Exudyn's renderer three times:
-    the reference and the solution from the side (elevation 0), the solution from above."""
+    """A clamped plate sagging under gravity, drawn by Exudyn's renderer three times: the
+    reference and the solution replayed from Exudyn's solution file (as SolutionViewer does) from
+    the side (elevation 0), the solution from above."""
     return f"""
 import numpy as np, exudyn as exu
 from exudyn_ancf_tri import plate, SaintVenantKirchhoff
@@ -317,9 +318,12 @@ body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7860.0), gravity=[0
 body.fix_coordinates(clamped_coordinates(mesh, nodes_where(mesh, lambda p: np.abs(p[:, 0]) < 1e-9)))
 body.show_field("pk2_stress_top", 0)
 mbs.Assemble()
-assert solve_static(mbs, default_settings(1.0, 1.0, solution_file=False))
+assert solve_static(mbs, default_settings(1.0, 1.0, solution_file="{folder}/static.sol"))
 save_exudyn_image(SC, "{folder}/side0.png", mbs, state=exu.ConfigurationType.Initial, view=(0.0, 0.0))
-save_exudyn_image(SC, "{folder}/side.png", mbs, view=(0.0, 0.0))
+from exudyn.utilities import LoadSolutionFile, SetSolutionState
+sol = LoadSolutionFile("{folder}/static.sol", verbose=False)
+SetSolutionState(mbs, sol, sol["nRows"] - 1, exu.ConfigurationType.Visualization)
+save_exudyn_image(SC, "{folder}/side.png", mbs, state=None, view=(0.0, 0.0))   # the replayed frame
 save_exudyn_image(SC, "{folder}/iso.png", mbs)
 """
 
