@@ -1166,12 +1166,18 @@ def check_static_supports(mbs, settings) -> None:
     its coordinates and Exudyn's algebraic equations (joints, coordinate constraints, clamps,
     welds, ...; position level) are evaluated at +-1e-6 of the body size; a combination that
     changes none of them, and moves no pinned node, is free. Rigid bodies are not moved, so a
-    plate held only by an unsupported rigid body passes. Needs ``mbs.Assemble()`` first."""
+    plate held only by an unsupported rigid body passes; a model with elastic connectors (springs,
+    no algebraic equations) is not checked (their stiffness may hold what no constraint does).
+    Needs ``mbs.Assemble()`` first."""
     bodies = [b for b in mbs.sys.get(_BODIES_KEY, []) if b.mbs is mbs]
     if not bodies or not mbs.systemIsConsistent:
         return
+    sd = mbs.systemData
+    if any(("Connector" in str(mbs.GetObject(i)["objectType"]) or "Spring" in str(mbs.GetObject(i)["objectType"]))
+           and not len(sd.GetObjectLTGAE(i)) for i in range(sd.NumberOfObjects())):
+        return
     from .input_checks import describe_motion, free_motions, rigid_body_motions
-    sd, cur = mbs.systemData, exu.ConfigurationType.Current
+    cur = exu.ConfigurationType.Current
     solver = exu.MainSolverStatic()
     solver.InitializeSolver(mbs, settings)
     n2, n1 = solver.GetODE2size(), solver.GetODE1size()

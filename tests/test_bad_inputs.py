@@ -63,6 +63,16 @@ def test_static_solve_of_a_clamped_plate_passes_the_support_check():
     assert solve_static(mbs, default_settings(1.0, 1.0))
 
 
+def test_a_plate_on_springs_is_not_refused():
+    """Springs hold without algebraic equations: the support check leaves such models alone."""
+    mbs, mesh, body = _plate(gravity=[0, 0, -9.81])
+    ground = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=mbs.AddNode(ei.NodePointGround()), coordinate=0))
+    for c in range(mesh.n_coordinates):
+        mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[ground, body._coordinate_marker(c)], stiffness=1e9))
+    mbs.Assemble()
+    assert solve_static(mbs, default_settings(1.0, 1.0))
+
+
 def test_kernel_statics_refuse_fixed_sets_that_leave_rigid_motions():
     mesh = plate("FNMC", 1.0, 1.0, 0.05, nm=1)
     kern = MeshKernels(mesh, STEEL)
