@@ -20,6 +20,7 @@ Example::
     modes.frequencies                   # (6,) [Hz]
     modes.displacements[0]              # (6, N_corner, 3): mode shapes at body 0's corner nodes
     modes.write_vtu("modes")            # modes/mode_plate0_00.vtu ...: displacement = mode shape
+    modes.write_series("modes", 0)      # modes/mode00.pvd: the first mode oscillating once
 """
 from __future__ import annotations
 
@@ -80,6 +81,25 @@ class Modes:
                 out.append(path)
         self.files = out
         return out
+
+    def write_series(self, folder, mode: int = 0, amplitude: float | None = None, frames: int = 24,
+                     name: str = "mode") -> Path:
+        """A ParaView series of ``mode`` oscillating once, ``folder/{name}{mode:02d}.pvd`` (one
+        part per plate body): positions ref + amplitude sin(2 pi k / frames) shape, at times
+        k / (frames f) [s]. amplitude [m]: default a tenth of the largest plate size."""
+        from .fileio import ModelSeries, write_vtu
+        if not 0 <= int(mode) < len(self.frequencies):
+            raise ValueError(f"mode must lie in 0..{len(self.frequencies) - 1}, got {mode!r}")
+        if amplitude is None:
+            amplitude = 0.1 * max(np.ptp(b.mesh.positions(b.mesh.q0), axis=0).max() for b in self.bodies)
+        series = ModelSeries(folder, f"{name}{int(mode):02d}")
+        f = max(float(self.frequencies[mode]), 1e-300)
+        for k in range(int(frames)):
+            a = amplitude * np.sin(2 * np.pi * k / frames)
+            parts = [(f"plate{b}", lambda path, body=body, s=self.shapes[b][mode] * a:
+                      write_vtu(path, body.mesh, body.mesh.q0 + s)) for b, body in enumerate(self.bodies)]
+            series.write(k / (frames * f), parts)
+        return series.pvd
 
 
 def fixed_ode2_coordinates(mbs) -> np.ndarray:

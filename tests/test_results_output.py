@@ -208,6 +208,10 @@ def test_modes_of_a_cantilever_match_euler_bernoulli_and_the_dense_route(tmp_pat
     back = meshio.read(files[0])
     assert len(files) == 4 and np.allclose(back.point_data["displacement"], d1)
     assert np.allclose(back.cell_data["frequency_hz"][0], modes.frequencies[0])
+    pvd = modes.write_series(tmp_path, 1, amplitude=0.05, frames=8)
+    quarter = meshio.read(tmp_path / "mode01_plate0_0002.vtu")          # sin = 1 at frame 2 of 8
+    assert pvd.read_text().count("<DataSet") == 8
+    assert np.allclose(quarter.point_data["displacement"], 0.05 * modes.displacements[0][1], atol=1e-12)
 
 
 def test_modes_translate_spherical_joints_to_ground_and_refuse_other_constraints():
