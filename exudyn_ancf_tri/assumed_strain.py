@@ -26,7 +26,12 @@ the exact derivatives of U (B and S~ on the extended point set):
     K = sum_q B*_q^T (dV_q C) B*_q + sum_k S~_k : d2E_k/dx2,  B*_q = sum_k M[q, k] B_k
 
 Laws with a constant Voigt tangent only (SVK, PlaneStressCorrectedSVK); numpy only. Strain and
-stress outputs (strain_at, nodal_strain, ...) stay the compatible ones.
+stress outputs (strain_at, stress_at, nodal_strain, and so the Exudyn strain / stress sensors) give
+the assumed strain at any material point: the P1 membrane (+ shear) field plus the compatible
+bending part, chi / c (E(+c) - E(-c)) / 2, and E_zz interpolated from the tied corner values
+(equal to :meth:`AssumedStrainKernels.assumed_strain` at the rule's points; the compatible strain
+of an assumed-strain solution carries unpenalized higher-order membrane parts, e.g. 7x the plain
+element's strain at the Sec. 9.3 pendulum's point C). ``shell_results`` resultants stay compatible.
 
 Example::
 
@@ -38,9 +43,13 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .kernels import MeshKernels, _VHALF, _VI, _VJ, _reference_metric, _shape_gradients
+from dataclasses import dataclass
+
+from .kernels import MaterialPoints, MeshKernels, _VHALF, _VI, _VJ, _reference_metric, _shape_gradients
 from .material import _from_voigt_stress, _voigt_strain
 
+#: degree of the per-element fit of the transverse shear whose gradient corrects the bending strain
+KB_DEGREE = 2
 #: Voigt components (xx, yy, zz, yz, xz, xy)
 MEMBRANE, SHEAR, THICKNESS = (0, 1, 5), (3, 4), 2
 
@@ -68,8 +77,9 @@ class AssumedStrainKernels(MeshKernels):
     """
 
     def __init__(self, mesh, material, rule=None, shear_rule=None, backend=None, *, remedy: str | None = None,
-                 membrane_degree: int | None = None, project_shear: bool = False, thickness_tying: bool = False):
-        explicit = membrane_degree is not None or project_shear or thickness_tying
+                 membrane_degree: int | None = None, project_shear: bool = False, thickness_tying: bool = False,
+                 kirchhoff_bending: bool = False):
+        explicit = membrane_degree is not None or project_shear or thickness_tying or kirchhoff_bending
         if remedy is None and not explicit:
             remedy = getattr(mesh.element, "assumed_strain", None)
         if remedy is not None:
@@ -81,6 +91,7 @@ class AssumedStrainKernels(MeshKernels):
             opts = REMEDIES[remedy]
             membrane_degree = opts.get("membrane_degree")
             project_shear, thickness_tying = opts.get("project_shear", False), opts.get("thickness_tying", False)
+            kirchhoff_bending = opts.get("kirchhoff_bending", False)
         if shear_rule is not None:
             raise ValueError("AssumedStrainKernels takes no shear_rule (the assumed strains replace the "
                              "reduced shear integration); pass shear_rule=None")
@@ -121,7 +132,9 @@ class AssumedStrainKernels(MeshKernels):
                 raise ValueError(f"degree {membrane_degree} needs {Phi.shape[1]} in-plane points, the rule has {Qp}")
             W = self.dV[:, :Qp] + self.dV[:, Qp:]                             # (E, Qp)
             A = np.einsum("pm,ep,pn->emn", Phi, W, Phi)
-            P = Phi[None] @ np.linalg.solve(A, np.einsum("pm,ep->emp", Phi, W))   # (E, Qp, Qp)
+            fit = np.linalg.solve(A, np.einsum("pm,ep->emp", Phi, W))         # (E, m, Qp) coefficients
+            P = Phi[None] @ fit                                               # (E, Qp, Qp)
+            self._fit = fit
             I = np.eye(Qp)
             Mm = np.block([[(P + I) / 2, (P - I) / 2], [(P - I) / 2, (P + I) / 2]])   # (E, Q, Q)
             for v in MEMBRANE + (SHEAR if project_shear else ()):
@@ -132,6 +145,113 @@ class AssumedStrainKernels(MeshKernels):
             M[THICKNESS, :, :Qp, nQ:nQ + 3] = L
             M[THICKNESS, :, Qp:, nQ + 3:] = L
         self.M = M                                                            # (6, E, Q, K)
+        self.kirchhoff_bending = kirchhoff_bending
+        if kirchhoff_bending and "full" not in self.element.node_kinds:
+            raise ValueError(f"kirchhoff_bending is set up for the elements with a linear director field "
+                             f"(FNMC, TN1Q); {self.element.name} has a quadratic one (with P1 shear it gets "
+                             "spurious zero modes)")
+        self._cross = self._bending_from_shear_gradient(pts, Qp, nK) if kirchhoff_bending else []
+
+    def _bending_from_shear_gradient(self, pts, Qp, nK):
+        """Cross terms (target v, source s, X (E, Q, K)) of E*_v += X E_s: the bending strain
+        from the mid-surface curvature, E*_ab = E_ab - z (d_b g_a + d_a g_b) / 2, with the
+        transverse shear g_a = 2 E_az, thickness mean fitted by a P2 field per element (L2),
+        differentiated along the local in-plane axes; z = chi / |d chi / dx| (the identity
+        r,a . r_z,b = d_b g_a - r,ab . r_z turns the director's gradient into the mid-surface's
+        second derivative: curvature linear in FNMC / TN1Q instead of constant)."""
+        nE, nQ = self.nE, len(pts)
+        deg = KB_DEGREE
+        Phi = _monomials(pts[:Qp], deg)                                        # (Qp, m)
+        xi, eta = pts[:Qp, 0], pts[:Qp, 1]
+        expo = [(i, j) for i in range(deg + 1) for j in range(deg + 1 - i)]
+        dPhi = np.stack([np.stack([i * xi**max(i - 1, 0) * eta**j for i, j in expo], axis=1),
+                         np.stack([j * xi**i * eta**max(j - 1, 0) for i, j in expo], axis=1)])   # (2, Qp, 6)
+        W = self.dV[:, :Qp] + self.dV[:, Qp:]
+        A = np.einsum("pm,ep,pn->emn", Phi, W, Phi)
+        coef = np.linalg.solve(A, np.einsum("pm,ep->emp", Phi, W))            # (E, 6, Qp)
+        gx = np.einsum("dpm,edj->epmj", dPhi, self.D[:, :2])                  # (E, Qp, 6, 3) d/dx (straight)
+        gx = np.concatenate([gx, gx], axis=1)                                  # both layers (E, Q, 6, 3)
+        gX = np.einsum("eqij,eqjk,eqmk->eqmi", self.F0.swapaxes(-1, -2), np.linalg.inv(self.J0).swapaxes(-1, -2), gx)
+        grad = np.einsum("eqmb,emp->eqbp", gX[..., :2], coef)                 # (E, Q, 2, Qp) of the in-plane field
+        z = pts[:, -1][None] / np.linalg.norm(self.D[:, 3], axis=-1)[:, None]  # (E, Q)
+        Xd = np.zeros((nE, nQ, 2, nK))
+        Xd[..., :Qp] = grad / 2                                               # thickness mean of g over +-c
+        Xd[..., Qp:2 * Qp] = grad / 2
+        Xd *= -z[:, :, None, None]
+        XZ, YZ, XX, YY, XY = 4, 3, 0, 1, 5
+        return [(XX, XZ, Xd[:, :, 0]), (YY, YZ, Xd[:, :, 1]), (XY, XZ, Xd[:, :, 1]), (XY, YZ, Xd[:, :, 0])]
+
+    def _star(self, Ev):
+        """E* (E, Q, 6) from the strains at all points Ev (E, K, 6)."""
+        Es = np.einsum("veqk,ekv->eqv", self.M, Ev)
+        for v, s, X in self._cross:
+            Es[..., v] += np.einsum("eqk,ek->eq", X, Ev[..., s])
+        return Es
+
+    def _star_transpose(self, Sq):
+        """The transpose of :meth:`_star`: (E, Q, 6) -> (E, K, 6)."""
+        St = np.einsum("veqk,eqv->ekv", self.M, Sq)
+        for v, s, X in self._cross:
+            St[..., s] += np.einsum("eqk,eq->ek", X, Sq[..., v])
+        return St
+
+    def _star_operator(self, B):
+        """B* = dE*/dx (E, 3A, Q, 6) from B (E, 3A, K, 6)."""
+        Bs = np.einsum("veqk,emkv->emqv", self.M, B)
+        for v, s, X in self._cross:
+            Bs[..., v] += np.einsum("eqk,emk->emq", X, B[..., s])
+        return Bs
+
+    # ------------------------------------------------------------ strain output
+    def material_points(self, elements, points) -> "AssumedMaterialPoints":
+        """As MeshKernels', plus the points' parametric coordinates and the same in-plane points on
+        the rule's two layers chi = +-c (for the bending part of :meth:`strain_at`)."""
+        mp = super().material_points(elements, points)
+        pts = np.atleast_2d(np.asarray(points, float))
+        c = self.rule.points[0, -1]
+        lay = super().material_points(np.r_[mp.elements, mp.elements], np.r_[np.c_[pts[:, :-1], 0 * pts[:, -1] + c],
+                                                                            np.c_[pts[:, :-1], 0 * pts[:, -1] - c]])
+        return AssumedMaterialPoints(mp.elements, mp.N, mp.G, pts, lay)
+
+    def strain_at(self, q, elements, points=None) -> np.ndarray:
+        """The assumed Green-Lagrange strain (P, 3, 3) at material points (``(elements, points)`` or
+        :meth:`material_points`), local shell frame; see the module docstring."""
+        if self.kirchhoff_bending:
+            raise NotImplementedError("strain output of the kirchhoff_bending candidate is not implemented")
+        mp = elements if isinstance(elements, AssumedMaterialPoints) else self.material_points(elements, points)
+        x = self._element_vectors(q)
+
+        def compatible(m):
+            F = np.einsum("pai,paj->pij", x[m.elements], m.G)
+            return _voigt_strain(0.5 * (F.swapaxes(-1, -2) @ F - np.eye(3)))
+        Ev = compatible(mp)
+        n = len(mp.elements)
+        lay = compatible(mp.layers)
+        Ep, Em = lay[:n], lay[n:]
+        chi, c = mp.points[:, -1], self.rule.points[0, -1]
+        Eall = self._state_all(q, None)[1]                                     # (E, K, 6)
+        nQ = self.dV.shape[1]
+        Qp = nQ // 2
+        if self.membrane_degree is not None:
+            coef = np.einsum("emp,epv->emv", self._fit, (Eall[:, :Qp] + Eall[:, Qp:nQ]) / 2)
+            fitted = np.einsum("pm,pmv->pv", _monomials(mp.points, int(self.membrane_degree)), coef[mp.elements])
+            for v in MEMBRANE + (SHEAR if self.project_shear else ()):
+                Ev[:, v] = fitted[:, v] + chi / c * (Ep[:, v] - Em[:, v]) / 2
+        if self.thickness_tying:
+            L = mp.points[:, :3]
+            zp = np.einsum("pa,pa->p", L, Eall[mp.elements, nQ:nQ + 3, THICKNESS])
+            zm = np.einsum("pa,pa->p", L, Eall[mp.elements, nQ + 3:nQ + 6, THICKNESS])
+            Ev[:, THICKNESS] = (zp + zm) / 2 + chi / c * (zp - zm) / 2
+        return _from_voigt_stress(Ev * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
+
+    def nodal_strain(self, q, chi: float = 0.0) -> np.ndarray:
+        """The assumed strain (E, n_nodes_per_element, 3, 3) at each element's nodes, layer ``chi``
+        (not continuous across elements: the P1 membrane field is element-wise)."""
+        pts = self.element.node_points().copy()
+        pts[:, -1] = chi
+        el = np.repeat(np.arange(self.nE), len(pts))
+        E = self.strain_at(q, el, np.tile(pts, (self.nE, 1)))
+        return E.reshape(self.nE, len(pts), 3, 3)
 
     # ------------------------------------------------------------ extended points
     def _state_all(self, q, u):
@@ -152,7 +272,7 @@ class AssumedStrainKernels(MeshKernels):
 
     def assumed_strain(self, q=None, *, u=None) -> np.ndarray:
         """E* in Voigt form with engineering shears (E, Q, 6) at the rule's points."""
-        return np.einsum("veqk,ekv->eqv", self.M, self._state_all(q, u)[1])
+        return self._star(self._state_all(q, u)[1])
 
     def strain_energy(self, q=None, *, u=None) -> float:
         Ev = self.assumed_strain(q, u=u)
@@ -160,10 +280,10 @@ class AssumedStrainKernels(MeshKernels):
 
     def _stress_tilde(self, Ev, Edot=None, eta: float = 0.0):
         """S~ (E, K, 6) = sum_q M[q, k] dV_q S*_q with S* = C E* (+ eta C0 Edot*), Voigt."""
-        Sq = np.einsum("veqk,ekv->eqv", self.M, Ev) @ self.C
+        Sq = self._star(Ev) @ self.C
         if Edot is not None:
-            Sq = Sq + eta * (np.einsum("veqk,ekv->eqv", self.M, Edot) @ self.reference_tangent)
-        return np.einsum("veqk,eqv->ekv", self.M, Sq * self.dV[..., None])
+            Sq = Sq + eta * (self._star(Edot) @ self.reference_tangent)
+        return self._star_transpose(Sq * self.dV[..., None])
 
     def _force(self, F, Ev, Edot=None, eta: float = 0.0):
         St = self._stress_tilde(Ev, Edot, eta)                                 # (E, K, 6)
@@ -181,7 +301,7 @@ class AssumedStrainKernels(MeshKernels):
     def _tangent(self, force, St, B, Bdot=None, eta: float = 0.0):
         """(Q, K, D): material B*^T C B* dV, geometric S~ part, viscous eta B*^T C0 Bdot* dV and
         D = eta B*^T C0 B* dV (Bdot: strain operator of Fdot at all points, or None)."""
-        Bs = np.einsum("veqk,emkv->emqv", self.M, B)                           # B* (E, 3A, Q, 6)
+        Bs = self._star_operator(B)                                            # B* (E, 3A, Q, 6)
         CB = (Bs @ self.C) * self.dV[:, None, :, None]
         Kmat = np.einsum("emqv,enqv->emn", Bs, CB)
         S = _from_voigt_stress(St)                                             # (E, K, 3, 3), dV in
@@ -191,7 +311,7 @@ class AssumedStrainKernels(MeshKernels):
             return self._scatter(force), self._assemble(Ke), None
         C0B = CB if np.array_equal(self.C, self.reference_tangent) else \
             (Bs @ self.reference_tangent) * self.dV[:, None, :, None]
-        Bds = np.einsum("veqk,emkv->emqv", self.M, Bdot)
+        Bds = self._star_operator(Bdot)
         Ke = Ke + eta * np.einsum("emqv,enqv->emn", C0B, Bds)
         return self._scatter(force), self._assemble(Ke), self._assemble(eta * np.einsum("emqv,enqv->emn", Bs, C0B))
 
@@ -219,6 +339,14 @@ class AssumedStrainKernels(MeshKernels):
         return self._tangent(force, St, B, self._B_all(Fd), eta)
 
 
+@dataclass(frozen=True)
+class AssumedMaterialPoints(MaterialPoints):
+    """:class:`~exudyn_ancf_tri.kernels.MaterialPoints` plus parametric points (P, 4) and the
+    material points of the same in-plane points on the layers +c, -c (2P)."""
+    points: np.ndarray = None
+    layers: MaterialPoints = None
+
+
 #: remedy names for the studies: name -> keyword arguments of AssumedStrainKernels
 REMEDIES = {
     "am1": dict(membrane_degree=1),
@@ -226,6 +354,8 @@ REMEDIES = {
     "ansz": dict(thickness_tying=True),
     "ansz-am1": dict(thickness_tying=True, membrane_degree=1),
     "ansz-ams1": dict(thickness_tying=True, membrane_degree=1, project_shear=True),
+    "ansz-kb": dict(thickness_tying=True, kirchhoff_bending=True),
+    "ansz-ams1-kb": dict(thickness_tying=True, membrane_degree=1, project_shear=True, kirchhoff_bending=True),
 }
 
 

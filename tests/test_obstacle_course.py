@@ -31,3 +31,32 @@ def test_symmetry_supports_remove_all_rigid_modes():
         free = np.setdiff1d(np.arange(mesh.n_coordinates), fixed)
         lam = np.linalg.eigvalsh(K[free][:, free].toarray())
         assert lam[0] > 1e-9 * lam[-1], bench
+
+
+@pytest.mark.parametrize("load, expected", [("in", 0.996), ("out", 0.992)])
+def test_twisted_beam_quick(load, expected):
+    """MacNeal-Harder twisted beam, FNMC on their 12 x 2 mesh (192 triangles): 5.424e-3 in the tip's
+    plane, 1.754e-3 normal to it (a swapped load direction gives 0.3 or 3)."""
+    r = oc.run_case(dict(benchmark=f"twisted-{load}", law="corrected", element="FNMC", n=4))
+    assert r["residual"] < 1e-6
+    assert r["ratio"] == pytest.approx(expected, abs=0.003)
+
+
+@pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
+@pytest.mark.parametrize("remedy", [None, "ansz-ams1"])
+def test_pure_bending_of_a_flat_plate_is_exact(element, remedy):
+    r = oc.pure_bending(element, remedy)
+    assert r["error"] < 1e-10 and r["energy_ratio"] == pytest.approx(1.0, abs=1e-10)
+
+
+def test_kirchhoff_bending_candidate_fails_pure_bending():
+    """The rejected candidate (bending from the mid-surface curvature through the shear gradient):
+    non-conforming, it misses the exact bending state (energy 0.81) and diverges on refinement."""
+    assert oc.pure_bending("FNMC", "ansz-ams1-kb")["energy_ratio"] < 0.9
+
+
+def test_variant_element_runs_the_course_like_the_remedy():
+    """"FNMC-AS" through the registry (MeshKernels -> AssumedStrainKernels) = FNMC + ansz-ams1: 0.859 at 4 x 4."""
+    a = oc.run_case(dict(benchmark="hemisphere", law="corrected", element="FNMC-AS", n=4))
+    b = oc.run_case(dict(benchmark="hemisphere", law="corrected", element="FNMC", n=4, remedy="ansz-ams1"))
+    assert a["ratio"] == pytest.approx(b["ratio"], rel=1e-10) and a["ratio"] == pytest.approx(0.859, abs=0.002)

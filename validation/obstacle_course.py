@@ -50,7 +50,15 @@ ROOF = dict(R=25.0, half_length=25.0, angle_deg=40.0, h=0.25, E=4.32e8, nu=0.0, 
             deep_reference=0.3006)
 CYLINDER = dict(R=300.0, half_length=300.0, h=3.0, E=3e6, nu=0.3, P=1.0, reference=1.8248e-5)
 HEMISPHERE = dict(R=10.0, hole_deg=18.0, h=0.04, E=6.825e7, nu=0.3, P=2.0, reference=0.094)
-BENCHMARKS = {"roof": ROOF, "cylinder": CYLINDER, "hemisphere": HEMISPHERE}
+#: MacNeal and Harder (1985) twisted beam: L 12, width 1.1, thickness 0.32, 90 deg twist, E 29e6, nu 0.22,
+#: unit tip load in the tip's plane (along its width) and normal to it; tip displacement along the load
+TWISTED = dict(L=12.0, width=1.1, h=0.32, twist_deg=90.0, E=29e6, nu=0.22, P=1.0,
+               reference={"in": 5.424e-3, "out": 1.754e-3})
+BENCHMARKS = {"roof": ROOF, "cylinder": CYLINDER, "hemisphere": HEMISPHERE,
+              "twisted-in": dict(TWISTED, load="in", reference=TWISTED["reference"]["in"]),
+              "twisted-out": dict(TWISTED, load="out", reference=TWISTED["reference"]["out"])}
+#: laws per benchmark (the roof has nu = 0, where SVK and the corrected law coincide)
+BENCH_LAWS = {"roof": ["svk"], "twisted-in": ["corrected"], "twisted-out": ["corrected"]}
 ELEMENTS = ["FNMC", "TN1Q", "SNQ"]
 #: the issue's table (issue 12), value / reference at 4 x 4 and 8 x 8: the baseline a remedy must beat
 ISSUE_TABLE = {("roof", "svk", "FNMC"): (0.950, 0.991),
@@ -81,6 +89,8 @@ def build(benchmark: str, element: str, n: int):
     from exudyn_ancf_tri.mesh import cylindrical_panel
     from exudyn_ancf_tri.supports import nodes_on_segment, rigid_diaphragm_coordinates
     b = BENCHMARKS[benchmark]
+    if benchmark.startswith("twisted"):
+        return build_twisted(element, n, b["load"])
     if benchmark in ("roof", "cylinder"):
         R, Ly = b["R"], b["half_length"]
         s = R * np.radians(b["angle_deg"]) if benchmark == "roof" else R * np.pi / 2
@@ -112,6 +122,63 @@ def build(benchmark: str, element: str, n: int):
         probe = lambda u: u[mesh.position_indices[a, 0]]
     fixed = np.unique(np.concatenate([np.asarray(x, int) for x in fixed]))
     return mesh, fixed, f, probe, b["reference"]
+
+
+def build_twisted(element: str, n: int, load: str):
+    """MacNeal-Harder twisted beam on 3n x n/2 macro-elements (n = 4: their 12 x 2 mesh): the straight
+    strip [0, 12] x [-0.55, 0.55] mapped by :func:`~exudyn_ancf_tri.mesh.twisted_plate` (90 deg about x
+    over the length: the root's width lies along y, the tip's along z). Clamped root x = 0 (every
+    coordinate of its nodes); a unit tip force on the tip edge's nodes (trapezoid weights of a uniform
+    edge load, on positions), along z ("in": in the tip's plane) or y ("out": normal to it); probe:
+    the tip nodes' displacement along the load, same weights. Returns what :func:`build` returns."""
+    from exudyn_ancf_tri import plate
+    from exudyn_ancf_tri.mesh import twisted_plate
+    from exudyn_ancf_tri.supports import nodes_on_segment
+    b, w = TWISTED, TWISTED["width"] / 2
+    mesh = plate(element, b["L"], b["width"], b["h"], nm=3 * n, ny=max(1, n // 2), pattern="symmetric",
+                 origin=(0.0, -w, 0.0), reference=twisted_plate(np.radians(b["twist_deg"]) / b["L"]))
+    root = nodes_on_segment(mesh, (0, -w, 0), (0, w, 0))
+    fixed = np.concatenate([np.arange(mesh.n_coordinates)[mesh.node_coordinates(k)] for k in root])
+    axis = 2 if load == "in" else 1
+    tip = nodes_on_segment(mesh, (b["L"], -w, 0), (b["L"], w, 0))           # ordered along the edge
+    dy = np.diff(mesh.straight[tip, 1])
+    weight = np.r_[dy / 2, 0.0] + np.r_[0.0, dy / 2]
+    weight /= weight.sum()
+    idx = mesh.position_indices[tip, axis]
+    f = np.zeros(mesh.n_coordinates)
+    f[idx] = b["P"] * weight
+    return mesh, fixed, f, (lambda u: float(weight @ u[idx])), b["reference"][load]
+
+
+def pure_bending(element: str, remedy: str | None = None, kappa: float = 0.7) -> dict:
+    """Pure bending of a flat plate, exact: on the irregular 10-triangle patch mesh (0.1 x 0.1 x 0.01,
+    SVK E = 2.1e9, nu = 0: the state is then in equilibrium with traction-free faces), the linear
+    field u = (kappa x z, 0, -kappa x^2 / 2) (E_xx = kappa z only) prescribed on the boundary nodes;
+    K(q0) u = 0 solved for the interior. Returns the interior's largest error over the field's
+    largest value and the energy (1/2) u K u over E kappa^2 (h^3 / 12) A / 2."""
+    from exudyn_ancf_tri import SaintVenantKirchhoff
+    from exudyn_ancf_tri.mesh import patch_mesh, transform_coordinates
+    from exudyn_ancf_tri.verification import boundary_coordinates
+    L, h, E = 0.1, 0.01, 2.1e9
+    mesh = patch_mesh(element, L, L, h)
+    kern = make_kernels(mesh, SaintVenantKirchhoff(E, 0.0, 7860.0), remedy)
+
+    def dphi(X):
+        J = np.broadcast_to(np.eye(3), (len(X), 3, 3)).copy()
+        J[:, 0, 2] += kappa * X[:, 0]
+        J[:, 2, 0] -= kappa * X[:, 0]
+        J[:, 0, 0] += kappa * X[:, 2]
+        return J
+    phi = lambda X: X + np.c_[kappa * X[:, 0] * X[:, 2], 0 * X[:, 0], -kappa * X[:, 0] ** 2 / 2]
+    exact = transform_coordinates(mesh, mesh.q0, phi, dphi) - mesh.q0        # nodal values of the field
+    K = kern.tangent_stiffness(mesh.q0).tocsr()
+    fixed = boundary_coordinates(mesh)
+    free = np.setdiff1d(np.arange(mesh.n_coordinates), fixed)
+    import scipy.sparse.linalg as sla
+    u = exact.copy()
+    u[free] = sla.spsolve(K[free][:, free].tocsc(), -K[free][:, fixed] @ exact[fixed])
+    return dict(element=element, remedy=remedy, error=float(np.abs(u - exact)[free].max() / np.abs(exact).max()),
+                energy_ratio=float(0.5 * u @ (K @ u) / (0.5 * E * kappa**2 * h**3 / 12 * L * L)))
 
 
 def law_of(benchmark: str, law: str):
@@ -157,10 +224,12 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
     sizes = [4] if quick else sizes
     cases = {}
     for bench in BENCHMARKS:
-        for law in (["svk"] if bench == "roof" else ["svk", "corrected"]):
+        for law in BENCH_LAWS.get(bench, ["svk", "corrected"]):
             for e in elements:
                 for n in sizes:
                     for rem in remedies:
+                        if rem and "kb" in rem and e == "SNQ":
+                            continue                 # kirchhoff_bending needs a linear director (refused)
                         key = f"{bench}-{law}-{e}-n{n}" + (f"-{rem}" if rem else "")
                         cases[key] = dict(benchmark=bench, law=law, element=e, n=n, remedy=rem)
     return cases
@@ -186,7 +255,7 @@ def plot(summary: dict, cases: dict) -> dict:
     cases are not needed): {file name: Figure}."""
     rows = summary["rows"]
     plt = pyplot()
-    fig, axs = plt.subplots(1, 3, figsize=(13, 4.2), sharey=True)
+    fig, axs = plt.subplots(1, len(BENCHMARKS), figsize=(4.3 * len(BENCHMARKS), 4.2), sharey=True)
     for ax, bench in zip(axs, BENCHMARKS):
         for key in dict.fromkeys((r["law"], r["element"], r["remedy"]) for r in rows if r["benchmark"] == bench):
             rr = sorted((r for r in rows if r["benchmark"] == bench and (r["law"], r["element"], r["remedy"]) == key),
