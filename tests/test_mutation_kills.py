@@ -48,6 +48,22 @@ def _sheared(xy):
     return np.c_[x + 0.3 * y, y, 0 * x], np.c_[1 + 0 * x, 0 * x, 0 * x], np.c_[0.3 + 0 * x, 1 + 0 * x, 0 * x]
 
 
+def _connector_residuals(mbs, mesh, connectors, t, R, position):
+    """Largest |residual| of the connectors' own constraint callbacks (frame connectors of
+    connections.py: ground or prescribed frames, no frame coordinates) at time t when every
+    connected node has the position ``position(X)`` (X: its reference position) and the
+    gradient vectors g = R g0."""
+    out = []
+    for c in connectors:
+        obj = mbs.GetObject(c)
+        fn = obj["constraintUserFunction"]["function"]
+        k = int(obj["name"].split("node ")[1].split()[0])
+        block = mesh.q0[mesh.node_coordinates(k)].reshape(-1, 3)
+        q = position(block[0]) if obj["name"].endswith("position") else (block[1:] @ R.T).ravel()
+        out.append(np.asarray(fn(mbs, t, c, list(q), [0.0] * len(q), False)))
+    return np.abs(np.concatenate(out)).max()
+
+
 def test_hinge_line_lets_a_sheared_reference_turn_about_the_line():
     """Mutant conn-hinge-line-coefficients (hinge coefficients J0 s instead of J0^-1 s): a rigid
     rotation about the hinge line satisfies every hinge equation; a rotation about another axis
@@ -62,20 +78,45 @@ def test_hinge_line_lets_a_sheared_reference_turn_about_the_line():
     line = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.0))
     cons = add_hinge(body, line)
     s = np.array([0.3, 1.0, 0.0]) / np.hypot(0.3, 1.0)             # the line in the reference
+    same = lambda X: X                                             # the line's nodes stay
+    assert _connector_residuals(mbs, mesh, cons, 0.0, rotation(s, 0.7), same) < 1e-12
+    assert _connector_residuals(mbs, mesh, cons, 0.0, rotation([0, 0, 1], 0.7), same) > 0.1   # it can tell
 
-    def residuals(R):
-        out = []
-        for c in cons:
-            obj = mbs.GetObject(c)
-            fn = obj["constraintUserFunction"]["function"]
-            k = int(obj["name"].split("node ")[1].split()[0])
-            block = mesh.q0[mesh.node_coordinates(k)].reshape(-1, 3)
-            q = block[0] if obj["name"].endswith("position") else (block[1:] @ R.T).ravel()
-            out.append(np.asarray(fn(mbs, 0.0, c, list(q), [0.0] * len(q), False)))
-        return np.abs(np.concatenate(out)).max()
 
-    assert residuals(rotation(s, 0.7)) < 1e-12
-    assert residuals(rotation([0, 0, 1], 0.7)) > 0.1                # the check can tell
+def test_prescribed_motion_turns_the_nodes_about_their_centroid():
+    """Mutant conn-prescribed-centre-dropped (the driven frame's origin d - R c instead of
+    c + d - R c): with the default centre, the nodes' centroid c (here 0.41 m from the origin,
+    where the existing test puts its centre), r = c + d(t) + R(t) (X - c) and g = R(t) g0 satisfy
+    every connector exactly (round-off tolerance), and the frame about the origin does not."""
+    from exudyn_ancf_tri.connections import add_prescribed_motion
+    from tests.conftest import rotation
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("FNMC", 0.4, 0.2, 0.01, nm=1, pattern="symmetric")
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    edge = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.4))
+    c = mesh.straight[edge].mean(axis=0)
+    motion = lambda t: (np.array([0.0, 0.02, 0.05]) * t, rotation([0.2, 0.1, 1.0], 0.8 * t))
+    cons = add_prescribed_motion(body, edge, motion)
+    d, R = motion(0.5)
+    assert _connector_residuals(mbs, mesh, cons, 0.5, R, lambda X: c + d + R @ (X - c)) < 1e-12
+    assert _connector_residuals(mbs, mesh, cons, 0.5, R, lambda X: d + R @ X) > 0.05      # it can tell
+
+
+@pytest.mark.parametrize("name", ["FNMC", "TNL", "RECT"])
+@pytest.mark.parametrize("chi", [1.0, -0.6])
+def test_located_points_off_the_mid_surface_are_off_it(name, chi):
+    """Mutant kern-locate-chi-dropped (``MeshKernels.locate`` putting a triangle's point on the
+    mid-surface whatever chi): the material point located at (x, y, 0) and chi lies at
+    z = chi h / 2 on a flat plate; sensors off the mid-surface use it (add_position_sensor,
+    add_strain_sensor with chi). Exact (the straight fibre), round-off tolerance."""
+    from exudyn_ancf_tri import MeshKernels
+    h = 0.02
+    mesh = plate(name, 0.4, 0.2, h, nm=2)
+    kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    point = np.array([0.13, 0.07, 0.0])
+    for e, p in kern.locate(point, chi=chi):
+        x = kern.position_at(mesh.q0, [e], p[None])[0]
+        np.testing.assert_allclose(x, point + [0, 0, chi * h / 2], rtol=0, atol=1e-14)
 
 
 def test_midside_directors_of_a_fitted_surface_are_as_good_as_the_fits():
