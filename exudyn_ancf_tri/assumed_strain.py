@@ -31,7 +31,8 @@ the assumed strain at any material point: the P1 membrane (+ shear) field plus t
 bending part, chi / c (E(+c) - E(-c)) / 2, and E_zz interpolated from the tied corner values
 (equal to :meth:`AssumedStrainKernels.assumed_strain` at the rule's points; the compatible strain
 of an assumed-strain solution carries unpenalized higher-order membrane parts, e.g. 7x the plain
-element's strain at the Sec. 9.3 pendulum's point C). ``shell_results`` resultants stay compatible.
+element's strain at the Sec. 9.3 pendulum's point C). ``shell_results`` (VTU surface fields,
+resultants) takes this assumed strain too.
 
 Example::
 

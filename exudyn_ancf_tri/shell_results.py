@@ -83,12 +83,21 @@ def element_points(element, where: str = "nodes") -> np.ndarray:
 
 def strain_at_layers(kernels, q, points, chis) -> np.ndarray:
     """Green-Lagrange strain (E, C, P, 3, 3) of every element at parametric ``points``
-    (P, nvars) moved to each thickness coordinate of ``chis`` (C,), in the local shell frame."""
+    (P, nvars) moved to each thickness coordinate of ``chis`` (C,), in the local shell frame.
+
+    Kernels with a strain output of their own (a ``strain_at`` other than MeshKernels', e.g. the
+    assumed-strain variants, whose compatible strain is not the one their energy uses) are asked
+    for it at every point (a per-point tabulation: slower, for output only)."""
+    from .kernels import MeshKernels
     pts = np.asarray(points, float)
     chis = np.atleast_1d(np.asarray(chis, float))
     P, C = len(pts), len(chis)
     layered = np.repeat(pts[None], C, axis=0)                         # (C, P, nvars)
     layered[..., -1] = chis[:, None]
+    if type(kernels).strain_at is not MeshKernels.strain_at:
+        nE = kernels.nE
+        E = kernels.strain_at(q, np.repeat(np.arange(nE), C * P), np.tile(layered.reshape(C * P, -1), (nE, 1)))
+        return np.asarray(E).reshape(nE, C, P, 3, 3)
     _, Gx = _shape_gradients(kernels.element, layered.reshape(C * P, -1), kernels.D, kernels.T)
     G = _reference_metric(kernels._element_vectors(kernels.mesh.q0), Gx, kernels.director)[2]   # (E, CP, A, 3)
     F = np.matmul(kernels._element_vectors(q).transpose(0, 2, 1)[:, None], G)                   # (E, CP, 3, 3)

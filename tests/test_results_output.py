@@ -381,3 +381,18 @@ def test_exudyn_renderer_screenshot_of_a_bent_plate_under_xvfb(tmp_path):
     purple = np.abs(iso - [68, 1, 84]).sum(axis=2) < 90          # viridis ends: low stress (tip) ...
     yellow = np.abs(iso - [253, 231, 37]).sum(axis=2) < 90       # ... and high stress (clamp)
     assert purple.sum() > 500 and yellow.sum() > 500
+
+
+def test_surface_results_of_an_assumed_strain_variant_use_its_assumed_strain():
+    from exudyn_ancf_tri.assumed_strain import AssumedStrainKernels
+    from exudyn_ancf_tri.material import PlaneStressCorrectedSVK, to_voigt
+    mesh = plate("FNMC-AS", L, B, H, nm=2, ny=1)
+    kern = AssumedStrainKernels(mesh, PlaneStressCorrectedSVK(E_MOD, 0.3, 7860.0))
+    clamp = clamped_coordinates(mesh, nodes_where(mesh, lambda p: np.abs(p[:, 0]) < 1e-9))
+    tip = nodes_where(mesh, lambda p: np.abs(p[:, 0] - L) < 1e-9)
+    u = solve_linear(kern, clamp, _tip_load(mesh, tip, [0, 0, -1.0]))
+    f = shell_fields(kern, mesh.q0 + u)
+    for chi, name in ((1.0, "green_lagrange_strain_top"), (0.0, "green_lagrange_strain")):
+        assert np.allclose(f[name], to_voigt(kern.nodal_strain(mesh.q0 + u, chi)), rtol=1e-10, atol=1e-16)
+    M = _at_x(mesh, f, 0.5, "bending_moment")[0]
+    assert M == pytest.approx(0.5 / B, rel=0.05)                      # equilibrium, per unit width
