@@ -653,11 +653,11 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     if g.shape != (3,) or not np.all(np.isfinite(g)):
         raise ValueError(f"gravity must be a finite vector [gx, gy, gz] of shape (3,), got {np.asarray(gravity).tolist()}")
     if locking_warning:
-        from .input_checks import locking_warning as _locking_message
+        from .input_checks import LockingWarning, locking_warning as _locking_message
         message = _locking_message(mesh, material, shear_rule, element_remedy=strain is not None)
         if message:
             import warnings
-            warnings.warn(message, stacklevel=2)
+            warnings.warn(message, LockingWarning, stacklevel=2)
     if strain is None:
         kernels = MeshKernels(mesh, material, rule, shear_rule)
     else:

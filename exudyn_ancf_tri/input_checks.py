@@ -13,6 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
+
+class LockingWarning(UserWarning):
+    """An element / thickness / law combination that locks in bending (add_plate's warning;
+    ``add_plate(..., locking_warning=False)`` or a warnings filter on this class silences it)."""
+
 #: w/w_beam of the cantilever strip of validation/locking.py (L = 10, b = 1, symmetric 20 x 1
 #: macro-elements, median triangle edge a = 0.5; nu = 0, SVK) against h / a: (h/a, ratio) rows,
 #: from validation/results/locking/summary.json (h/a 0.2, 0.067, 0.02) and the same run_case at

@@ -30,7 +30,8 @@ def build(args, mbs=None, extra_sensors=None) -> common.Run:
     explicit = getattr(exu.DynamicSolverType, args.solver) in EXPLICIT_SOLVERS
     # explicit solvers: supports by elimination (exact, Sec. 9.1); implicit: Exudyn joints
     body = add_plate(mbs, mesh, common.material(args), gravity=common.GRAVITY,
-                     pinned=[P["A1"], P["A2"]] if explicit else ())
+                     pinned=[P["A1"], P["A2"]] if explicit else (),
+                     locking_warning=False)             # the paper's element and law, as Sec. 9.3
     if not explicit:
         body.add_revolute_support(P["A1"], P["A2"])
     sensors = {"B": body.add_position_sensor(P["B"]),

@@ -29,7 +29,8 @@ def build(args, mbs=None) -> common.Run:
     if mbs is None:
         mbs = exu.SystemContainer().AddSystem()
     mesh = read_mesh(args.mesh, args.element, args.thickness)
-    body = add_plate(mbs, mesh, common.material(args), gravity=common.GRAVITY)
+    body = add_plate(mbs, mesh, common.material(args), gravity=common.GRAVITY,
+                     locking_warning=False)             # the paper's element and law, as Sec. 9.3
     body.add_revolute_support([0, 0, 0], [0, 1, 0])
     sensors = {"B": body.add_position_sensor([1, 0, 0]), "energy": body.add_energy_sensor()}
     if args.vtk:

@@ -42,7 +42,8 @@ def build(args, mbs=None) -> common.Run:
     mbs.CreateRevoluteJoint(itemNumbers=[ground, link], position=[-l, 0, 0], axis=[0, 1, 0],
                             useGlobalFrame=True, axisRadius=0.02 * args.width, axisLength=args.width)
     mesh = common.plate_mesh(args)
-    body = add_plate(mbs, mesh, common.material(args), gravity=common.GRAVITY)
+    body = add_plate(mbs, mesh, common.material(args), gravity=common.GRAVITY,
+                     locking_warning=False)             # the paper's element and law, as Sec. 9.3
     joints = body.add_revolute_support(P["A1"], P["A2"], body=link)
     s_plate = body.add_energy_sensor()
     s_link = rigid_energy_sensor(mbs, [(link, inertia)])

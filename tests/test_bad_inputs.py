@@ -12,6 +12,7 @@ import pytest
 from exudyn.utilities import InertiaCuboid
 
 from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
+from exudyn_ancf_tri.input_checks import LockingWarning
 from exudyn_ancf_tri.connections import add_clamp, add_hinge, add_prescribed_motion, add_weld
 from exudyn_ancf_tri.exudyn_bridge import (add_plate, check_explicit_solver, default_settings, solve_dynamic,
                                            solve_static)
@@ -125,7 +126,7 @@ def test_locking_elements_on_thin_shells_warn_once_with_the_measured_factor(elem
     """The locking study's strip (h/a = 0.1/0.5): the warning quotes its w/w_beam."""
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate(element, 10.0, 1.0, 0.1, nm=20, ny=1)
-    with pytest.warns(UserWarning, match=rf"{element} locks on thin shells: thickness / element size h/a = "
+    with pytest.warns(LockingWarning, match=rf"{element} locks on thin shells: thickness / element size h/a = "
                                          rf"0\.1/0\.5 = 0\.2, where validation/locking\.py measured w/w_beam = "
                                          rf"{factor}.*TN1Q, FNMC or SNQ.*locking_warning=False") as record:
         add_plate(mbs, mesh, STEEL)
@@ -139,7 +140,7 @@ def test_locking_elements_on_thin_shells_warn_once_with_the_measured_factor(elem
 def test_plain_svk_with_poisson_warns_and_the_corrected_law_does_not():
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 1.0, 1.0, 0.05, nm=1)
-    with pytest.warns(UserWarning, match=r"SaintVenantKirchhoff with nu = 0\.3 on a shell: Poisson thickness locking.*"
+    with pytest.warns(LockingWarning, match=r"SaintVenantKirchhoff with nu = 0\.3 on a shell: Poisson thickness locking.*"
                                          r"w/w_beam = 0\.884, 13% too stiff.*PlaneStressCorrectedSVK"):
         add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e11, 0.3, 7800))
     with warnings.catch_warnings():
