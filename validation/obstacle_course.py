@@ -57,6 +57,8 @@ TWISTED = dict(L=12.0, width=1.1, h=0.32, twist_deg=90.0, E=29e6, nu=0.22, P=1.0
 BENCHMARKS = {"roof": ROOF, "cylinder": CYLINDER, "hemisphere": HEMISPHERE,
               "twisted-in": dict(TWISTED, load="in", reference=TWISTED["reference"]["in"]),
               "twisted-out": dict(TWISTED, load="out", reference=TWISTED["reference"]["out"])}
+#: remedies run on the twisted beam (it does not lock: plain and the "-AS" variants' remedy)
+TWISTED_REMEDIES = (None, "ansz-ams1")
 #: laws per benchmark (the roof has nu = 0, where SVK and the corrected law coincide)
 BENCH_LAWS = {"roof": ["svk"], "twisted-in": ["corrected"], "twisted-out": ["corrected"]}
 ELEMENTS = ["FNMC", "TN1Q", "SNQ"]
@@ -197,7 +199,80 @@ def make_kernels(mesh, law, remedy: str | None = None):
     return remedy_kernels(mesh, law, remedy)
 
 
+#: checks that must not get worse with the remedy, run side by side for element and its "-AS" variant
+CHECKS = ("bending", "pendulum", "sze31", "ring")
+
+
+def run_check(p: dict) -> dict:
+    """One side-by-side check (quick sizes) of ``p["element"]`` (plain name or "-AS" variant):
+    bending: :func:`pure_bending` (exact: error 0, energy ratio 1);
+    pendulum: Sec. 9.3 flexible pendulum (nm 2, T 0.1 s, h 1e-3 s), normalized RMS difference of B_z
+        and of the strains at C from FNMC nm 3 (the quick study's finest);
+    sze31: Sze, Liu and Lo 3.1 cantilever under end shear (nx 10, 10 load steps, SVK nu 0), tip w at
+        P_max over 6.698 and -u over 3.286;
+    ring: pinched ring (closed_shells, 16 macro-elements around), deflection over thin-ring theory."""
+    import _study
+    e, t0 = p["element"], time.perf_counter()
+    if p["check"] == "bending":
+        r = pure_bending(e)
+        out = dict(error=r["error"], ratio=r["energy_ratio"])
+    elif p["check"] == "pendulum":
+        import convergence
+        ref = _study.run_pendulum_case(convergence.case_params("FNMC", 3, 0.1, 1e-3, 1e-3))
+        err = convergence.errors(_study.run_pendulum_case(convergence.case_params(e, 2, 0.1, 1e-3, 1e-3)), ref)
+        out = dict(ratio=err["B_z"], strain_errors=err)
+    elif p["check"] == "sze31":
+        import sze_cantilever
+        r = sze_cantilever.run_case(dict(element=e, nx=10, load_steps=10))
+        w, u = sze_cantilever.REFERENCE[1.0][1], sze_cantilever.REFERENCE[1.0][0]
+        out = dict(ratio=float(np.asarray(r["w"])[-1] / w), minus_u_ratio=float(np.asarray(r["minus_u"])[-1] / u))
+    elif p["check"] == "ring":
+        import closed_shells
+        out = dict(ratio=closed_shells.run_case(dict(kind="ring", element=e, n_around=16))["ratio"])
+    else:
+        raise ValueError(f"unknown check {p['check']!r}; known: {CHECKS}")
+    return dict(out, params=p, wall_s=time.perf_counter() - t0)
+
+
+def check_table(checks) -> str:
+    """Markdown: each check, plain against the "-AS" variant."""
+    what = {"bending": "pure bending, energy / exact", "pendulum": "Sec. 9.3 pendulum nm 2, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 3",
+            "sze31": "Sze 3.1 nx 10, w / 6.698", "ring": "pinched ring 16, / theory"}
+    lines = ["| check | element | plain | + ansz-ams1 (-AS) |", "|---|---|---|---|"]
+    for c in CHECKS:
+        for e in dict.fromkeys(r["params"]["element"].removesuffix("-AS") for r in checks if r["params"]["check"] == c):
+            val = {r["params"]["element"]: r["strain_errors"] if c == "pendulum" else r["ratio"]
+                   for r in checks if r["params"]["check"] == c}
+            fmt = ((lambda x: f"{x['B_z']:.1e} / {x['eps_xx']:.3f} / {x['eps_zz']:.3f}") if c == "pendulum"
+                   else (lambda x: f"{x:.4f}"))
+            lines.append(f"| {what[c]} | {e} | {fmt(val[e])} | {fmt(val[e + '-AS'])} |")
+    return "\n".join(lines)
+
+
+def kernel_costs(remedies, n: int = 8, repeat: int = 3) -> dict:
+    """Force + tangent time per element [us] on the FNMC n x n pinched cylinder, best of ``repeat``:
+    plain compiled (backend auto), plain numpy, and each remedy (numpy)."""
+    from exudyn_ancf_tri import MeshKernels
+    mesh, *_ = build("cylinder", "FNMC", n)
+    law = law_of("cylinder", "corrected")
+    u = 1e-6 * np.random.default_rng(0).standard_normal(mesh.n_coordinates)
+    kerns = {"plain (compiled)": MeshKernels(mesh, law), "plain (numpy)": MeshKernels(mesh, law, backend="numpy")}
+    kerns.update({rem: make_kernels(mesh, law, rem) for rem in remedies})
+    out = {}
+    for name, k in kerns.items():
+        k.force_and_tangent(u=u)                                  # warm (numba compilation)
+        best = np.inf
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            k.force_and_tangent(u=u)
+            best = min(best, time.perf_counter() - t0)
+        out[name] = 1e6 * best / mesh.n_elements
+    return out
+
+
 def run_case(p: dict) -> dict:
+    if "check" in p:
+        return run_check(p)
     from exudyn_ancf_tri.statics import solve_linear
     mesh, fixed, f, probe, ref = build(p["benchmark"], p["element"], p["n"])
     law = law_of(p["benchmark"], p["law"])
@@ -230,8 +305,14 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
                     for rem in remedies:
                         if rem and "kb" in rem and e == "SNQ":
                             continue                 # kirchhoff_bending needs a linear director (refused)
+                        if bench.startswith("twisted") and rem not in TWISTED_REMEDIES:
+                            continue                 # nothing locks there: plain and the variants' remedy
                         key = f"{bench}-{law}-{e}-n{n}" + (f"-{rem}" if rem else "")
                         cases[key] = dict(benchmark=bench, law=law, element=e, n=n, remedy=rem)
+    for c in CHECKS:
+        for e in elements:
+            for name in (e, e + "-AS"):
+                cases[f"check-{c}-{name}"] = dict(check=c, element=name)
     return cases
 
 
@@ -255,7 +336,7 @@ def plot(summary: dict, cases: dict) -> dict:
     cases are not needed): {file name: Figure}."""
     rows = summary["rows"]
     plt = pyplot()
-    fig, axs = plt.subplots(1, len(BENCHMARKS), figsize=(4.3 * len(BENCHMARKS), 4.2), sharey=True)
+    fig, axs = plt.subplots(1, len(BENCHMARKS), figsize=(4.6 * len(BENCHMARKS), 7.5), sharey=True)
     for ax, bench in zip(axs, BENCHMARKS):
         for key in dict.fromkeys((r["law"], r["element"], r["remedy"]) for r in rows if r["benchmark"] == bench):
             rr = sorted((r for r in rows if r["benchmark"] == bench and (r["law"], r["element"], r["remedy"]) == key),
@@ -264,7 +345,7 @@ def plot(summary: dict, cases: dict) -> dict:
                         label=f"{key[1]}{' + ' + key[2] if key[2] else ''} {key[0]}")
         ax.axhline(1.0, color="k", lw=0.8)
         ax.set(title=f"{bench} (ref. {BENCHMARKS[bench]['reference']:g})", xlabel="triangles (symmetric part)")
-        ax.legend(fontsize=6)
+        ax.legend(fontsize=5, ncol=2, loc="lower right")
     axs[0].set(ylabel="displacement / reference", ylim=(0, 1.15))
     return {"obstacle_course.png": captioned(
         fig, "linear K(q0) u = f on the symmetric part; n x n symmetric "
@@ -278,13 +359,18 @@ def main(argv=None):
     args = ap.parse_args(argv)
     out = results_dir(args)
     cases = cases_for(args.quick, args.sizes, [None] + list(args.remedies))
-    cost = {k: p["n"] ** 2 for k, p in cases.items()}
+    cost = {k: p["n"] ** 2 if "n" in p else 100 for k, p in cases.items()}
     res = run_cases(args, cases, run_case, CaseStore(out), cost)
+    checks = [c for c in res.values() if "check" in c["params"]]
+    res = {k: c for k, c in res.items() if "check" not in c["params"]}
     rows = [dict(benchmark=c["params"]["benchmark"], law=c["params"]["law"], element=c["params"]["element"],
                  remedy=c["params"].get("remedy"), n=c["params"]["n"], elements=c["elements"], ratio=c["ratio"],
                  value=c["value"], reference=c["reference"], residual=c["residual"],
                  tangent_us_per_element=c["tangent_us_per_element"], solve_s=c["solve_s"]) for c in res.values()]
     summary = dict(study="obstacle_course", quick=args.quick, rows=rows, table=table(rows),
+                   checks=checks, check_table=check_table(checks),
+                   bending_fnmc={rem or "plain": pure_bending("FNMC", rem)["energy_ratio"] for rem in [None] + list(args.remedies)},
+                   cost_us_per_element=kernel_costs(args.remedies, 4 if args.quick else 8),
                    figures={"obstacle_course": "obstacle_course.png"},
                    setup=dict(benchmarks=BENCHMARKS, solver="statics.solve_linear (K(q0) u = f, MMD-ordered LU)"))
     write_json(out / "summary.json", summary, indent=1)
