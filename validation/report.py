@@ -541,34 +541,106 @@ times were measured on a shared 2-core machine (several runs at once).
 
 
 def obstacle_course(s, folder):
+    rows = s["rows"]
+
+    def v(bench, law, el, rem, n):
+        hit = [r["ratio"] for r in rows if (r["benchmark"], r["law"], r["element"], r["remedy"], r["n"]) == (bench, law, el, rem, n)]
+        return f"{hit[0]:.3f}" if hit else "-"
+
+    costs = s.get("cost_us_per_element", {})
+
+    def cost(rem):
+        if rem is None:
+            return " / ".join(f"{costs[k]:.0f}" for k in ("plain (compiled)", "plain (numpy)") if k in costs) + \
+                " (compiled / numpy)" if costs else "-"
+        return f"{costs[rem]:.0f}" if rem in costs else "-"
+    bending = s.get("bending_fnmc", {})
+    cand = ["| FNMC + candidate | hemisphere 8x8 | cylinder 8x8 | roof 4x4 / 8x8 / 16x16 | twisted in / out 8 | pure bending | "
+            "force + tangent [us / element] |", "|---|---|---|---|---|---|---|"]
+    for rem in [None, "am1", "ansz", "ansz-am1", "ansz-ams1", "ansz-ams1-kb"]:
+        pb = bending.get(rem or "plain")
+        cand.append(f"| {rem or 'plain'} | {v('hemisphere', 'corrected', 'FNMC', rem, 8)} | {v('cylinder', 'corrected', 'FNMC', rem, 8)} | "
+                    f"{v('roof', 'svk', 'FNMC', rem, 4)} / {v('roof', 'svk', 'FNMC', rem, 8)} / {v('roof', 'svk', 'FNMC', rem, 16)} | "
+                    f"{v('twisted-in', 'corrected', 'FNMC', rem, 8)} / {v('twisted-out', 'corrected', 'FNMC', rem, 8)} | "
+                    f"{'-' if pb is None else f'{pb:.4f}'} | {cost(rem)} |")
+    cand = "\n".join(cand)
     return f"""## 13. Shell obstacle course: locking of the curved triangles (issue 12, ours)
 
 **Setup.** `validation/obstacle_course.py`: Scordelis-Lo roof (R 25, L 50, 40 deg, h 0.25, E 4.32e8,
-nu 0, weight 90/area; diaphragm holds u_x, u_z, free axial; ref. 0.3024), pinched cylinder with rigid
-diaphragms (R 300, L 600, h 3, E 3e6, nu 0.3, P 1; octant, P/4; ref. 1.8248e-5) and pinched hemisphere
-with 18 deg hole (R 10, h 0.04, E 6.825e7, nu 0.3, P 2; quadrant, P/2 per load on the symmetry planes,
-u_z of one equator node fixed; ref. 0.094), on n x n symmetric macro-elements (8 n^2 triangles), exact
-curved reference, linear K(q0) u = f ({s['setup']['solver']}). Remedies (`exudyn_ancf_tri.assumed_strain`,
-`AssumedStrainKernels`, default kernels unchanged): `ansz` ties E_zz at the corner nodes per thickness
-layer (ANS); `am1` a P1 element-wise membrane strain (Hu-Washizu, L2 projection of the thickness mean,
-bending at full integration); `ams1` the same with the transverse shears.
+nu 0, weight 90/area; diaphragm holds u_x, u_z, free axial; ref. 0.3024, MacNeal-Harder's value for
+these supports), pinched cylinder with rigid diaphragms (R 300, L 600, h 3, E 3e6, nu 0.3, P 1; octant,
+P/4; ref. 1.8248e-5) and pinched hemisphere with 18 deg hole (R 10, h 0.04, E 6.825e7, nu 0.3, P 2;
+quadrant, P/2 per load on the symmetry planes, u_z of one equator node fixed; ref. 0.094), on n x n
+symmetric macro-elements (8 n^2 triangles), and MacNeal-Harder's twisted beam (L 12, width 1.1, h 0.32,
+90 deg twist, E 29e6, nu 0.22, root clamped, unit tip load on the tip nodes along the tip's width
+("twisted-in", ref. 5.424e-3) or normal to it ("twisted-out", ref. 1.754e-3), 3n x n/2 macro-elements:
+n = 4 is their 12 x 2 mesh); exact curved reference, linear K(q0) u = f ({s['setup']['solver']}).
+Remedies (`exudyn_ancf_tri.assumed_strain`): `ansz` ties E_zz at the corner nodes per thickness layer
+(ANS); `am1` a P1 element-wise membrane strain (Hu-Washizu, L2 projection of the thickness mean,
+bending at full integration); `ams1` the same with the transverse shears; `kb` (a rejected candidate)
+takes the bending strain from the mid-surface curvature through the shear gradient. **Selectable:**
+the registered variants `FNMC-AS`, `TN1Q-AS`, `SNQ-AS` (`elements.VARIANTS`; `MeshKernels` of their
+meshes is `AssumedStrainKernels` with `ansz-ams1`, so the registry-wide invariant tests, the patch
+test and the modal checks run on them) or `add_plate(..., strain="ansz-ams1")`; the paper's elements
+are unchanged. Strain and stress output of the remedied kernels is the assumed strain.
 
 {s['table']}
 
 {fig(folder, s['figures']['obstacle_course'], 'obstacle course')}
 
+**Candidates** (FNMC, corrected law except the roof; cost: force + tangent per element on the 8x8
+cylinder, best of 3, on the shared 2-core machine; the remedies run on numpy only):
+
+{cand}
+
+Ranked by the course: `ansz-ams1` (the variants' remedy) > `ansz-am1` > `ansz` >> `am1` = plain for
+FNMC and TN1Q (E_zz tying does nearly all of it on FNMC; the P1 shear adds 2-4 % at 4x4 on TN1Q);
+SNQ needs the P1 membrane + shear (`ansz-ams1`; E_zz tying alone does nothing there). All remedies
+cost about the same, 3-4x the plain numpy path and 15-20x the compiled one; `kb` is rejected
+(below).
+
+**Plain against remedied on the checks that must not get worse** (`-AS` = `ansz-ams1`; quick sizes):
+
+{s.get('check_table', '')}
+
+Not worse, except the strains at the pendulum's point C: pure bending stays exact, Sze 3.1 moves from
+0.4-0.5 % low to 0.1-0.2 % high, the 16-element pinched ring (R/h = 50) goes from 0.80 to 1.00 (FNMC;
+TN1Q 0.73 -> 0.95, SNQ 0.82 -> 0.94) and the pendulum's B_z comes closer to the nm 3 run; its strains
+at C move away from plain FNMC nm 3 for FNMC-AS and SNQ-AS (eps_zz 0.11 -> 0.19: the tied E_zz is the
+linear interpolation of the corner values, and C lies inside an element), closer for TN1Q-AS; plain
+nm 3 is no converged reference for strains (the paper's Table 4-8 meshes are finer).
+
 **Observations.** The plain elements reproduce the issue's table (FNMC hemisphere 0.079 / 0.567 at 4x4 /
-8x8). The energy split of the 4x4 hemisphere shows what locks: FNMC carries 88 % of its energy in the
+8x8). The energy split shows what locks: on the 4x4 hemisphere FNMC carries 88 % of its energy in the
 thickness strain E_zz (the fibre r_z is interpolated linearly between the nodal normals of a curved
 reference, so turning fibres stretch between the nodes: curvature thickness locking), SNQ 80 % in
-membrane strain. Hence E_zz tying lifts FNMC on the hemisphere to 0.815 / 0.969 and a membrane remedy
-alone does nothing for it, while SNQ needs the membrane part. With `ansz-ams1`: hemisphere at 8x8 FNMC
-0.971, TN1Q 0.955, SNQ 0.891; roof FNMC 0.988 at 4x4. **Short of the goal:** the pinched cylinder at
-8x8 stays at 0.848 (FNMC) / 0.948 (SNQ); at 16x16 plain and remedied FNMC agree (0.955 / 0.959), so what
-is left there looks like the point load's discretization rather than locking. The remedies keep rigid
-motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh, the FD tangent (1e-9) and
-the patch test (3e-13); they run on numpy only (0.5-0.9 ms per element for force + tangent, about 15x
-the compiled plain kernels).
+membrane strain. Hence E_zz tying lifts FNMC on the hemisphere and a membrane remedy alone does nothing
+for it, while SNQ needs the membrane part. With `ansz-ams1` at 8x8: hemisphere FNMC
+{v('hemisphere', 'corrected', 'FNMC', 'ansz-ams1', 8)}, TN1Q {v('hemisphere', 'corrected', 'TN1Q', 'ansz-ams1', 8)},
+SNQ {v('hemisphere', 'corrected', 'SNQ', 'ansz-ams1', 8)}; roof FNMC {v('roof', 'svk', 'FNMC', 'ansz-ams1', 4)} at 4x4,
+{v('roof', 'svk', 'FNMC', 'ansz-ams1', 8)} at 8x8 (within 1 % of 0.3024). The twisted beam does not lock
+(plain FNMC 0.996 / 0.992 on the 12 x 2 mesh; the remedy changes it by < 0.3 %).
+
+**Pinched cylinder: short of the goal.** At 8x8 FNMC + ansz-ams1 gives
+{v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 8)}, TN1Q {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1', 8)}, SNQ
+{v('cylinder', 'corrected', 'SNQ', 'ansz-ams1', 8)}. Why FNMC stays there while SNQ reaches 0.95: the energy split
+of the 8x8 FNMC solution is 42 % membrane (thickness mean; 23 % circumferential, 15 % in-plane
+shear), 2 % transverse shear, 0 % E_zz once tied, and relaxing the membrane further (P2 instead of P1:
+0.845) or the transverse shear (P1 shear: 0.848 against 0.845 without) changes nothing, so neither
+membrane nor shear locking is left. What differs is the director: FNMC and TN1Q interpolate r_z
+linearly (the bending strain chi r,a . r_z,b is constant per element), SNQ quadratically; FNMC's error
+falls as h^2 (0.40, 0.15, 0.04 at 4, 8, 16), SNQ's faster. The one candidate that puts the cubic
+mid-surface into the bending strain (`kb`: E_ab - z (d_b g_a + d_a g_b) / 2, the identity
+r,a . r_z,b = d_b g_a - r,ab . r_z with a P2 fit of the shear g) reaches 0.905 on the cylinder at 8x8
+but is non-conforming (the mid-surface slopes are continuous only at the nodes, like the BCIZ plate):
+it misses the exact pure-bending state (energy 0.81) and diverges on refinement (roof 16x16
+{v('roof', 'svk', 'FNMC', 'ansz-ams1-kb', 16)}, cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kb', 16)}); rejected.
+Closing the last 10 % on FNMC needs a richer director (or a conforming curvature), not another
+assumed strain. EAS and strain smoothing were not tried.
+
+The remedies keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
+the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
+is the plain element's. Not done: compiled remedied kernels, EAS, strain smoothing.
 """
 
 
