@@ -10,6 +10,9 @@ fields, each a fixed linear map of compatible Green-Lagrange strains, used alone
 * ``thickness_tying`` (ANS, Bischoff-Ramm / Betsch-Stein): E_zz at a point is the linear
   interpolation (barycentric L_a) of E_zz at the three corner nodes, tied separately on each
   thickness layer chi = +-c of the rule: E*_zz(p, c) = sum_a L_a(p) E_zz(corner a, c).
+* ``kirchhoff_bending`` (a rejected candidate, FNMC / TN1Q only): the bending strain from the
+  mid-surface curvature, E*_ab = E_ab - z (d_b g_a + d_a g_b) / 2 with the shear g fitted by P2;
+  non-conforming (misses the exact pure-bending state, diverges on refinement).
 * ``membrane_degree`` d (a Hu-Washizu membrane strain, discontinuous polynomial of degree d
   per element, condensed): on the rule's in-plane points p x two layers +-c,
   E_m(p) = (E(p, +c) + E(p, -c)) / 2 (thickness mean), E_b(p) = (E(p, +c) - E(p, -c)) / 2,
@@ -355,6 +358,9 @@ REMEDIES = {
     "ansz": dict(thickness_tying=True),
     "ansz-am1": dict(thickness_tying=True, membrane_degree=1),
     "ansz-ams1": dict(thickness_tying=True, membrane_degree=1, project_shear=True),
+    # rejected candidate (kept for the comparison in validation/obstacle_course.py): bending from the
+    # mid-surface curvature; cylinder 8x8 FNMC 0.905, but non-conforming (pure-bending energy 0.81,
+    # Scordelis-Lo 16x16 1.143): do not use
     "ansz-kb": dict(thickness_tying=True, kirchhoff_bending=True),
     "ansz-ams1-kb": dict(thickness_tying=True, membrane_degree=1, project_shear=True, kirchhoff_bending=True),
 }

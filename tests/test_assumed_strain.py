@@ -177,3 +177,9 @@ def test_strain_output_is_the_assumed_strain(element, remedy):
     compatible = _voigt_strain(MeshKernels.strain_at(kern, q, np.full(len(pts), e), pts))
     assert np.abs(compatible - Es[e]).max() > 1e-4 * np.abs(Es[e]).max()     # the check can tell them apart
     assert kern.nodal_strain(q).shape == (kern.nE, len(kern.element.node_points()), 3, 3)
+
+
+def test_kirchhoff_bending_candidate_is_refused_on_a_quadratic_director():
+    """SNQ with kb and P1 shear had 12 free / 6 supported zero modes: refused, naming why."""
+    with pytest.raises(ValueError, match="kirchhoff_bending is set up for the elements with a linear director"):
+        remedy_kernels(_curved("SNQ"), MAT, "ansz-ams1-kb")

@@ -21,6 +21,13 @@ Pinched hemisphere with an 18 deg hole: R = 10, h = 0.04, E = 6.825e7, nu = 0.3,
     and x = 0 (each load lies on one: P / 2 = 1 applied), hole and equator free, u_z of one
     equator node fixed (the one rigid mode the planes leave). Reference: radial displacement
     under the load 0.094 (MacNeal-Harder).
+Twisted beam (MacNeal-Harder): L = 12, width 1.1, h = 0.32, twisted 90 deg about its axis over the
+    length, E = 29e6, nu = 0.22 (corrected law), root clamped, unit tip load on the tip edge's nodes
+    along the tip's width ("twisted-in", ref. 5.424e-3) or normal to it ("twisted-out", ref.
+    1.754e-3); 3n x n/2 macro-elements (n = 4: their 12 x 2 mesh); plain and ansz-ams1 only.
+Side-by-side checks (:func:`run_check`, plain element against its "-AS" variant): pure bending of a
+    flat plate (exact), the Sec. 9.3 pendulum, Sze 3.1 and the pinched ring, on quick sizes; and
+    :func:`kernel_costs`, force + tangent per element.
 
 Elements FNMC, TN1Q, SNQ; laws SVK and PlaneStressCorrectedSVK (the roof has nu = 0, where they
 coincide: SVK only); meshes 4 x 4 and 8 x 8 (16 x 16 without --quick's limit via --sizes);
@@ -28,9 +35,11 @@ quick: FNMC at 4 x 4. Each case checks the solve (relative residual of K u = f) 
 the fixed set removes every rigid mode (the free K is factored without pivoting: a singular
 one shows as a huge or non-finite displacement).
 
-    python validation/obstacle_course.py [--quick] [--sizes 4 8 16] [--remedies am1 ansz ansz-am1 ansz-ams1]
+    python validation/obstacle_course.py [--quick] [--sizes 4 8 16] [--remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb]
 
-Remedies: exudyn_ancf_tri.assumed_strain (E_zz tied at the corners, P1 membrane strain).
+Remedies: exudyn_ancf_tri.assumed_strain (E_zz tied at the corners, P1 membrane strain; kb: the
+rejected Kirchhoff-bending candidate, not run on SNQ). The committed results:
+--sizes 4 8 16 --remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb.
 """
 from __future__ import annotations
 
