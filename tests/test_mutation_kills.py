@@ -161,3 +161,24 @@ def test_mass_of_a_twisted_plate_is_density_thickness_area_of_the_helicoid():
         err.append(m / (rho * h * area) - 1)
     assert abs(err[1]) < 4e-3, err
     assert 0.2 < err[1] / err[0] < 0.3, err                          # h^2 convergence, same sign
+
+
+@pytest.mark.parametrize("name", ["FNMC", "SNQ"])
+def test_deformation_gradient_is_in_the_local_shell_frame_on_a_shallow_shell(name):
+    """Mutant kern-flat-frame-tolerance (the local shell frame snapped to the global axes when
+    within 1e-2 of them, not only at round-off): on a shallow spherical cap (radius 20 m over
+    0.2 x 0.2 m, frames within 0.007 rad of x, y, z) strains and stresses must still come out in
+    the frame (t1, t2, n) of the reference, what a plane-stress-type law and the output rely on.
+    For the homogeneous map x = F_g X (exact for every element), dr/dX expressed in that frame
+    is F_g R, R = shell_frame(J0); the snapped frame gives F_g, off by F_g (R - I) ~ 1e-3.
+    Round-off tolerance."""
+    from exudyn_ancf_tri import MeshKernels, spherical_cap, transform_coordinates
+    from exudyn_ancf_tri.kernels import shell_frame
+    from tests.conftest import affine_map
+    mesh = plate(name, 0.2, 0.2, 0.005, nm=2, reference=spherical_cap(20.0, (0.1, 0.1)))
+    kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    Fg = np.array([[1.01, 0.02, 0.0], [-0.01, 0.99, 0.03], [0.0, 0.01, 1.02]])
+    q = transform_coordinates(mesh, mesh.q0, *affine_map(Fg, [0.0, 0.0, 0.0]))
+    R = shell_frame(kern.J0, kern.director)
+    assert np.abs(R - np.eye(3)).max() > 1e-4                       # really not the global axes
+    np.testing.assert_allclose(kern.deformation_gradient(q), Fg @ R, rtol=0, atol=1e-12)

@@ -35,6 +35,7 @@ KERN, COMP, MAT, MESH = "tests/test_kernels.py", "tests/test_compiled.py", "test
 LOADS, FILEIO, EXU, CONN = "tests/test_loads.py", "tests/test_fileio.py", "tests/test_exudyn.py", "tests/test_connections.py"
 DAMP, INIT, SUPP, SHEAR = "tests/test_damping.py", "tests/test_initial_conditions.py", "tests/test_supports.py", "tests/test_shear_rule.py"
 GUARDS, GEN, KILLS = "tests/test_mutant_guards.py", "tests/test_generators.py", "tests/test_mutation_kills.py"
+RESULTS = "tests/test_results_output.py"
 
 #: obviously wrong everywhere: must be killed, else the copy is not what pytest imports
 SANITY = Mutant(
@@ -342,4 +343,36 @@ MUTANTS = [
     Mutant("statics-load-step-off-by-one", P + "statics.py",
            [("fs = f * step / load_steps", "fs = f * (step - 1) / load_steps")],
            "Newton load stepping one step behind (the last step misses the last increment)", [MESH, EXU, SUPP]),
+    Mutant("bridge-kelvin-voigt-jacobian-factor", P + "exudyn_bridge.py",
+           [("                J = J + D * fODE2_t\n", "                J = J + D * fODE2\n")],
+           "Kelvin-Voigt velocity jacobian scaled by fODE2 instead of fODE2_t", [DAMP]),
+    Mutant("bridge-strain-sensor-first-element", P + "exudyn_bridge.py",
+           [("return list(to_voigt(fn(self.coordinates(configuration), mp)).mean(axis=0))",
+             "return list(to_voigt(fn(self.coordinates(configuration), mp))[0])")],
+           "strain sensor with average=True reads the first element only (TNL/SNQ are discontinuous)",
+           [GUARDS, EXU, RESULTS, KILLS]),
+    Mutant("rect-rule-underintegrated", P + "elements/rectangle.py",
+           [("return quad_rule(5, 2)", "return quad_rule(3, 2)")],
+           "RECT default rule 3 x 3 in-plane instead of 5 x 5", [QUAD, ELEM]),
+    Mutant("tnl-rule-underintegrated", P + "elements/tnl.py",
+           [('return triangle_prism_rule(4, 2, name="triangle deg4 (6) x 2")',
+             'return triangle_prism_rule(2, 2, name="triangle deg4 (6) x 2")')],
+           "TNL default rule of degree 2 in-plane instead of 4", [QUAD, ELEM]),
+    Mutant("kern-flat-frame-tolerance", P + "kernels.py",
+           [("R[np.abs(R - np.eye(3)).max(axis=(-1, -2)) < 1e-12] = np.eye(3)",
+             "R[np.abs(R - np.eye(3)).max(axis=(-1, -2)) < 1e-2] = np.eye(3)")],
+           "local shell frame snapped to the global axes within 1e-2 instead of round-off", [KILLS, MESH, GEN, MAT, KERN]),
+    Mutant("shell-top-bottom-swapped", P + "shell_results.py",
+           [('SURFACES = {"top": 1.0, "mid": 0.0, "bottom": -1.0}', 'SURFACES = {"top": -1.0, "mid": 0.0, "bottom": 1.0}')],
+           "shell results' top and bottom surfaces swapped", [RESULTS]),
+    Mutant("shell-resultant-dzeta", P + "shell_results.py",
+           [("    w = weights * half                                                # dzeta = h/2 dchi",
+             "    w = weights                                                # dzeta = h/2 dchi")],
+           "stress resultants integrated in dchi instead of dzeta = h/2 dchi", [RESULTS]),
+    Mutant("shell-von-mises-shear", P + "shell_results.py",
+           [("+ 3.0 * (S[..., 0, 1] ** 2", "+ 1.0 * (S[..., 0, 1] ** 2")],
+           "von Mises stress with 1 instead of 3 on the shear terms", [RESULTS]),
+    Mutant("shell-fields-stress-is-strain", P + "shell_results.py",
+           [("    S = kernels.material.stress(E)\n    out = {}", "    S = E\n    out = {}")],
+           "shell fields' PK2 stress is the strain (wrong output quantity)", [RESULTS, FILEIO]),
 ]
