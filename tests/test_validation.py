@@ -76,8 +76,13 @@ def test_quasi_periodic(results):
 
 def test_shell_geometry(results):
     s = run("shell_geometry", results)
-    # (max_reference_strain is zero by construction, u = q - q0: not a check; the references
-    # themselves are tests/test_generators.py.) Energy drift / kinetic energy: time-step error,
+    # the reference inside the elements converges under refinement 1 x 1 -> 2 x 2 (measured position
+    # ratios: FNMC 14-15 (h^4), TN1/TN2 3-4 (h^2); tangents FNMC 7, TN1/TN2 1.5-2.1)
+    for r in s["rows"]:
+        fast = r["element"] == "FNMC"
+        assert r["position_error_m"] / r["position_error_2x2_m"] > (10 if fast else 2.5), (r["shell"], r["element"])
+        assert r["tangent_error"] / r["tangent_error_2x2"] > (5 if fast else 1.4), (r["shell"], r["element"])
+    # Energy drift / kinetic energy: time-step error,
     # measured 0.8e-6 (twisted) .. 2.2e-6 (cap) on the quick run; bound 5e-6 (2.3x)
     assert all(r["dynamic"]["energy_drift_J"] < 5e-6 * r["dynamic"]["kinetic_max_J"] for r in s["rows"] if "dynamic" in r)
 

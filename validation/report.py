@@ -269,7 +269,8 @@ to the drift shown. Resolution of the spectra: 1/T.
 
 
 def shell_geometry(s, folder):
-    rows = "\n".join(f"| {r['shell']} | {r['element']} | {e(r['max_reference_strain'])} | {e(r['max_reference_force_N'])} | "
+    rows = "\n".join(f"| {r['shell']} | {r['element']} | {e(r['position_error_m'])} -> {e(r['position_error_2x2_m'])} | "
+                     f"{e(r['tangent_error'])} -> {e(r['tangent_error_2x2'])} | "
                      f"{r['volume_m3']:.5f} | " + (f"{e(r['dynamic']['energy_drift_J'])} of {r['dynamic']['kinetic_max_J']:.1f} J"
                                                   if r.get('dynamic') else "-") + " |" for r in s["rows"])
     return f"""## 6. Shell geometry (Sec. 7.2, Table 1)
@@ -279,7 +280,11 @@ reference nodal coordinates; J = J_e J_0^-1 makes them stress free.
 
 **Ours.**
 
-| shell | element | max reference strain | max reference force [N] | volume [m^3] | energy drift in the dynamic run |
+Reference interpolated by the elements against the map, at the mid-surface quadrature points, on
+1 x 1 -> 2 x 2 macro-elements (strain and force at the reference are zero by construction, u = q - q0,
+so they check nothing; tests/test_generators.py checks every generator's rates):
+
+| shell | element | position error [m] | tangent error | volume [m^3] | energy drift in the dynamic run |
 |---|---|---|---|---|---|
 {rows}
 

@@ -3,8 +3,11 @@ the reference nodal coordinates.
 
 A 1 x 1 m parameter square, thickness 0.05 m, mapped to a cylindrical panel (R = 1 m),
 a twisted plate (0.8 rad/m) and a spherical cap (R = 2 m); one asymmetric macro-element
-(2 triangles) of FNMC, TN1 and TN2 each, nodal gradients from the map. Checks: zero strain
-and elastic force at the reference; a rendered picture of the element fields; a short
+(2 triangles) of FNMC, TN1 and TN2 each, nodal gradients from the map. Checks: the reference
+the elements interpolate against the map inside the elements (position and tangents at the
+quadrature points of the mid-surface, on 1 x 1 and 2 x 2 macro-elements: it must converge;
+strain and force at the reference are zero by construction, u = q - q0, and so are no check);
+a rendered picture of the element fields; a short
 dynamic run (0.5 s, quick 0.1 s) hanging from spherical joints at the mapped A1, A2 under
 gravity, E = 2.1e6 Pa, GeneralizedAlpha rho_inf 1, h = 1e-3 s, with its energy balance.
 
@@ -24,7 +27,6 @@ import _study
 from _study import captioned, pyplot, results_dir, save_figures
 from exudyn_ancf_tri import (MeshKernels, SaintVenantKirchhoff, cylindrical_panel, plate, spherical_cap,
                              twisted_plate)
-from exudyn_ancf_tri.kernels import green_lagrange
 from exudyn_ancf_tri.results import write_json
 
 SHELLS = {"cylindrical panel (R = 1 m)": cylindrical_panel(1.0),
@@ -51,6 +53,24 @@ def sample_surface(kern, q, n=12):
         tris += [(a + base, b + base, c + base) for a, b, c in local]
         base += len(par)
     return np.vstack(pts), np.array(tris)
+
+
+def reference_errors(mesh, surface) -> tuple[float, float]:
+    """Max |r(q0) - X| [m] and max |dr/dx - X_x|, |dr/dy - X_y| [-] at the element rule's points
+    moved to the mid-surface (chi = 0); X, X_x, X_y from the map at the straight point."""
+    from exudyn_ancf_tri.kernels import _shape_gradients
+    et = mesh.element
+    rule = et.default_rule()
+    pts = rule.points[rule.points[:, -1] == rule.points[0, -1]].copy()
+    pts[:, -1] = 0.0
+    D, _, T, _ = et.element_geometry(mesh.corner_vertices(), mesh.thickness)
+    N, G = _shape_gradients(et, pts, D, T)                       # (E, P, A), (E, P, A, 3)
+    x0 = mesh.q0[mesh.element_dofs].reshape(mesh.n_elements, -1, 3)
+    r = np.einsum("epa,eai->epi", N, x0).reshape(-1, 3)
+    J = np.einsum("eai,epaj->epij", x0, G).reshape(-1, 3, 3)
+    xy = np.einsum("pk,ekj->epj", pts[:, :3], mesh.corner_vertices()).reshape(-1, 3)[:, :2]
+    X, Xx, Xy = surface(xy)
+    return float(np.abs(r - X).max()), float(max(np.abs(J[:, :, 0] - Xx).max(), np.abs(J[:, :, 1] - Xy).max()))
 
 
 def dynamic_run(mesh, T, h=1e-3):
@@ -97,10 +117,10 @@ def main(argv=None):
         for element in ELEMENTS:
             mesh = plate(element, 1.0, 1.0, 0.05, nm=1, pattern="asymmetric", reference=surface)
             kern = MeshKernels(mesh, MAT)
-            E = green_lagrange(kern.deformation_gradient(mesh.q0))
+            fine = plate(element, 1.0, 1.0, 0.05, nm=2, pattern="asymmetric", reference=surface)
+            (p1, t1), (p2, t2) = reference_errors(mesh, surface), reference_errors(fine, surface)
             row = dict(shell=name, element=element, elements=mesh.n_elements,
-                       max_reference_strain=float(np.abs(E).max()),
-                       max_reference_force_N=float(np.abs(kern.elastic_force(mesh.q0)).max()),
+                       position_error_m=p1, position_error_2x2_m=p2, tangent_error=t1, tangent_error_2x2=t2,
                        volume_m3=float(kern.dV.sum()))
             if element == "FNMC":
                 row["dynamic"] = dynamic_run(mesh, T)
@@ -114,7 +134,8 @@ def main(argv=None):
         dyn = r.get("dynamic")
         extra = (f"; {T} s run: energy drift {dyn['energy_drift_J']:.1e} J of {dyn['kinetic_max_J']:.1f} J kinetic"
                  if dyn else "")
-        print(f"{r['shell']:28s} {r['element']:5s} max reference strain {r['max_reference_strain']:.1e}{extra}")
+        print(f"{r['shell']:28s} {r['element']:5s} reference error: position {r['position_error_m']:.1e} -> "
+              f"{r['position_error_2x2_m']:.1e} m, tangent {r['tangent_error']:.1e} -> {r['tangent_error_2x2']:.1e}{extra}")
     return summary
 
 
