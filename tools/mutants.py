@@ -350,7 +350,7 @@ MUTANTS = [
            [("return list(to_voigt(fn(self.coordinates(configuration), mp)).mean(axis=0))",
              "return list(to_voigt(fn(self.coordinates(configuration), mp))[0])")],
            "strain sensor with average=True reads the first element only (TNL/SNQ are discontinuous)",
-           [GUARDS, EXU, RESULTS, KILLS]),
+           [GUARDS, EXU, RESULTS]),
     Mutant("rect-rule-underintegrated", P + "elements/rectangle.py",
            [("return quad_rule(5, 2)", "return quad_rule(3, 2)")],
            "RECT default rule 3 x 3 in-plane instead of 5 x 5", [QUAD, ELEM]),

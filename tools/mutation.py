@@ -33,6 +33,7 @@ Usage::
     .venv/bin/python tools/mutation.py --only kern-geo-sign --only bridge-jac-factor
     .venv/bin/python tools/mutation.py --jobs 2 --timeout 240
     .venv/bin/python tools/mutation.py --check          # staleness only (fast, runs nothing)
+    .venv/bin/python tools/mutation.py --without tests/test_mutation_kills.py --out /tmp/m
 
 Exit status: 0 when no mutant survived and none is stale, 1 otherwise, 2 on a setup failure.
 """
@@ -259,9 +260,10 @@ class Slots:
             self.free.put((work, cache))
 
 
-def existing_tests(m: Mutant, root: Path) -> list[str]:
-    """The mutant's test entries whose file exists in the snapshot (optional guards may not)."""
-    return [t for t in m.tests if (root / t.split("::")[0]).exists()]
+def existing_tests(m: Mutant, root: Path, without=()) -> list[str]:
+    """The mutant's test entries whose file exists in the snapshot (optional guards may not),
+    less the files ``without``."""
+    return [t for t in m.tests if (root / t.split("::")[0]).exists() and t.split("::")[0] not in without]
 
 
 def main(argv=None) -> int:
@@ -275,6 +277,9 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=None, help="results file stem (default tools/mutation_results for "
                     "a full run; none with --only)")
     ap.add_argument("--keep", action="store_true", help="keep the private work directory")
+    ap.add_argument("--without", action="append", default=[], metavar="TESTFILE",
+                    help="leave this test file out of every mutant's run (repeatable), e.g. to see "
+                    "which mutants only tests/test_mutation_kills.py kills")
     ap.add_argument("--from-head", action="store_true", help="mutate the committed tree (git HEAD), "
                     "not the working tree with its uncommitted edits")
     args = ap.parse_args(argv)
@@ -338,7 +343,8 @@ def main(argv=None) -> int:
                 runnable.append(m)
 
         # 4. baseline: every distinct test entry once on the clean copy
-        entries = sorted({t for m in runnable for t in existing_tests(m, base)})
+        without = set(args.without)
+        entries = sorted({t for m in runnable for t in existing_tests(m, base, without)})
         broken, baseline = set(), {}
         if not args.no_baseline:
             clean = Mutant("baseline", SANITY.file, [], "clean", [])
@@ -354,7 +360,7 @@ def main(argv=None) -> int:
 
         # 5. the mutants
         def one(m: Mutant) -> Outcome:
-            tests = [t for t in existing_tests(m, base) if t not in broken]
+            tests = [t for t in existing_tests(m, base, without) if t not in broken]
             dropped = [t for t in m.tests if t not in tests]
             if not tests:
                 return Outcome(m.id, m.file, m.description, m.tests, "no-tests", dropped_tests=dropped,
@@ -378,7 +384,7 @@ def main(argv=None) -> int:
                     "finished": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
                     "commit": commit, "uncommitted_files_in_snapshot": dirty,
                     "command": "python tools/mutation.py " + " ".join(argv if argv is not None else sys.argv[1:]),
-                    "timeout_s": args.timeout, "jobs": args.jobs, "counts": counts}
+                    "timeout_s": args.timeout, "jobs": args.jobs, "without": sorted(without), "counts": counts}
             write_results(out_stem, meta, ordered, baseline)
             print(f"results: {out_stem}.md, {out_stem}.json")
         return 0 if counts["survived"] == counts["stale"] == 0 else 1
