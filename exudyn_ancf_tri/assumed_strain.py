@@ -82,8 +82,9 @@ class AssumedStrainKernels(MeshKernels):
 
     def __init__(self, mesh, material, rule=None, shear_rule=None, backend=None, *, remedy: str | None = None,
                  membrane_degree: int | None = None, project_shear: bool = False, thickness_tying: bool = False,
-                 kirchhoff_bending: bool = False):
-        explicit = membrane_degree is not None or project_shear or thickness_tying or kirchhoff_bending
+                 kirchhoff_bending: bool | str = False, shear_degree: int | None = None):
+        explicit = (membrane_degree is not None or project_shear or thickness_tying or kirchhoff_bending
+                    or shear_degree is not None)
         if remedy is None and not explicit:
             remedy = getattr(mesh.element, "assumed_strain", None)
         if remedy is not None:
@@ -96,6 +97,9 @@ class AssumedStrainKernels(MeshKernels):
             membrane_degree = opts.get("membrane_degree")
             project_shear, thickness_tying = opts.get("project_shear", False), opts.get("thickness_tying", False)
             kirchhoff_bending = opts.get("kirchhoff_bending", False)
+            shear_degree = opts.get("shear_degree")
+        if project_shear and shear_degree is not None:
+            raise ValueError("give project_shear (the membrane's degree) or shear_degree, not both")
         if shear_rule is not None:
             raise ValueError("AssumedStrainKernels takes no shear_rule (the assumed strains replace the "
                              "reduced shear integration); pass shear_rule=None")
@@ -130,19 +134,23 @@ class AssumedStrainKernels(MeshKernels):
         nE, nK = self.nE, nQ + nT
         M = np.zeros((6, nE, nQ, nK))
         M[:, :, np.arange(nQ), np.arange(nQ)] = 1.0                           # compatible by default
-        if membrane_degree is not None:
-            Phi = _monomials(pts[:Qp], int(membrane_degree))                  # (Qp, m)
+        self.shear_degree = shear_degree if not project_shear else membrane_degree
+        self._fits = {}                                                       # component -> (degree, fit)
+        for degree, comps in ((membrane_degree, MEMBRANE + (SHEAR if project_shear else ())), (shear_degree, SHEAR)):
+            if degree is None or (comps == SHEAR and project_shear):
+                continue
+            Phi = _monomials(pts[:Qp], int(degree))                           # (Qp, m)
             if Phi.shape[1] > Qp:
-                raise ValueError(f"degree {membrane_degree} needs {Phi.shape[1]} in-plane points, the rule has {Qp}")
+                raise ValueError(f"degree {degree} needs {Phi.shape[1]} in-plane points, the rule has {Qp}")
             W = self.dV[:, :Qp] + self.dV[:, Qp:]                             # (E, Qp)
             A = np.einsum("pm,ep,pn->emn", Phi, W, Phi)
             fit = np.linalg.solve(A, np.einsum("pm,ep->emp", Phi, W))         # (E, m, Qp) coefficients
             P = Phi[None] @ fit                                               # (E, Qp, Qp)
-            self._fit = fit
             I = np.eye(Qp)
             Mm = np.block([[(P + I) / 2, (P - I) / 2], [(P - I) / 2, (P + I) / 2]])   # (E, Q, Q)
-            for v in MEMBRANE + (SHEAR if project_shear else ()):
+            for v in comps:
                 M[v, :, :, :nQ] = Mm
+                self._fits[v] = (int(degree), fit)
         if nT:
             L = pts[:Qp, :3]                                                  # barycentric = linear L_a
             M[THICKNESS] = 0.0
@@ -178,6 +186,11 @@ class AssumedStrainKernels(MeshKernels):
         gX = np.einsum("eqij,eqjk,eqmk->eqmi", self.F0.swapaxes(-1, -2), np.linalg.inv(self.J0).swapaxes(-1, -2), gx)
         grad = np.einsum("eqmb,emp->eqbp", gX[..., :2], coef)                 # (E, Q, 2, Qp) of the in-plane field
         z = pts[:, -1][None] / np.linalg.norm(self.D[:, 3], axis=-1)[:, None]  # (E, Q)
+        if self.kirchhoff_bending == "deviatoric":
+            # only the part of the curvature correction with zero mean (weights z^2 dV): a constant
+            # moment does no work on it, so the constant curvature stays the director's (patch test)
+            w = z**2 * self.dV
+            grad = grad - np.einsum("eq,eqbp->ebp", w, grad)[:, None] / w.sum(axis=1)[:, None, None, None]
         Xd = np.zeros((nE, nQ, 2, nK))
         Xd[..., :Qp] = grad / 2                                               # thickness mean of g over +-c
         Xd[..., Qp:2 * Qp] = grad / 2
@@ -236,11 +249,11 @@ class AssumedStrainKernels(MeshKernels):
         Eall = self._state_all(q, None)[1]                                     # (E, K, 6)
         nQ = self.dV.shape[1]
         Qp = nQ // 2
-        if self.membrane_degree is not None:
-            coef = np.einsum("emp,epv->emv", self._fit, (Eall[:, :Qp] + Eall[:, Qp:nQ]) / 2)
-            fitted = np.einsum("pm,pmv->pv", _monomials(mp.points, int(self.membrane_degree)), coef[mp.elements])
-            for v in MEMBRANE + (SHEAR if self.project_shear else ()):
-                Ev[:, v] = fitted[:, v] + chi / c * (Ep[:, v] - Em[:, v]) / 2
+        mean = (Eall[:, :Qp] + Eall[:, Qp:nQ]) / 2                             # (E, Qp, 6)
+        for v, (degree, fit) in self._fits.items():
+            coef = np.einsum("emp,ep->em", fit, mean[..., v])
+            fitted = np.einsum("pm,pm->p", _monomials(mp.points, degree), coef[mp.elements])
+            Ev[:, v] = fitted + chi / c * (Ep[:, v] - Em[:, v]) / 2
         if self.thickness_tying:
             L = mp.points[:, :3]
             zp = np.einsum("pa,pa->p", L, Eall[mp.elements, nQ:nQ + 3, THICKNESS])
@@ -363,6 +376,12 @@ REMEDIES = {
     # Scordelis-Lo 16x16 1.143): do not use
     "ansz-kb": dict(thickness_tying=True, kirchhoff_bending=True),
     "ansz-ams1-kb": dict(thickness_tying=True, membrane_degree=1, project_shear=True, kirchhoff_bending=True),
+    # candidate: only the zero-mean (higher-order) part of the curvature from the mid-surface
+    "ansz-kbd": dict(thickness_tying=True, kirchhoff_bending="deviatoric"),
+    "ansz-ams1-kbd": dict(thickness_tying=True, membrane_degree=1, project_shear=True, kirchhoff_bending="deviatoric"),
+    # candidate: P0 transverse shear (frees the cubic mid-surface from the linear director) with P1
+    # membrane: spurious zero-energy modes (25 free / 19 supported on the patch mesh): do not use
+    "ansz-am1-s0": dict(thickness_tying=True, membrane_degree=1, shear_degree=0),
 }
 
 

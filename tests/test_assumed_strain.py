@@ -183,3 +183,15 @@ def test_kirchhoff_bending_candidate_is_refused_on_a_quadratic_director():
     """SNQ with kb and P1 shear had 12 free / 6 supported zero modes: refused, naming why."""
     with pytest.raises(ValueError, match="kirchhoff_bending is set up for the elements with a linear director"):
         remedy_kernels(_curved("SNQ"), MAT, "ansz-ams1-kb")
+
+
+def test_rejected_candidates_as_measured():
+    """kbd (zero-mean curvature correction) keeps the invariants; P0 shear (s0) has spurious modes;
+    project_shear and shear_degree exclude each other."""
+    mesh = patch_mesh("FNMC", 0.1, 0.1, 0.01)
+    kbd, s0 = remedy_kernels(mesh, MAT, "ansz-ams1-kbd"), remedy_kernels(mesh, MAT, "ansz-am1-s0")
+    assert count_zero_modes(generalized_eigenvalues(kbd, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
+    assert patch_test(kbd)["strain_error"] < 1e-10
+    assert count_zero_modes(generalized_eigenvalues(s0, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) > 0
+    with pytest.raises(ValueError, match="project_shear .* or shear_degree, not both"):
+        AssumedStrainKernels(mesh, MAT, membrane_degree=1, project_shear=True, shear_degree=0)

@@ -39,7 +39,7 @@ one shows as a huge or non-finite displacement).
 
 Remedies: exudyn_ancf_tri.assumed_strain (E_zz tied at the corners, P1 membrane strain; kb: the
 rejected Kirchhoff-bending candidate, not run on SNQ). The committed results:
---sizes 4 8 16 --remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb.
+--sizes 4 8 16 --remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb ansz-ams1-kbd ansz-am1-s0.
 """
 from __future__ import annotations
 
@@ -258,6 +258,21 @@ def check_table(checks) -> str:
     return "\n".join(lines)
 
 
+def zero_modes(element: str, remedies) -> dict:
+    """Zero-energy modes (below 1 Hz) on the Sec. 9.2 patch mesh, free and with the minimal supports,
+    plain and per remedy: {name: [free, supported]}, [6, 0] without spurious modes."""
+    from exudyn_ancf_tri import SaintVenantKirchhoff
+    from exudyn_ancf_tri.mesh import patch_mesh
+    from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues
+    mesh = patch_mesh(element, 0.1, 0.1, 0.01)
+    out = {}
+    for rem in [None] + list(remedies):
+        kern = make_kernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860.0), rem)
+        out[rem or "plain"] = [count_zero_modes(generalized_eigenvalues(kern)),
+                               count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0])))]
+    return out
+
+
 def kernel_costs(remedies, n: int = 8, repeat: int = 3) -> dict:
     """Force + tangent time per element [us] on the FNMC n x n pinched cylinder, best of ``repeat``:
     plain compiled (backend auto), plain numpy, and each remedy (numpy)."""
@@ -380,6 +395,7 @@ def main(argv=None):
                    checks=checks, check_table=check_table(checks),
                    bending_fnmc={rem or "plain": pure_bending("FNMC", rem)["energy_ratio"] for rem in [None] + list(args.remedies)},
                    cost_us_per_element=kernel_costs(args.remedies, 4 if args.quick else 8),
+                   zero_modes_fnmc=zero_modes("FNMC", args.remedies),
                    figures={"obstacle_course": "obstacle_course.png"},
                    setup=dict(benchmarks=BENCHMARKS, solver="statics.solve_linear (K(q0) u = f, MMD-ordered LU)"))
     write_json(out / "summary.json", summary, indent=1)
