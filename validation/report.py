@@ -560,14 +560,20 @@ def obstacle_course(s, folder):
                 " (compiled / numpy)" if costs else "-"
         return f"{costs[rem]:.0f}" if rem in costs else "-"
     bending = s.get("bending_fnmc", {})
+    zm = s.get("zero_modes_fnmc", {})
+
+    def ratio(base):
+        r = [costs[k] / costs[base] for k in costs if not k.startswith("plain")] if base in costs else []
+        return f"{min(r):.0f}-{max(r):.0f}x" if r else "-"
     cand = ["| FNMC + candidate | hemisphere 8x8 | cylinder 8x8 | roof 4x4 / 8x8 / 16x16 | twisted in / out 8 | pure bending | "
-            "force + tangent [us / element] |", "|---|---|---|---|---|---|---|"]
-    for rem in [None, "am1", "ansz", "ansz-am1", "ansz-ams1", "ansz-ams1-kb"]:
+            "zero modes free / supported | force + tangent [us / element] |", "|---|---|---|---|---|---|---|---|"]
+    for rem in [None, "am1", "ansz", "ansz-am1", "ansz-ams1", "ansz-ams1-kb", "ansz-ams1-kbd", "ansz-am1-s0"]:
         pb = bending.get(rem or "plain")
+        z = zm.get(rem or "plain")
         cand.append(f"| {rem or 'plain'} | {v('hemisphere', 'corrected', 'FNMC', rem, 8)} | {v('cylinder', 'corrected', 'FNMC', rem, 8)} | "
                     f"{v('roof', 'svk', 'FNMC', rem, 4)} / {v('roof', 'svk', 'FNMC', rem, 8)} / {v('roof', 'svk', 'FNMC', rem, 16)} | "
                     f"{v('twisted-in', 'corrected', 'FNMC', rem, 8)} / {v('twisted-out', 'corrected', 'FNMC', rem, 8)} | "
-                    f"{'-' if pb is None else f'{pb:.4f}'} | {cost(rem)} |")
+                    f"{'-' if pb is None else f'{pb:.4f}'} | {'-' if z is None else f'{z[0]} / {z[1]}'} | {cost(rem)} |")
     cand = "\n".join(cand)
     return f"""## 13. Shell obstacle course: locking of the curved triangles (issue 12, ours)
 
@@ -582,8 +588,9 @@ symmetric macro-elements (8 n^2 triangles), and MacNeal-Harder's twisted beam (L
 n = 4 is their 12 x 2 mesh); exact curved reference, linear K(q0) u = f ({s['setup']['solver']}).
 Remedies (`exudyn_ancf_tri.assumed_strain`): `ansz` ties E_zz at the corner nodes per thickness layer
 (ANS); `am1` a P1 element-wise membrane strain (Hu-Washizu, L2 projection of the thickness mean,
-bending at full integration); `ams1` the same with the transverse shears; `kb` (a rejected candidate)
-takes the bending strain from the mid-surface curvature through the shear gradient. **Selectable:**
+bending at full integration); `ams1` the same with the transverse shears; rejected candidates: `kb`
+takes the bending strain from the mid-surface curvature through the shear gradient, `kbd` only its
+zero-mean part, `s0` a P0 transverse shear. **Selectable:**
 the registered variants `FNMC-AS`, `TN1Q-AS`, `SNQ-AS` (`elements.VARIANTS`; `MeshKernels` of their
 meshes is `AssumedStrainKernels` with `ansz-ams1`, so the registry-wide invariant tests, the patch
 test and the modal checks run on them) or `add_plate(..., strain="ansz-ams1")`; the paper's elements
@@ -601,8 +608,8 @@ cylinder, best of 3, on the shared 2-core machine; the remedies run on numpy onl
 Ranked by the course: `ansz-ams1` (the variants' remedy) > `ansz-am1` > `ansz` >> `am1` = plain for
 FNMC and TN1Q (E_zz tying does nearly all of it on FNMC; the P1 shear adds 2-4 % at 4x4 on TN1Q);
 SNQ needs the P1 membrane + shear (`ansz-ams1`; E_zz tying alone does nothing there). All remedies
-cost about the same, 3-4x the plain numpy path and 15-20x the compiled one; `kb` is rejected
-(below).
+cost about the same, {ratio('plain (numpy)')} the plain numpy path and {ratio('plain (compiled)')} the compiled one;
+`kb`, `kbd` and `s0` are rejected (below).
 
 **Plain against remedied on the checks that must not get worse** (`-AS` = `ansz-ams1`; quick sizes):
 
@@ -628,20 +635,26 @@ SNQ {v('hemisphere', 'corrected', 'SNQ', 'ansz-ams1', 8)}; roof FNMC {v('roof', 
 
 **Pinched cylinder: short of the goal.** At 8x8 FNMC + ansz-ams1 gives
 {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 8)}, TN1Q {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1', 8)}, SNQ
-{v('cylinder', 'corrected', 'SNQ', 'ansz-ams1', 8)}. Why FNMC stays there while SNQ reaches 0.95: the energy split
-of the 8x8 FNMC solution is 42 % membrane (thickness mean; 23 % circumferential, 15 % in-plane
-shear), 2 % transverse shear, 0 % E_zz once tied, and relaxing the membrane further (P2 instead of P1:
-0.845) or the transverse shear (P1 shear: 0.848 against 0.845 without) changes nothing, so neither
-membrane nor shear locking is left. What differs is the director: FNMC and TN1Q interpolate r_z
-linearly (the bending strain chi r,a . r_z,b is constant per element), SNQ quadratically; FNMC's error
-falls as h^2 (0.40, 0.15, 0.04 at 4, 8, 16), SNQ's faster. The one candidate that puts the cubic
-mid-surface into the bending strain (`kb`: E_ab - z (d_b g_a + d_a g_b) / 2, the identity
-r,a . r_z,b = d_b g_a - r,ab . r_z with a P2 fit of the shear g) reaches 0.905 on the cylinder at 8x8
-but is non-conforming (the mid-surface slopes are continuous only at the nodes, like the BCIZ plate):
-it misses the exact pure-bending state (energy 0.81) and diverges on refinement (roof 16x16
-{v('roof', 'svk', 'FNMC', 'ansz-ams1-kb', 16)}, cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kb', 16)}); rejected.
-Closing the last 10 % on FNMC needs a richer director (or a conforming curvature), not another
-assumed strain. EAS and strain smoothing were not tried.
+{v('cylinder', 'corrected', 'SNQ', 'ansz-ams1', 8)}. Why FNMC stays there while SNQ reaches 0.95: against SNQ-AS at
+16x16 (1.002, converged to 0.2 %) the 8x8 FNMC-AS solution misses energy mostly in circumferential
+bending (0.37 of the reference energy against 0.46; membrane 0.36 against 0.38, transverse shear
+0.015 against 0.017). Relaxing the membrane further (P2 instead of P1: 0.845) does nothing; E_zz is
+tied. Most likely what is left is the transverse-shear coupling of FNMC's cubic mid-surface to its
+linearly interpolated director r_z (SNQ's quadratic director matches its quadratic mid-surface):
+P1 shear (6 constraints per element, `ams1`) barely helps (0.848 against 0.845 with the compatible
+shear), and the one relaxation that would test it, P0 shear (`s0`, 2 per element), is unstable:
+25 free / 19 supported zero-energy modes on the patch mesh, cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-s0', 8)}
+at 8x8 (a mechanism; TN1Q + s0, 9 spurious supported modes, 0.875), so this is not shown
+conclusively. Putting the mid-surface's curvature
+into the bending strain (`kb`: E_ab - z (d_b g_a + d_a g_b) / 2, the identity
+r,a . r_z,b = d_b g_a - r,ab . r_z with a P2 fit of the shear g) reaches 0.905 at 8x8 but is
+non-conforming (like the BCIZ plate): it misses the exact pure-bending state (energy 0.81) and
+diverges on refinement (roof 16x16 {v('roof', 'svk', 'FNMC', 'ansz-ams1-kb', 16)}, cylinder
+{v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kb', 16)}); its conforming part (`kbd`, only the zero-mean curvature
+correction: pure bending exact, no spurious modes) gives {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kbd', 8)}, i.e.
+nothing. Not tried: a shear interpolation between P0 and P1 (MITC3-like edge tying, 3 per element;
+on the 10-triangle patch P0 leaves 19 supported zero modes, so 3 per element may not suffice), EAS,
+strain smoothing, a richer director (MITC3+-like bubble: a change of the element).
 
 The remedies keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
