@@ -182,3 +182,36 @@ def test_deformation_gradient_is_in_the_local_shell_frame_on_a_shallow_shell(nam
     R = shell_frame(kern.J0, kern.director)
     assert np.abs(R - np.eye(3)).max() > 1e-4                       # really not the global axes
     np.testing.assert_allclose(kern.deformation_gradient(q), Fg @ R, rtol=0, atol=1e-12)
+
+
+def test_weld_on_a_sheared_reference_holds_in_a_rigid_rotation():
+    """Mutant conn-weld-map-transposed (the weld's gradient map G from J0a^T instead of J0a,
+    the same where J0a is symmetric, e.g. on the global axes of the other tests): two plates
+    on one sheared reference X = (x + 0.3 y, y, 0) welded along their common edge must satisfy
+    every weld equation when both turn rigidly together (positions R X, gradients R g). The
+    equations are Exudyn's linear connector form, scalingMarker1 q1 - scalingMarker0 q0 -
+    offset = 0, with the connectors' own parameters; exact, round-off tolerance."""
+    from exudyn_ancf_tri.connections import add_weld
+    from tests.conftest import rotation
+    mbs = exu.SystemContainer().AddSystem()
+    law = SaintVenantKirchhoff(2.1e9, 0.0, 7800.0)
+    A = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared), law)
+    B = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared, origin=(0.5, 0.0, 0.0)), law)
+    edge = np.flatnonzero(np.isclose(A.mesh.straight[:, 0], 0.5))
+    welds = add_weld(A, edge, B)
+    R = rotation([0.3, -0.5, 1.0], 0.9)
+
+    def turned(mesh, k):
+        block = mesh.q0[mesh.node_coordinates(k)].reshape(-1, 3) @ R.T
+        return block
+
+    worst = 0.0
+    for c in welds:
+        obj = mbs.GetObject(c)
+        a, b = (int(v) for v in obj["name"].split("node ")[1].split()[0:3:2])
+        part = 0 if obj["name"].endswith("position") else slice(1, None)
+        qa, qb = turned(A.mesh, a)[part].ravel(), turned(B.mesh, b)[part].ravel()
+        res = (np.asarray(obj["scalingMarker1"]) @ qb - np.asarray(obj["scalingMarker0"]) @ qa
+               - np.asarray(obj["offset"]))
+        worst = max(worst, np.abs(res).max())
+    assert len(welds) == 2 * len(edge) and worst < 1e-12, worst
