@@ -60,3 +60,19 @@ def test_variant_element_runs_the_course_like_the_remedy():
     a = oc.run_case(dict(benchmark="hemisphere", law="corrected", element="FNMC-AS", n=4))
     b = oc.run_case(dict(benchmark="hemisphere", law="corrected", element="FNMC", n=4, remedy="ansz-ams1"))
     assert a["ratio"] == pytest.approx(b["ratio"], rel=1e-10) and a["ratio"] == pytest.approx(0.859, abs=0.002)
+
+
+@pytest.mark.parametrize("benchmark, law, plain, remedied", [
+    ("roof", "svk", 0.951, 0.988),
+    ("cylinder", "corrected", 0.412, 0.600),
+    ("hemisphere", "corrected", 0.079, 0.859),
+    ("twisted-in", "corrected", 0.996, 0.997),
+    ("twisted-out", "corrected", 0.992, 0.995),
+])
+def test_quick_course_of_the_variant(benchmark, law, plain, remedied):
+    """FNMC-AS (ansz-ams1) on the quick mesh, one number per benchmark (REPORT section 13), and the
+    plain FNMC beside it: the remedy's gain, or no loss where nothing locks."""
+    r = oc.run_case(dict(benchmark=benchmark, law=law, element="FNMC-AS", n=4))
+    assert r["residual"] < 1e-6
+    assert r["ratio"] == pytest.approx(remedied, abs=0.002)
+    assert oc.run_case(dict(benchmark=benchmark, law=law, element="FNMC", n=4))["ratio"] == pytest.approx(plain, abs=0.002)
