@@ -184,34 +184,53 @@ def test_deformation_gradient_is_in_the_local_shell_frame_on_a_shallow_shell(nam
     np.testing.assert_allclose(kern.deformation_gradient(q), Fg @ R, rtol=0, atol=1e-12)
 
 
-def test_weld_on_a_sheared_reference_holds_in_a_rigid_rotation():
-    """Mutant conn-weld-map-transposed (the weld's gradient map G from J0a^T instead of J0a,
-    the same where J0a is symmetric, e.g. on the global axes of the other tests): two plates
-    on one sheared reference X = (x + 0.3 y, y, 0) welded along their common edge must satisfy
-    every weld equation when both turn rigidly together (positions R X, gradients R g). The
-    equations are Exudyn's linear connector form, scalingMarker1 q1 - scalingMarker0 q0 -
-    offset = 0, with the connectors' own parameters; exact, round-off tolerance."""
-    from exudyn_ancf_tri.connections import add_weld
-    from tests.conftest import rotation
-    mbs = exu.SystemContainer().AddSystem()
-    law = SaintVenantKirchhoff(2.1e9, 0.0, 7800.0)
-    A = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared), law)
-    B = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared, origin=(0.5, 0.0, 0.0)), law)
-    edge = np.flatnonzero(np.isclose(A.mesh.straight[:, 0], 0.5))
-    welds = add_weld(A, edge, B)
-    R = rotation([0.3, -0.5, 1.0], 0.9)
-
-    def turned(mesh, k):
-        block = mesh.q0[mesh.node_coordinates(k)].reshape(-1, 3) @ R.T
-        return block
-
+def _weld_residual(mbs, welds, A, B, R):
+    """Largest |residual| of native linear weld connectors (Exudyn's form scalingMarker1 q1 -
+    scalingMarker0 q0 - offset = 0, the connectors' own parameters) when both plates' nodes
+    are turned rigidly: positions R X, gradients R g."""
     worst = 0.0
     for c in welds:
         obj = mbs.GetObject(c)
         a, b = (int(v) for v in obj["name"].split("node ")[1].split()[0:3:2])
-        part = 0 if obj["name"].endswith("position") else slice(1, None)
-        qa, qb = turned(A.mesh, a)[part].ravel(), turned(B.mesh, b)[part].ravel()
+        pos = obj["name"].endswith("position")
+        qa = A.mesh.q0[A.mesh.node_coordinates(a)].reshape(-1, 3) @ R.T
+        qb = B.mesh.q0[B.mesh.node_coordinates(b)].reshape(-1, 3) @ R.T
+        qa, qb = (qa[0], qb[0]) if pos else (qa[1:].ravel(), qb[1:].ravel())
         res = (np.asarray(obj["scalingMarker1"]) @ qb - np.asarray(obj["scalingMarker0"]) @ qa
                - np.asarray(obj["offset"]))
         worst = max(worst, np.abs(res).max())
-    assert len(welds) == 2 * len(edge) and worst < 1e-12, worst
+    return worst
+
+
+def _welded_pair(gap=0.0):
+    """Two FNMC plates on the sheared reference, B's straight mesh moved by (0.5 + gap, 0, 0),
+    welded along their common edge x = 0.5."""
+    from exudyn_ancf_tri.connections import add_weld
+    mbs = exu.SystemContainer().AddSystem()
+    law = SaintVenantKirchhoff(2.1e9, 0.0, 7800.0)
+    A = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared), law)
+    B = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared, origin=(0.5 + gap, 0.0, 0.0)), law)
+    edge = np.flatnonzero(np.isclose(A.mesh.straight[:, 0], 0.5))
+    welds = add_weld(A, edge, B)
+    assert len(welds) == 2 * len(edge)
+    return mbs, A, B, welds
+
+
+def test_weld_on_a_sheared_reference_holds_in_a_rigid_rotation():
+    """Mutant conn-weld-map-transposed (the weld's gradient map G from J0a^T instead of J0a,
+    the same where J0a is symmetric, e.g. on the global axes of the other tests): two plates
+    on one sheared reference X = (x + 0.3 y, y, 0) welded along their common edge must satisfy
+    every weld equation when both turn rigidly together. Exact, round-off tolerance."""
+    from tests.conftest import rotation
+    mbs, A, B, welds = _welded_pair()
+    assert _weld_residual(mbs, welds, A, B, rotation([0.3, -0.5, 1.0], 0.9)) < 1e-12
+
+
+def test_weld_between_nodes_a_hair_apart_starts_satisfied():
+    """Mutant conn-linear-offset-sign (the linear connector's offset c = -(S0 q0 + S1 q1) of the
+    reference with the wrong sign): partners are found within 1e-9 of the size, so two nodes
+    3e-10 m apart are welded; the reference, and a rigid turn keeping the offset, must satisfy
+    the equations exactly at the reference (the system starts consistent; round-off of 1 m
+    sized coordinates: 1e-16). The mutant leaves 6e-10 m."""
+    mbs, A, B, welds = _welded_pair(gap=3e-10)
+    assert _weld_residual(mbs, welds, A, B, np.eye(3)) < 1e-13

@@ -292,8 +292,8 @@ MUTANTS = [
            "clamp's gradient targets with R0 instead of R0^T (a rotated body)", [CONN]),
     Mutant("conn-linear-offset-sign", P + "connections.py",
            [("    c = -(S0 @ q0_ref + S1 @ q1_ref)\n", "    c = (S0 @ q0_ref + S1 @ q1_ref)\n")],
-           "plate-to-plate linear connector offset with the wrong sign", [CONN],
-           equivalent="the offset c = -(S0 q0_ref + S1 q1_ref) is zero up to round-off for every connector made here: positions pair equal reference points (S0 = -I, S1 = I), a weld's S1 g_b = -S0 g_a holds at the reference by the choice of G = J0a^-1 J0b, and a hinge's J0a ca = J0b cb = s. c only absorbs that round-off, so its sign is invisible (it is kept so that a future connector whose reference does not satisfy S0 q0 + S1 q1 = 0 still starts closed)."),
+           "plate-to-plate linear connector offset with the wrong sign (zero for coincident partners; "
+           "partners may be 1e-9 of the size apart)", [KILLS, CONN]),
     Mutant("conn-hinge-line-coefficients", P + "connections.py",
            [("    c = np.linalg.solve(J0, s)\n", "    c = J0 @ s\n")],
            "hinge line coefficients J0 s instead of J0^-1 s (wrong where J0 is not orthogonal; "
