@@ -82,9 +82,10 @@ class AssumedStrainKernels(MeshKernels):
 
     def __init__(self, mesh, material, rule=None, shear_rule=None, backend=None, *, remedy: str | None = None,
                  membrane_degree: int | None = None, project_shear: bool = False, thickness_tying: bool = False,
-                 kirchhoff_bending: bool | str = False, shear_degree: int | None = None):
+                 kirchhoff_bending: bool | str = False, shear_degree: int | None = None,
+                 shear_stabilization: float | None = None):
         explicit = (membrane_degree is not None or project_shear or thickness_tying or kirchhoff_bending
-                    or shear_degree is not None)
+                    or shear_degree is not None or shear_stabilization is not None)
         if remedy is None and not explicit:
             remedy = getattr(mesh.element, "assumed_strain", None)
         if remedy is not None:
@@ -98,6 +99,7 @@ class AssumedStrainKernels(MeshKernels):
             project_shear, thickness_tying = opts.get("project_shear", False), opts.get("thickness_tying", False)
             kirchhoff_bending = opts.get("kirchhoff_bending", False)
             shear_degree = opts.get("shear_degree")
+            shear_stabilization = opts.get("shear_stabilization")
         if project_shear and shear_degree is not None:
             raise ValueError("give project_shear (the membrane's degree) or shear_degree, not both")
         if shear_rule is not None:
@@ -145,6 +147,8 @@ class AssumedStrainKernels(MeshKernels):
             W = self.dV[:, :Qp] + self.dV[:, Qp:]                             # (E, Qp)
             A = np.einsum("pm,ep,pn->emn", Phi, W, Phi)
             fit = np.linalg.solve(A, np.einsum("pm,ep->emp", Phi, W))         # (E, m, Qp) coefficients
+            if comps == SHEAR and shear_stabilization is not None:
+                fit = self._stabilized(fit, W, degree, float(shear_stabilization))
             P = Phi[None] @ fit                                               # (E, Qp, Qp)
             I = np.eye(Qp)
             Mm = np.block([[(P + I) / 2, (P - I) / 2], [(P - I) / 2, (P + I) / 2]])   # (E, Q, Q)
@@ -163,6 +167,22 @@ class AssumedStrainKernels(MeshKernels):
                              f"(FNMC, TN1Q); {self.element.name} has a quadratic one (with P1 shear it gets "
                              "spurious zero modes)")
         self._cross = self._bending_from_shear_gradient(pts, Qp, nK) if kirchhoff_bending else []
+
+    def _stabilized(self, fit, W, degree, alpha):
+        """Stabilized P0 shear (Lyly-Stenberg-like, on the higher-order part only): the shear's
+        element mean at full stiffness plus beta x (P1 field - mean), beta = t^2 / (t^2 + alpha h^2),
+        h^2 = 2 x the straight triangle's area; beta -> 1 as h -> 0 (consistent), > 0 (no
+        spurious modes). In coefficients: beta fit + (1 - beta) (mean on the constant monomial)."""
+        if degree != 1:
+            raise ValueError(f"shear_stabilization needs a P1 shear (degree 1), got degree {degree}")
+        v = self.mesh.corner_vertices()
+        h2 = np.linalg.norm(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), axis=-1)   # 2 x area
+        t2 = np.asarray(self.mesh.thickness, float) ** 2
+        beta = (t2 / (t2 + alpha * h2))[:, None, None]
+        mean = np.zeros_like(fit)
+        mean[:, 0] = W / W.sum(axis=1, keepdims=True)                         # monomial 0 is the constant
+        self.shear_beta = beta[:, 0, 0]
+        return beta * fit + (1 - beta) * mean
 
     def _bending_from_shear_gradient(self, pts, Qp, nK):
         """Cross terms (target v, source s, X (E, Q, K)) of E*_v += X E_s: the bending strain
@@ -382,6 +402,8 @@ REMEDIES = {
     # candidate: P0 transverse shear (frees the cubic mid-surface from the linear director) with P1
     # membrane: spurious zero-energy modes (25 free / 19 supported on the patch mesh): do not use
     "ansz-am1-s0": dict(thickness_tying=True, membrane_degree=1, shear_degree=0),
+    # candidate: P1 membrane, stabilized P0 shear (beta = t^2 / (t^2 + 0.1 h^2) on the P1 part)
+    "ansz-am1-sst": dict(thickness_tying=True, membrane_degree=1, shear_degree=1, shear_stabilization=0.1),
 }
 
 

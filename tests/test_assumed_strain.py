@@ -164,7 +164,7 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
-@pytest.mark.parametrize("remedy", ["ansz", "am1", "ansz-ams1"])
+@pytest.mark.parametrize("remedy", ["ansz", "am1", "ansz-ams1", "ansz-am1-sst"])
 def test_strain_output_is_the_assumed_strain(element, remedy):
     """strain_at (and so the Exudyn strain / stress sensors) at the rule's points = the strain the
     energy integrates, not the compatible one; nodal_strain has one value per element node."""
@@ -195,3 +195,23 @@ def test_rejected_candidates_as_measured():
     assert count_zero_modes(generalized_eigenvalues(s0, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) > 0
     with pytest.raises(ValueError, match="project_shear .* or shear_degree, not both"):
         AssumedStrainKernels(mesh, MAT, membrane_degree=1, project_shear=True, shear_degree=0)
+
+
+def test_stabilized_shear_keeps_the_invariants_and_is_consistent():
+    """ansz-am1-sst: P0 shear plus beta (P1 - P0), beta = t^2 / (t^2 + 0.1 h^2): no spurious modes,
+    patch test, FD tangent; beta -> 1 on fine meshes (a thinner element size), < 1 on coarse ones."""
+    mesh = patch_mesh("FNMC", 0.1, 0.1, 0.01)
+    kern = remedy_kernels(mesh, MAT, "ansz-am1-sst")
+    assert count_zero_modes(generalized_eigenvalues(kern)) == 6
+    assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
+    assert patch_test(kern)["strain_error"] < 1e-10
+    q = mesh.q0 + 1e-3 * np.random.default_rng(6).standard_normal(mesh.n_coordinates)
+    Q, K = kern.force_and_tangent(q)
+    d, eps = np.random.default_rng(7).standard_normal(len(q)), 1e-7
+    fd = -(kern.elastic_force(q + eps * d) - kern.elastic_force(q - eps * d)) / (2 * eps)
+    assert np.linalg.norm(K @ d - fd) < 1e-6 * np.linalg.norm(fd)
+    assert 0 < kern.shear_beta.min() < kern.shear_beta.max() < 1
+    fine = remedy_kernels(patch_mesh("FNMC", 0.001, 0.001, 0.01), MAT, "ansz-am1-sst")
+    assert fine.shear_beta.min() > 0.99
+    with pytest.raises(ValueError, match="needs a P1 shear"):
+        AssumedStrainKernels(mesh, MAT, membrane_degree=1, shear_degree=0, shear_stabilization=0.1)

@@ -39,7 +39,7 @@ one shows as a huge or non-finite displacement).
 
 Remedies: exudyn_ancf_tri.assumed_strain (E_zz tied at the corners, P1 membrane strain; kb: the
 rejected Kirchhoff-bending candidate, not run on SNQ). The committed results:
---sizes 4 8 16 --remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb ansz-ams1-kbd ansz-am1-s0.
+--sizes 4 8 16 --remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb ansz-ams1-kbd ansz-am1-s0 ansz-am1-sst.
 """
 from __future__ import annotations
 
