@@ -567,7 +567,7 @@ def obstacle_course(s, folder):
         return f"{min(r):.0f}-{max(r):.0f}x" if r else "-"
     cand = ["| FNMC + candidate | hemisphere 8x8 | cylinder 8x8 | roof 4x4 / 8x8 / 16x16 | twisted in / out 8 | pure bending | "
             "zero modes free / supported | force + tangent [us / element] |", "|---|---|---|---|---|---|---|---|"]
-    for rem in [None, "am1", "ansz", "ansz-am1", "ansz-ams1", "ansz-ams1-kb", "ansz-ams1-kbd", "ansz-am1-s0"]:
+    for rem in [None, "am1", "ansz", "ansz-am1", "ansz-ams1", "ansz-am1-sst", "ansz-ams1-kb", "ansz-ams1-kbd", "ansz-am1-s0"]:
         pb = bending.get(rem or "plain")
         z = zm.get(rem or "plain")
         cand.append(f"| {rem or 'plain'} | {v('hemisphere', 'corrected', 'FNMC', rem, 8)} | {v('cylinder', 'corrected', 'FNMC', rem, 8)} | "
@@ -590,7 +590,9 @@ Remedies (`exudyn_ancf_tri.assumed_strain`): `ansz` ties E_zz at the corner node
 (ANS); `am1` a P1 element-wise membrane strain (Hu-Washizu, L2 projection of the thickness mean,
 bending at full integration); `ams1` the same with the transverse shears; rejected candidates: `kb`
 takes the bending strain from the mid-surface curvature through the shear gradient, `kbd` only its
-zero-mean part, `s0` a P0 transverse shear. **Selectable:**
+zero-mean part, `s0` a P0 transverse shear; `sst` a stabilized P0 shear (the element mean at full
+stiffness plus beta (P1 - mean), beta = t^2 / (t^2 + 0.1 h^2), h^2 = 2 x the triangle's area:
+Lyly-Stenberg-like, beta -> 1 as h -> 0). **Selectable:**
 the registered variants `FNMC-AS`, `TN1Q-AS`, `SNQ-AS` (`elements.VARIANTS`; `MeshKernels` of their
 meshes is `AssumedStrainKernels` with `ansz-ams1`, so the registry-wide invariant tests, the patch
 test and the modal checks run on them) or `add_plate(..., strain="ansz-ams1")`; the paper's elements
@@ -605,9 +607,15 @@ cylinder, best of 3, on the shared 2-core machine; the remedies run on numpy onl
 
 {cand}
 
-Ranked by the course: `ansz-ams1` (the variants' remedy) > `ansz-am1` > `ansz` >> `am1` = plain for
-FNMC and TN1Q (E_zz tying does nearly all of it on FNMC; the P1 shear adds 2-4 % at 4x4 on TN1Q);
-SNQ needs the P1 membrane + shear (`ansz-ams1`; E_zz tying alone does nothing there). All remedies
+Ranked by the course: `ansz-am1-sst` > `ansz-ams1` (the variants' remedy) > `ansz-am1` > `ansz` >>
+`am1` = plain for FNMC and TN1Q. `sst` is the best on the three curved benchmarks (FNMC 8x8: hemisphere
+{v('hemisphere', 'corrected', 'FNMC', 'ansz-am1-sst', 8)}, cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-sst', 8)}; roof {v('roof', 'svk', 'FNMC', 'ansz-am1-sst', 4)} at 4x4), but its constant 0.1 was
+picked by a scan of 0.1-0.5 on these same benchmarks (outside the committed runs; 0.5: cylinder 8x8 0.894, but 4x4 overshoots to
+1.04 and the hemisphere to 1.008), and on SNQ it is too soft (cylinder 4x4 {v('cylinder', 'corrected', 'SNQ', 'ansz-am1-sst', 4)}, 8x8
+{v('cylinder', 'corrected', 'SNQ', 'ansz-am1-sst', 8)}: its P0-like shear nearly a mechanism there), so the variants keep the
+parameter-free `ansz-ams1`; `add_plate(..., strain="ansz-am1-sst")` selects it for FNMC / TN1Q. Of the
+parameter-free remedies, E_zz tying does nearly all of it on FNMC and the P1 shear adds 2-4 % at 4x4
+on TN1Q; SNQ needs the P1 membrane + shear (`ansz-ams1`; E_zz tying alone does nothing there). All remedies
 cost about the same, {ratio('plain (numpy)')} the plain numpy path and {ratio('plain (compiled)')} the compiled one;
 `kb`, `kbd` and `s0` are rejected (below).
 
@@ -645,7 +653,10 @@ P1 shear (6 constraints per element, `ams1`) barely helps (0.848 against 0.845 w
 shear), and the one relaxation that would test it, P0 shear (`s0`, 2 per element), is unstable:
 25 free / 19 supported zero-energy modes on the patch mesh, cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-s0', 8)}
 at 8x8 (a mechanism; TN1Q + s0, 9 spurious supported modes, 0.875), so this is not shown
-conclusively. Putting the mid-surface's curvature
+conclusively; the stable relaxation `sst` lifts FNMC to {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-sst', 8)} at 8x8
+({v('cylinder', 'corrected', 'FNMC', 'ansz-am1-sst', 16)} at 16x16), i.e. the shear coupling explains part of the gap, not all of it.
+Per coordinate the gap is smaller than per macro-element: SNQ's 8x8 mesh has 6534 coordinates, FNMC's
+5004 (16x16: 19212, where FNMC-AS gives {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 16)}). Putting the mid-surface's curvature
 into the bending strain (`kb`: E_ab - z (d_b g_a + d_a g_b) / 2, the identity
 r,a . r_z,b = d_b g_a - r,ab . r_z with a P2 fit of the shear g) reaches 0.905 at 8x8 but is
 non-conforming (like the BCIZ plate): it misses the exact pure-bending state (energy 0.81) and
