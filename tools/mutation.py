@@ -194,7 +194,7 @@ def run_pytest(tests: list[str], work: Path, cache: Path, timeout: float) -> dic
         rc = None
     failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", out or "", flags=re.M)
     return {"rc": rc, "seconds": round(time.perf_counter() - t0, 1),
-            "tail": "\n".join((out or "").strip().splitlines()[-15:]), "failed": failed}
+            "tail": "\n".join((out or "").strip().splitlines()[-8:]), "failed": failed}
 
 
 def check_import(work: Path, cache: Path) -> str:
@@ -383,7 +383,7 @@ def main(argv=None) -> int:
             meta = {"started": started.isoformat(timespec="seconds"),
                     "finished": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
                     "commit": commit, "uncommitted_files_in_snapshot": dirty,
-                    "command": "python tools/mutation.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+                    "command": " ".join(["python tools/mutation.py", *(argv if argv is not None else sys.argv[1:])]),
                     "timeout_s": args.timeout, "jobs": args.jobs, "without": sorted(without), "counts": counts}
             write_results(out_stem, meta, ordered, baseline)
             print(f"results: {out_stem}.md, {out_stem}.json")
@@ -422,7 +422,7 @@ def write_results(stem: Path, meta: dict, outcomes: list[Outcome], baseline: dic
     stale = [o for o in outcomes if o.status in ("stale", "error", "no-tests", "timeout")]
     if stale:
         lines += ["## Stale, timed out or not run", ""]
-        lines += [f"- `{o.id}` ({o.file}): {o.status}: {o.note or o.tail.splitlines()[-1:]}" for o in stale]
+        lines += [f"- `{o.id}` ({o.file}): {o.status}: {o.note or ''.join(o.tail.splitlines()[-1:])}" for o in stale]
         lines += [""]
     broken = {t: b for t, b in baseline.items() if b["status"] != "pass"}
     if broken:
