@@ -398,4 +398,13 @@ MUTANTS = [
     Mutant("bridge-ties-dropped", P + "exudyn_bridge.py",
            [("body.tie_constraints = body.tie_nodes(mesh.ties)", "body.tie_constraints = []")],
            "add_plate does not tie the seam nodes of a closed surface", [INIT, EXU]),
+    Mutant("poly-derivative-exponent", P + "polynomial.py",
+           [("out[tuple(k2)] = c * k[var]", "out[tuple(k2)] = c * max(k[var] - 1, 1)")],
+           "polynomial derivative with the exponent off by one (d x^n = (n-1) x^(n-1))", [ELEM, FORMS]),
+    Mutant("geometry-node-transformation-transposed", P + "geometry.py",
+           [("    T[..., 1:, 1:] = d\n", "    T[..., 1:, 1:] = np.swapaxes(d, -1, -2)\n")],
+           "node transformation block with the directions as columns instead of rows", [ELEM, FORMS]),
+    Mutant("geometry-corner-directions-shifted", P + "geometry.py",
+           [("for k, (i, j) in enumerate([(1, 2), (2, 0), (0, 1)]):", "for k, (i, j) in enumerate([(2, 1), (0, 2), (1, 0)]):")],
+           "corner side directions v_ik, v_jk in swapped order (off-by-one corner order)", [ELEM, FORMS]),
 ]
