@@ -105,7 +105,9 @@ def settings_summary(s) -> str:
             f"residual test, relTol {n.relativeTolerance:g}, absTol {n.absoluteTolerance:g}")
     return (f"{str(s.timeIntegration.solverType).split('.')[-1]}, rho_inf "
             f"{s.timeIntegration.generalizedAlpha.spectralRadius}, h {s.timeIntegration.endTime / s.timeIntegration.numberOfSteps:g} s, "
-            f"{'modified' if n.useModifiedNewton else 'full'} Newton ({test}), "
+            f"{'modified' if n.useModifiedNewton else 'full'} Newton ({test}"
+            + (f"; jacobian renewed below {1 / n.modifiedNewtonContractivity:g}x contraction" if n.useModifiedNewton else "")
+            + "), "
             f"{str(s.linearSolver.solverType).split('.')[-1]}, reuseAnalyzedPattern {int(s.linearSolver.reuseAnalyzedPattern)}")
 
 
