@@ -35,7 +35,8 @@ Usage::
     .venv/bin/python tools/mutation.py --check          # staleness only (fast, runs nothing)
     .venv/bin/python tools/mutation.py --without tests/test_mutation_kills.py --out /tmp/m
 
-Exit status: 0 when no mutant survived and none is stale, 1 otherwise, 2 on a setup failure.
+Exit status: 0 when every survivor is explained as an equivalent mutant (its ``equivalent``
+note) and none is stale, 1 otherwise, 2 on a setup failure.
 """
 from __future__ import annotations
 
@@ -387,7 +388,10 @@ def main(argv=None) -> int:
                     "timeout_s": args.timeout, "jobs": args.jobs, "without": sorted(without), "counts": counts}
             write_results(out_stem, meta, ordered, baseline)
             print(f"results: {out_stem}.md, {out_stem}.json")
-        return 0 if counts["survived"] == counts["stale"] == 0 else 1
+        unexplained = [o.id for o in ordered if o.status == "survived" and not o.note]
+        if unexplained:
+            print(f"survivors without a test or an equivalence note: {', '.join(unexplained)}")
+        return 0 if not unexplained and counts["stale"] == 0 else 1
     finally:
         if not args.keep:
             shutil.rmtree(root, ignore_errors=True)
@@ -408,7 +412,9 @@ def write_results(stem: Path, meta: dict, outcomes: list[Outcome], baseline: dic
         + (f" plus uncommitted edits to {', '.join(meta['uncommitted_files_in_snapshot'])}"
            if meta["uncommitted_files_in_snapshot"] else ""),
         f"- command: `{meta['command']}` (timeout {meta['timeout_s']:.0f} s per mutant, {meta['jobs']} job(s))",
-        f"- **{len(outcomes)} mutants: {c['killed']} killed, {c['survived']} survived, {c['stale']} stale**"
+        f"- **{len(outcomes)} mutants: {c['killed']} killed, {c['survived']} survived "
+        f"({sum(o.status == 'survived' and bool(o.note) for o in outcomes)} explained as equivalent), "
+        f"{c['stale']} stale**"
         + "".join(f", {c[k]} {k}" for k in ("timeout", "error", "no-tests") if c[k]),
         "",
     ]
