@@ -317,7 +317,8 @@ def main(argv=None) -> int:
                                 capture_output=True, text=True).stdout.strip()
         dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no"],
                                capture_output=True, text=True).stdout.split("\n")
-        dirty = [] if args.from_head else sorted({line[3:] for line in dirty if line.strip()})
+        dirty = [] if args.from_head else sorted({line[3:] for line in dirty
+                                                  if line.strip() and not _excluded(line[3:])})
         slots = Slots(root, base, max(1, args.jobs))
 
         # 3. the copy's package is the one tested, and an obvious bug is caught
