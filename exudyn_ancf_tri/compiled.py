@@ -69,6 +69,10 @@ SCATTERS = ("serial", "colour")
 #: defaults (scatter=None): the force's element buffers are small, the tangent's are not
 DEFAULT_SCATTER = {"force": "serial", "tangent": "colour"}
 _CHUNKS_PER_THREAD = 8
+#: passes over meshes with fewer elements x quadrature points than this run on one thread:
+#: between two of Exudyn's callbacks numba's idle threads sleep (OMP_WAIT_POLICY=PASSIVE), and
+#: on small meshes waking one costs more than it saves (benchmarks/RESULTS.md, kernels)
+SERIAL_BELOW = 5000
 
 
 def available() -> bool:
@@ -274,9 +278,10 @@ def _scatter_element(e, dofs, csr_map, fe, Ke, tangent, force, data):
 def _pass_coloured(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, order, colour_ptr, nchunk,
                    csr_map, force, data, nbad, first, det_first, energy,
                    x, F, Bt, D, SG, kg, fe, Ke):
-    """All elements, one colour at a time; within a colour, nchunk chunks (taken by the threads
-    as they come) each scatter straight into force (n,) / data (nnz,): no two elements of a
-    colour share a coordinate. Work buffers have a leading chunk axis."""
+    """All elements, one colour at a time; within a colour, nchunk chunks (taken by the
+    threads as they come) each scatter straight into force (n,) / data (nnz,): no two elements
+    of a colour share a coordinate. Work buffers have a leading chunk axis.
+    Returns (points with det F <= 0 or non-finite, strain energy [J]), summed over elements."""
     for col in range(colour_ptr.shape[0] - 1):
         lo, hi = colour_ptr[col], colour_ptr[col + 1]
         nc = min(nchunk, hi - lo)
@@ -287,14 +292,26 @@ def _pass_coloured(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, order, colo
                     e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
                     x[t], F[t], Bt[t], D[t], SG[t], kg[t], fe[t], Ke[t])
                 _scatter_element(e, dofs, csr_map, fe[t], Ke[t], tangent, force, data)
+    return _totals(nbad, energy)
+
+
+@_njit()
+def _totals(nbad, energy):
+    """(sum of nbad (E,), sum of energy (E,)) in element order."""
+    bad, total = 0, 0.0
+    for e in range(nbad.shape[0]):
+        bad += nbad[e]
+        total += energy[e]
+    return bad, total
 
 
 @_njit(parallel=True)
 def _pass_serial(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, nchunk,
                  csr_map, force, data, nbad, first, det_first, energy,
                  x, F, Bt, D, SG, kg, fe_all, Ke_all):
-    """Element vectors/matrices of all elements in parallel (nchunk chunks) into fe_all (E, 3, A)
-    and Ke_all (E, 3A, 3A) (or (1, 1, 1) without tangent), then one serial scatter."""
+    """Element vectors/matrices of all elements in parallel (nchunk chunks)
+    into fe_all (E, 3, A) and Ke_all (E, 3A, 3A) (or (1, 1, 1) without tangent), then one
+    serial scatter. Returns (points with det F <= 0 or non-finite, strain energy [J])."""
     nE = dofs.shape[0]
     for t in prange(nchunk):
         for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
@@ -303,6 +320,7 @@ def _pass_serial(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, nchunk,
                 x[t], F[t], Bt[t], D[t], SG[t], kg[t], fe_all[e], Ke_all[e if tangent else 0])
     for e in range(nE):
         _scatter_element(e, dofs, csr_map, fe_all[e], Ke_all[e if tangent else 0], tangent, force, data)
+    return _totals(nbad, energy)
 
 
 @_njit(parallel=True)
@@ -445,7 +463,7 @@ class _Plan:
     the colouring, the csr scatter map and per-thread work buffers."""
 
     def __init__(self, kern: MeshKernels):
-        self.n, self.nE, self.nA = kern.n, kern.nE, kern.nA
+        self.n, self.nE, self.nA, self.nQ = kern.n, kern.nE, kern.nA, kern.G.shape[1]
         self.nnz = kern.nnz
         m = 3 * self.nA
         self.parts = [_Part(kern)]
@@ -493,7 +511,9 @@ class _Plan:
             force = out
             force.fill(0.0)
         data = np.zeros(self.nnz if tangent else 0)
-        nchunk = min(_CHUNKS_PER_THREAD * numba.get_num_threads(), self.slots)
+        threads = numba.get_num_threads()
+        one = threads > 1 and self.nE * self.nQ < SERIAL_BELOW          # see SERIAL_BELOW
+        nchunk = 1 if one else min(_CHUNKS_PER_THREAD * threads, self.slots)
         if scatter == "serial":
             m = 3 * self.nA
             shape = (self.nE, m, m) if tangent else (1, 1, 1)
@@ -501,22 +521,27 @@ class _Plan:
                 self.fe_all = np.empty((self.nE, 3, self.nA))
             if self.Ke_all is None or (tangent and self.Ke_all.shape != shape):
                 self.Ke_all = np.empty(shape)
-        previous = numba.set_parallel_chunksize(1)            # threads take chunks as they come
         self.last_u[0], energy = np.nan, 0.0                  # invalid until this pass completes
+        previous = numba.set_parallel_chunksize(1)            # threads take chunks as they come
+        if one:
+            numba.set_num_threads(1)
         try:
             for part, pk in zip(self.parts, (kern, kern._shear)):
                 args = (u, self.dofs, part.G, part.F0, part.dV, part.flat, part.C, part.Cw, part.Cv, part.Cc,
                         tangent)
                 out = (self.csr_map, force, data, self.nbad, self.first, self.det, self.energy_e)
                 if scatter == "colour":
-                    _pass_coloured(*args, self.order, self.colour_ptr, nchunk, *out, *self.work, self.fe, self.Ke)
+                    nbad, e = _pass_coloured(*args, self.order, self.colour_ptr, nchunk, *out, *self.work,
+                                             self.fe, self.Ke)
                 else:
-                    _pass_serial(*args, nchunk, *out, *self.work, self.fe_all, self.Ke_all)
-                if self.nbad.any():
+                    nbad, e = _pass_serial(*args, nchunk, *out, *self.work, self.fe_all, self.Ke_all)
+                if nbad:
                     _raise_inversion(pk, u, self.nbad, self.first, self.det)
-                energy += float(self.energy_e.sum())
+                energy += e
         finally:
             numba.set_parallel_chunksize(previous)
+            if one:
+                numba.set_num_threads(threads)
         # the energy sensor at a converged step asks at the state of the step's last residual:
         # it takes this pass's energy instead of a pass of its own (Plan.energy)
         self.last_u[:] = u

@@ -29,6 +29,16 @@ SEC91 = dict(length=0.1, width=0.1, thickness=0.01, youngs_modulus=2.1e9, poisso
 NEWTON_TOLERANCE = 1e-5
 
 
+def run_script(main) -> None:
+    """Run a model's ``main()`` as a command, then hand the interpreter's shutdown nothing to
+    collect: numba's compiler objects (some 10^5) make the final garbage collection of a process
+    0.13-0.2 s of the main job's 4-5 s; gc.freeze() skips it (measured: exit 0.15 -> 0.02 s).
+    Only for a process that ends right after; an importer calls main() itself."""
+    import gc
+    main()
+    gc.freeze()
+
+
 def points(args) -> dict:
     L, H = args.length, args.width
     return {"A1": (0.0, 0.0, 0.0), "A2": (0.0, H, 0.0), "B": (L, 0.0, 0.0), "C": (L / 2, H / 2, 0.0)}

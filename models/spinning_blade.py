@@ -276,4 +276,4 @@ def _plot(results, path):
 
 
 if __name__ == "__main__":
-    main()
+    common.run_script(main)

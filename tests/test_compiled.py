@@ -58,8 +58,10 @@ def test_compiled_equals_numpy(name, reference, law, shear):
 @needs_numba
 @pytest.mark.parametrize("scatter", compiled.SCATTERS)
 @pytest.mark.parametrize("threads", [1, None])
-def test_scatter_and_thread_count_do_not_change_the_result(scatter, threads):
+@pytest.mark.parametrize("serial_below", [0, 10**9])      # small-mesh rule off / on
+def test_scatter_and_thread_count_do_not_change_the_result(scatter, threads, serial_below, monkeypatch):
     import numba
+    monkeypatch.setattr(compiled, "SERIAL_BELOW", serial_below)
     kern = MeshKernels(plate("FNMC", **PLATE_91, nm=2, reference=cylindrical_panel(0.2)), LAWS["SVK"],
                        shear_rule=triangle_prism_rule(1, 2), backend="numpy")
     u = _displacement(kern.mesh)
@@ -69,6 +71,8 @@ def test_scatter_and_thread_count_do_not_change_the_result(scatter, threads):
     try:
         _close(compiled.compiled_elastic_force(kern, u, scatter=scatter), Q)
         Qc, Kc = compiled.compiled_force_and_tangent(kern, u, scatter=scatter)
+        assert numba.get_num_threads() == (threads or before)       # the small-mesh rule restores it
+        assert numba.get_parallel_chunksize() == 0
     finally:
         numba.set_num_threads(before)
     _close(Qc, Q)
