@@ -19,6 +19,12 @@ fields, each a fixed linear map of compatible Green-Lagrange strains, used alone
   E*(p, +-c) = (P_e E_m)(p) +- E_b(p) on xx, yy, xy (and the shears yz, xz with
   ``project_shear``), P_e = Phi (Phi^T W Phi)^-1 Phi^T W the L2 projection onto the monomials
   of degree <= d with the weights W_e(p) = dV(p, +c) + dV(p, -c). d = 0 gives spurious modes.
+* ``higher_order_fraction`` f (with d = 1, "st"): a stabilized P0 field, the element mean at
+  full stiffness plus f x (P1 fit - mean), E*_m = P0 E_m + f (P1 - P0) E_m (membrane, and the
+  shears with ``project_shear``). Relieves the locking that a P1 field keeps (pinched cylinder
+  8 x 8 FNMC 0.848 -> 0.897, hemisphere 0.963 -> 0.992) with no zero-energy mode (f > 0); the
+  patch test is untouched (constant strains have P1 = P0). A fixed f, not t^2 / h^2: that
+  ratio made the thin hemisphere's coarse meshes 25 % too soft.
 
 Kept: E* = M E(points + tying points) with a fixed M per element, so a rigid motion (E = 0
 everywhere) gives E* = 0 and zero force exactly under any finite rotation; U = sum dV psi(E*)
@@ -73,6 +79,10 @@ class AssumedStrainKernels(MeshKernels):
     membrane_degree: degree of the assumed membrane strain per element (None: compatible)
     project_shear:   project the transverse shears with the membrane strain
     thickness_tying: E_zz tied at the corner nodes (ANS)
+    higher_order_fraction: f in (0, 1]: the membrane (+ projected shear) P1 field's deviation
+                     from its element mean enters at this fraction (needs membrane_degree=1)
+    shear_degree, shear_stabilization: a transverse shear of its own degree; stabilized P0
+                     with beta = t^2 / (t^2 + alpha h^2) (candidate "sst")
     Other arguments as MeshKernels (``rule``: a triangle rule of in-plane points x two
     symmetric thickness points, default the element's, Table 2; ``shear_rule`` must be None:
     the assumed strains replace it; ``backend`` "auto" or "numpy": numpy only). With no
@@ -83,9 +93,10 @@ class AssumedStrainKernels(MeshKernels):
     def __init__(self, mesh, material, rule=None, shear_rule=None, backend=None, *, remedy: str | None = None,
                  membrane_degree: int | None = None, project_shear: bool = False, thickness_tying: bool = False,
                  kirchhoff_bending: bool | str = False, shear_degree: int | None = None,
-                 shear_stabilization: float | None = None):
+                 shear_stabilization: float | None = None, higher_order_fraction: float | None = None):
         explicit = (membrane_degree is not None or project_shear or thickness_tying or kirchhoff_bending
-                    or shear_degree is not None or shear_stabilization is not None)
+                    or shear_degree is not None or shear_stabilization is not None
+                    or higher_order_fraction is not None)
         if remedy is None and not explicit:
             remedy = getattr(mesh.element, "assumed_strain", None)
         if remedy is not None:
@@ -100,6 +111,7 @@ class AssumedStrainKernels(MeshKernels):
             kirchhoff_bending = opts.get("kirchhoff_bending", False)
             shear_degree = opts.get("shear_degree")
             shear_stabilization = opts.get("shear_stabilization")
+            higher_order_fraction = opts.get("higher_order_fraction")
         if project_shear and shear_degree is not None:
             raise ValueError("give project_shear (the membrane's degree) or shear_degree, not both")
         if shear_rule is not None:
@@ -148,7 +160,14 @@ class AssumedStrainKernels(MeshKernels):
             A = np.einsum("pm,ep,pn->emn", Phi, W, Phi)
             fit = np.linalg.solve(A, np.einsum("pm,ep->emp", Phi, W))         # (E, m, Qp) coefficients
             if comps == SHEAR and shear_stabilization is not None:
-                fit = self._stabilized(fit, W, degree, float(shear_stabilization))
+                self.shear_beta = self._shear_beta(float(shear_stabilization))
+                fit = self._stabilized(fit, W, degree, self.shear_beta)
+            elif comps != SHEAR and higher_order_fraction is not None:
+                f = float(higher_order_fraction)
+                if not 0.0 < f <= 1.0:
+                    raise ValueError(f"higher_order_fraction must lie in (0, 1], got {f!r}")
+                self.membrane_beta = np.full(self.nE, f)
+                fit = self._stabilized(fit, W, degree, self.membrane_beta)
             P = Phi[None] @ fit                                               # (E, Qp, Qp)
             I = np.eye(Qp)
             Mm = np.block([[(P + I) / 2, (P - I) / 2], [(P - I) / 2, (P + I) / 2]])   # (E, Q, Q)
@@ -168,20 +187,24 @@ class AssumedStrainKernels(MeshKernels):
                              "spurious zero modes)")
         self._cross = self._bending_from_shear_gradient(pts, Qp, nK) if kirchhoff_bending else []
 
-    def _stabilized(self, fit, W, degree, alpha):
-        """Stabilized P0 shear (Lyly-Stenberg-like, on the higher-order part only): the shear's
-        element mean at full stiffness plus beta x (P1 field - mean), beta = t^2 / (t^2 + alpha h^2),
-        h^2 = 2 x the straight triangle's area; beta -> 1 as h -> 0 (consistent), > 0 (no
-        spurious modes). In coefficients: beta fit + (1 - beta) (mean on the constant monomial)."""
-        if degree != 1:
-            raise ValueError(f"shear_stabilization needs a P1 shear (degree 1), got degree {degree}")
+    def _shear_beta(self, alpha: float) -> np.ndarray:
+        """beta (E,) = t^2 / (t^2 + alpha h^2), h^2 = 2 x the straight triangle's area (sst)."""
         v = self.mesh.corner_vertices()
         h2 = np.linalg.norm(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), axis=-1)   # 2 x area
         t2 = np.asarray(self.mesh.thickness, float) ** 2
-        beta = (t2 / (t2 + alpha * h2))[:, None, None]
+        return t2 / (t2 + alpha * h2)
+
+    def _stabilized(self, fit, W, degree, beta):
+        """Stabilized P0 field (on the higher-order part only): the element mean at full
+        stiffness plus beta (E,) x (P1 field - mean). sst (shear): beta = t^2 / (t^2 + alpha h^2),
+        -> 1 as h -> 0 (consistent), > 0 (no spurious modes), Lyly-Stenberg-like; st (membrane
+        and shear): a fixed fraction beta. In coefficients: beta fit + (1 - beta) (mean on the
+        constant monomial)."""
+        if degree != 1:
+            raise ValueError(f"a stabilized field needs a P1 fit (degree 1), got degree {degree}")
+        beta = np.asarray(beta, float)[:, None, None]
         mean = np.zeros_like(fit)
         mean[:, 0] = W / W.sum(axis=1, keepdims=True)                         # monomial 0 is the constant
-        self.shear_beta = beta[:, 0, 0]
         return beta * fit + (1 - beta) * mean
 
     def _bending_from_shear_gradient(self, pts, Qp, nK):
@@ -404,6 +427,10 @@ REMEDIES = {
     "ansz-am1-s0": dict(thickness_tying=True, membrane_degree=1, shear_degree=0),
     # candidate: P1 membrane, stabilized P0 shear (beta = t^2 / (t^2 + 0.1 h^2) on the P1 part)
     "ansz-am1-sst": dict(thickness_tying=True, membrane_degree=1, shear_degree=1, shear_stabilization=0.1),
+    # stabilized P0 membrane and shear: the P1 fields' deviation from the element mean enters at a
+    # fixed fraction 0.1 (FNMC cylinder 8x8 0.897, hemisphere 0.992, roof 1.008; fraction 0.2 / 0.05:
+    # cylinder 0.887 / 0.906, twisted-out 4x4 1.013 / 1.021; SNQ: too soft, cylinder 8x8 1.27)
+    "ansz-ams1-st": dict(thickness_tying=True, membrane_degree=1, project_shear=True, higher_order_fraction=0.1),
 }
 
 

@@ -213,5 +213,30 @@ def test_stabilized_shear_keeps_the_invariants_and_is_consistent():
     assert 0 < kern.shear_beta.min() < kern.shear_beta.max() < 1
     fine = remedy_kernels(patch_mesh("FNMC", 0.001, 0.001, 0.01), MAT, "ansz-am1-sst")
     assert fine.shear_beta.min() > 0.99
-    with pytest.raises(ValueError, match="needs a P1 shear"):
+    with pytest.raises(ValueError, match="needs a P1 fit"):
         AssumedStrainKernels(mesh, MAT, membrane_degree=1, shear_degree=0, shear_stabilization=0.1)
+
+
+def test_stabilized_membrane_and_shear_keep_the_invariants():
+    """ansz-ams1-st: element mean + 0.1 (P1 - mean) for membrane and transverse shear: no spurious
+    modes (6 free / 0 supported on the patch mesh), patch test, FD tangent; fraction 1 is ansz-ams1
+    exactly, a fraction outside (0, 1] is refused."""
+    mesh = patch_mesh("FNMC", 0.1, 0.1, 0.01)
+    kern = remedy_kernels(mesh, MAT, "ansz-ams1-st")
+    assert count_zero_modes(generalized_eigenvalues(kern)) == 6
+    assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
+    assert patch_test(kern)["strain_error"] < 1e-10
+    np.testing.assert_array_equal(kern.membrane_beta, 0.1)
+    q = mesh.q0 + 1e-3 * np.random.default_rng(8).standard_normal(mesh.n_coordinates)
+    Q, K = kern.force_and_tangent(q)
+    d, eps = np.random.default_rng(9).standard_normal(len(q)), 1e-7
+    fd = -(kern.elastic_force(q + eps * d) - kern.elastic_force(q - eps * d)) / (2 * eps)
+    assert np.linalg.norm(K @ d - fd) < 1e-6 * np.linalg.norm(fd)
+    full = AssumedStrainKernels(mesh, MAT, thickness_tying=True, membrane_degree=1, project_shear=True,
+                                higher_order_fraction=1.0)
+    ref = remedy_kernels(mesh, MAT, "ansz-ams1")
+    np.testing.assert_allclose(full.elastic_force(q), ref.elastic_force(q), rtol=0, atol=1e-12 * np.abs(Q).max())
+    assert np.abs(kern.elastic_force(q) - ref.elastic_force(q)).max() > 1e-3 * np.abs(Q).max()
+    for bad in (0.0, 1.5):
+        with pytest.raises(ValueError, match="higher_order_fraction must lie in"):
+            AssumedStrainKernels(mesh, MAT, membrane_degree=1, higher_order_fraction=bad)

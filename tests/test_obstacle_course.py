@@ -76,3 +76,23 @@ def test_quick_course_of_the_variant(benchmark, law, plain, remedied):
     assert r["residual"] < 1e-6
     assert r["ratio"] == pytest.approx(remedied, abs=0.002)
     assert oc.run_case(dict(benchmark=benchmark, law=law, element="FNMC", n=4))["ratio"] == pytest.approx(plain, abs=0.002)
+
+
+@pytest.mark.parametrize("benchmark, law, st, tol", [
+    ("cylinder", "corrected", 0.709, 0.002),
+    ("hemisphere", "corrected", 0.967, 0.002),
+    ("roof", "svk", 1.037, 0.002),
+    ("twisted-in", "corrected", 0.999, 0.002),
+    ("twisted-out", "corrected", 1.016, 0.002),
+])
+def test_quick_course_of_the_stabilized_variant(benchmark, law, st, tol):
+    """FNMC-ST (ansz-ams1-st) on the quick mesh (REPORT section 13): on the two pinched shells
+    closer to the reference than FNMC-AS (4x4 cylinder 0.600, hemisphere 0.859), and not more than
+    4 % too soft anywhere (roof 4x4 1.037, twisted-out 1.016: the price of the softer membrane)."""
+    r = oc.run_case(dict(benchmark=benchmark, law=law, element="FNMC-ST", n=4))
+    assert r["residual"] < 1e-6
+    assert r["ratio"] == pytest.approx(st, abs=tol)
+    assert r["ratio"] < 1.04
+    if benchmark in ("cylinder", "hemisphere"):
+        a = oc.run_case(dict(benchmark=benchmark, law=law, element="FNMC-AS", n=4))["ratio"]
+        assert r["ratio"] > a + 0.1

@@ -67,7 +67,7 @@ BENCHMARKS = {"roof": ROOF, "cylinder": CYLINDER, "hemisphere": HEMISPHERE,
               "twisted-in": dict(TWISTED, load="in", reference=TWISTED["reference"]["in"]),
               "twisted-out": dict(TWISTED, load="out", reference=TWISTED["reference"]["out"])}
 #: remedies run on the twisted beam (it does not lock: plain and the "-AS" variants' remedy)
-TWISTED_REMEDIES = (None, "ansz-ams1")
+TWISTED_REMEDIES = (None, "ansz-ams1", "ansz-ams1-st")
 #: laws per benchmark (the roof has nu = 0, where SVK and the corrected law coincide)
 BENCH_LAWS = {"roof": ["svk"], "twisted-in": ["corrected"], "twisted-out": ["corrected"]}
 ELEMENTS = ["FNMC", "TN1Q", "SNQ"]
@@ -247,14 +247,16 @@ def check_table(checks) -> str:
     """Markdown: each check, plain against the "-AS" variant."""
     what = {"bending": "pure bending, energy / exact", "pendulum": "Sec. 9.3 pendulum nm 2, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 3",
             "sze31": "Sze 3.1 nx 10, w / 6.698", "ring": "pinched ring 16, / theory"}
-    lines = ["| check | element | plain | + ansz-ams1 (-AS) |", "|---|---|---|---|"]
+    lines = ["| check | element | plain | + ansz-ams1 (-AS) | + ansz-ams1-st (-ST) |", "|---|---|---|---|---|"]
     for c in CHECKS:
-        for e in dict.fromkeys(r["params"]["element"].removesuffix("-AS") for r in checks if r["params"]["check"] == c):
+        for e in dict.fromkeys(r["params"]["element"].removesuffix("-AS").removesuffix("-ST")
+                               for r in checks if r["params"]["check"] == c):
             val = {r["params"]["element"]: r["strain_errors"] if c == "pendulum" else r["ratio"]
                    for r in checks if r["params"]["check"] == c}
             fmt = ((lambda x: f"{x['B_z']:.1e} / {x['eps_xx']:.3f} / {x['eps_zz']:.3f}") if c == "pendulum"
                    else (lambda x: f"{x:.4f}"))
-            lines.append(f"| {what[c]} | {e} | {fmt(val[e])} | {fmt(val[e + '-AS'])} |")
+            st = fmt(val[e + "-ST"]) if e + "-ST" in val else "-"
+            lines.append(f"| {what[c]} | {e} | {fmt(val[e])} | {fmt(val[e + '-AS'])} | {st} |")
     return "\n".join(lines)
 
 
@@ -333,9 +335,10 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
                             continue                 # nothing locks there: plain and the variants' remedy
                         key = f"{bench}-{law}-{e}-n{n}" + (f"-{rem}" if rem else "")
                         cases[key] = dict(benchmark=bench, law=law, element=e, n=n, remedy=rem)
+    from exudyn_ancf_tri.elements import VARIANTS
     for c in CHECKS:
         for e in elements:
-            for name in (e, e + "-AS"):
+            for name in (e, e + "-AS") + ((e + "-ST",) if e + "-ST" in VARIANTS else ()):
                 cases[f"check-{c}-{name}"] = dict(check=c, element=name)
     return cases
 
