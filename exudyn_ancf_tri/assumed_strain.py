@@ -93,10 +93,11 @@ class AssumedStrainKernels(MeshKernels):
     def __init__(self, mesh, material, rule=None, shear_rule=None, backend=None, *, remedy: str | None = None,
                  membrane_degree: int | None = None, project_shear: bool = False, thickness_tying: bool = False,
                  kirchhoff_bending: bool | str = False, shear_degree: int | None = None,
-                 shear_stabilization: float | None = None, higher_order_fraction: float | None = None):
+                 shear_stabilization: float | None = None, higher_order_fraction: float | None = None,
+                 shear_tying: bool | float = False):
         explicit = (membrane_degree is not None or project_shear or thickness_tying or kirchhoff_bending
                     or shear_degree is not None or shear_stabilization is not None
-                    or higher_order_fraction is not None)
+                    or higher_order_fraction is not None or bool(shear_tying))
         if remedy is None and not explicit:
             remedy = getattr(mesh.element, "assumed_strain", None)
         if remedy is not None:
@@ -112,8 +113,11 @@ class AssumedStrainKernels(MeshKernels):
             shear_degree = opts.get("shear_degree")
             shear_stabilization = opts.get("shear_stabilization")
             higher_order_fraction = opts.get("higher_order_fraction")
+            shear_tying = opts.get("shear_tying", False)
         if project_shear and shear_degree is not None:
             raise ValueError("give project_shear (the membrane's degree) or shear_degree, not both")
+        if shear_tying and (project_shear or shear_degree is not None):
+            raise ValueError("shear_tying replaces the transverse shear: no project_shear / shear_degree with it")
         if shear_rule is not None:
             raise ValueError("AssumedStrainKernels takes no shear_rule (the assumed strains replace the "
                              "reduced shear integration); pass shear_rule=None")
@@ -186,6 +190,65 @@ class AssumedStrainKernels(MeshKernels):
                              f"(FNMC, TN1Q); {self.element.name} has a quadratic one (with P1 shear it gets "
                              "spurious zero modes)")
         self._cross = self._bending_from_shear_gradient(pts, Qp, nK) if kirchhoff_bending else []
+        self.shear_tying = shear_tying
+        if shear_tying:
+            self._tie_shear(mesh, pts, Qp, chi, 0.0 if shear_tying is True else float(shear_tying))
+
+    def _tie_shear(self, mesh, pts, Qp, chi, compatible: float) -> None:
+        """MITC3-like transverse shear (a rejected candidate): per thickness layer, the rotated
+        Raviart-Thomas field gamma*(p) = sum_k (t_k . gamma(m_k)) R90 phi_k(p) of the tangential
+        shear at the three edge midpoints m_k (t_k: edge tangent, phi_k = |e_k| / (2A) (p - v_k):
+        RT0 of the straight triangle in its own plane), mapped between the local shell frame
+        (yz, xz) at each point and that plane; it reproduces constant and rotated-linear shears.
+        ``compatible`` s in [0, 1): gamma* = (1 - s) gamma_tied + s gamma (s = 0: tying only).
+        Appends the 6 tying points to the extended point set and the yz <-> xz cross terms."""
+        if not 0.0 <= compatible < 1.0:
+            raise ValueError(f"shear_tying must be True or a compatible fraction in [0, 1), got {compatible!r}")
+        XZ, YZ = SHEAR[1], SHEAR[0]
+        mids = np.array([[0, .5, .5], [.5, 0, .5], [.5, .5, 0]])         # edge k lies opposite corner k
+        tie = np.array([[*mids[k], c] for c in chi for k in range(3)])    # (6, 4), layer-major
+        _, Gx = _shape_gradients(self.element, tie, self.D, self.T)
+        _, _, Gt, Rt = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+        K0 = self._Gall.shape[1]
+        self._Gall = np.ascontiguousarray(np.concatenate([self._Gall, Gt], axis=1))
+        self._F0all = np.ascontiguousarray(np.concatenate([self._F0all, Rt], axis=1))
+        nE, nQ = self.nE, len(pts)
+        v = mesh.corner_vertices()                                        # (E, 3, 3)
+        e1 = v[:, 1] - v[:, 0]
+        e1 = e1 / np.linalg.norm(e1, axis=1)[:, None]
+        nrm = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+        area2 = np.linalg.norm(nrm, axis=1)
+        E2 = np.stack([e1, np.cross(nrm / area2[:, None], e1)], axis=1)  # (E, 2, 3) the triangle's plane
+        w = np.einsum("eij,eaj->eai", E2, v - v[:, :1])                   # (E, 3, 2) corners in it
+        tk, lk = np.zeros((nE, 3, 2)), np.zeros((nE, 3))
+        for k, (a, b) in enumerate([(1, 2), (2, 0), (0, 1)]):
+            d = w[:, b] - w[:, a]
+            lk[:, k] = np.linalg.norm(d, axis=1)
+            nk = np.stack([d[:, 1], -d[:, 0]], axis=1) / lk[:, k:k + 1]
+            nk[np.einsum("ei,ei->e", nk, w[:, a] - w[:, k]) < 0] *= -1    # outward
+            tk[:, k] = np.stack([-nk[:, 1], nk[:, 0]], axis=1)            # R90 n_k
+        Pq = np.einsum("eij,epjl->epil", E2, self.F0[..., :2])             # (E, Q, 2, 2) plane <- (xz, yz)
+        Pk = np.einsum("eij,epjl->epil", E2, Rt[..., :2])                  # (E, 6, 2, 2)
+        pq = np.einsum("pa,eai->epi", pts[:, :3], w)                       # (E, Q, 2)
+        B = np.zeros((nE, nQ, 6, 2, 2))
+        for q in range(nQ):
+            for k in range(3):
+                kk = 3 * (q >= Qp) + k                                     # the point's own layer
+                phi = (lk[:, k] / area2)[:, None] * (pq[:, q] - w[:, k])
+                psi = np.stack([-phi[:, 1], phi[:, 0]], axis=1)
+                B[:, q, kk] = (np.einsum("eij,ei->ej", Pq[:, q], psi)[:, :, None]
+                               * np.einsum("ei,eij->ej", tk[:, k], Pk[:, kk])[:, None, :])
+        f = 1.0 - compatible
+        M = np.zeros(self.M.shape[:3] + (K0 + 6,))
+        M[..., :K0] = self.M
+        for v_, i in ((XZ, 0), (YZ, 1)):
+            M[v_] *= compatible
+            M[v_, :, :, K0:] = f * B[..., i, i]
+        self.M = M
+        X01, X10 = np.zeros((nE, nQ, K0 + 6)), np.zeros((nE, nQ, K0 + 6))
+        X01[..., K0:], X10[..., K0:] = f * B[..., 0, 1], f * B[..., 1, 0]
+        self._cross = [(v_, s_, np.pad(X, ((0, 0), (0, 0), (0, K0 + 6 - X.shape[-1]))))
+                       for v_, s_, X in self._cross] + [(XZ, YZ, X01), (YZ, XZ, X10)]
 
     def _shear_beta(self, alpha: float) -> np.ndarray:
         """beta (E,) = t^2 / (t^2 + alpha h^2), h^2 = 2 x the straight triangle's area (sst)."""
@@ -279,6 +342,9 @@ class AssumedStrainKernels(MeshKernels):
         if self.kirchhoff_bending:
             raise NotImplementedError("strain output of the kirchhoff_bending candidate is not implemented")
         mp = elements if isinstance(elements, AssumedMaterialPoints) else self.material_points(elements, points)
+        if self.shear_tying:
+            raise NotImplementedError("strain output of the tied-shear candidate (shear_tying) is not "
+                                      "implemented: it is a rejected candidate (spurious modes), for the study only")
         x = self._element_vectors(q)
 
         def compatible(m):
@@ -431,6 +497,10 @@ REMEDIES = {
     # fixed fraction 0.1 (FNMC cylinder 8x8 0.897, hemisphere 0.992, roof 1.008; fraction 0.2 / 0.05:
     # cylinder 0.887 / 0.906, twisted-out 4x4 1.013 / 1.021; SNQ: too soft, cylinder 8x8 1.27)
     "ansz-ams1-st": dict(thickness_tying=True, membrane_degree=1, project_shear=True, higher_order_fraction=0.1),
+    # rejected candidate: MITC3-like tied transverse shear (3 per element): spurious modes like P0
+    # (25 free / 19 supported on the patch mesh); with 0.1 of the compatible shear stable, but soft
+    "ansz-am1-mitc": dict(thickness_tying=True, membrane_degree=1, shear_tying=True),
+    "ansz-am1-mitc1": dict(thickness_tying=True, membrane_degree=1, shear_tying=0.1),
 }
 
 

@@ -240,3 +240,38 @@ def test_stabilized_membrane_and_shear_keep_the_invariants():
     for bad in (0.0, 1.5):
         with pytest.raises(ValueError, match="higher_order_fraction must lie in"):
             AssumedStrainKernels(mesh, MAT, membrane_degree=1, higher_order_fraction=bad)
+
+
+def test_tied_shear_candidate_as_measured():
+    """ansz-am1-mitc (MITC3-like tied transverse shear, rejected): the tied field reproduces constant
+    and rotated-linear shears (gamma = (a + c y, b - c x)) exactly and no other linear one; pure tying
+    has spurious modes like P0 shear, with 0.1 of the compatible shear it is stable and its tangent
+    is the force's derivative; its strain output is refused, not silently the compatible strain."""
+    mesh = patch_mesh("FNMC", 0.1, 0.1, 0.01)
+    kern = remedy_kernels(mesh, MAT, "ansz-am1-mitc")
+    nQ = len(kern.rule.points)
+    chi = kern.rule.points[[0, nQ // 2], -1]
+    mids = [[0, .5, .5], [.5, 0, .5], [.5, .5, 0]]
+    allpts = np.concatenate([kern.rule.points, [[*np.eye(3)[a], c] for c in chi for a in range(3)],
+                             [[*m, c] for c in chi for m in mids]])
+    X = np.einsum("pa,eai->epi", allpts[:, :3], mesh.corner_vertices())       # (E, K, 3) global, plate in xy
+    Ev = np.zeros((kern.nE, len(allpts), 6))
+    Ev[..., 4], Ev[..., 3] = 0.1 + 2.0 * X[..., 1], 0.2 - 2.0 * X[..., 0]    # xz, yz: rotated RT0
+    Es = kern._star(Ev)
+    np.testing.assert_allclose(Es[..., 3:5], Ev[:, :nQ, 3:5], rtol=0, atol=1e-14)
+    Ev[..., 4], Ev[..., 3] = X[..., 0], 0.0                                   # not in the tied space
+    assert np.abs(kern._star(Ev)[..., 4] - Ev[:, :nQ, 4]).max() > 1e-3
+    supports = mesh.minimal_supports([0, 0, 0], [0, 0.1, 0])
+    assert count_zero_modes(generalized_eigenvalues(kern, supports)) > 0
+    stable = remedy_kernels(mesh, MAT, "ansz-am1-mitc1")
+    assert count_zero_modes(generalized_eigenvalues(stable)) == 6
+    assert count_zero_modes(generalized_eigenvalues(stable, supports)) == 0
+    q = mesh.q0 + 1e-3 * np.random.default_rng(10).standard_normal(mesh.n_coordinates)
+    Q, K = stable.force_and_tangent(q)
+    d, eps = np.random.default_rng(11).standard_normal(len(q)), 1e-7
+    fd = -(stable.elastic_force(q + eps * d) - stable.elastic_force(q - eps * d)) / (2 * eps)
+    assert np.linalg.norm(K @ d - fd) < 1e-6 * np.linalg.norm(fd)
+    with pytest.raises(NotImplementedError, match="tied-shear candidate"):
+        stable.strain_at(q, [0], [[1 / 3, 1 / 3, 1 / 3, 0.0]])
+    with pytest.raises(ValueError, match="shear_tying replaces the transverse shear"):
+        AssumedStrainKernels(mesh, MAT, membrane_degree=1, project_shear=True, shear_tying=True)

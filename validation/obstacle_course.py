@@ -67,7 +67,7 @@ BENCHMARKS = {"roof": ROOF, "cylinder": CYLINDER, "hemisphere": HEMISPHERE,
               "twisted-in": dict(TWISTED, load="in", reference=TWISTED["reference"]["in"]),
               "twisted-out": dict(TWISTED, load="out", reference=TWISTED["reference"]["out"])}
 #: remedies run on the twisted beam (it does not lock: plain and the "-AS" variants' remedy)
-TWISTED_REMEDIES = (None, "ansz-ams1", "ansz-ams1-st")
+TWISTED_REMEDIES = (None, "ansz-ams1", "ansz-ams1-st", "ansz-am1-mitc1")
 #: laws per benchmark (the roof has nu = 0, where SVK and the corrected law coincide)
 BENCH_LAWS = {"roof": ["svk"], "twisted-in": ["corrected"], "twisted-out": ["corrected"]}
 ELEMENTS = ["FNMC", "TN1Q", "SNQ"]

@@ -568,7 +568,7 @@ def obstacle_course(s, folder):
     cand = ["| FNMC + candidate | hemisphere 8x8 | cylinder 8x8 | roof 4x4 / 8x8 / 16x16 | twisted in / out 8 | pure bending | "
             "zero modes free / supported | force + tangent [us / element] |", "|---|---|---|---|---|---|---|---|"]
     for rem in [None, "am1", "ansz", "ansz-am1", "ansz-ams1", "ansz-ams1-st", "ansz-am1-sst", "ansz-ams1-kb", "ansz-ams1-kbd",
-                "ansz-am1-s0"]:
+                "ansz-am1-s0", "ansz-am1-mitc", "ansz-am1-mitc1"]:
         pb = bending.get(rem or "plain")
         z = zm.get(rem or "plain")
         cand.append(f"| {rem or 'plain'} | {v('hemisphere', 'corrected', 'FNMC', rem, 8)} | {v('cylinder', 'corrected', 'FNMC', rem, 8)} | "
@@ -591,7 +591,9 @@ Remedies (`exudyn_ancf_tri.assumed_strain`): `ansz` ties E_zz at the corner node
 (ANS); `am1` a P1 element-wise membrane strain (Hu-Washizu, L2 projection of the thickness mean,
 bending at full integration); `ams1` the same with the transverse shears; rejected candidates: `kb`
 takes the bending strain from the mid-surface curvature through the shear gradient, `kbd` only its
-zero-mean part, `s0` a P0 transverse shear; `sst` a stabilized P0 shear (the element mean at full
+zero-mean part, `s0` a P0 transverse shear, `mitc` a MITC3-like tied transverse shear (the rotated
+Raviart-Thomas field of the tangential shear at the three edge midpoints, per thickness layer;
+`mitc1`: 0.9 of it plus 0.1 of the compatible shear); `sst` a stabilized P0 shear (the element mean at full
 stiffness plus beta (P1 - mean), beta = t^2 / (t^2 + 0.1 h^2), h^2 = 2 x the triangle's area:
 Lyly-Stenberg-like, beta -> 1 as h -> 0); `st` stabilized P0 membrane and transverse shear (`ansz-ams1`
 with the P1 fields' deviation from their element mean at the fixed fraction 0.1). **Selectable:**
@@ -690,11 +692,18 @@ non-conforming (like the BCIZ plate): it misses the exact pure-bending state (en
 diverges on refinement (roof 16x16 {v('roof', 'svk', 'FNMC', 'ansz-ams1-kb', 16)}, cylinder
 {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kb', 16)}); its conforming part (`kbd`, only the zero-mean curvature
 correction: pure bending exact, no spurious modes) gives {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kbd', 8)}, i.e.
-nothing. Not tried: a shear interpolation between P0 and P1 (MITC3-like edge tying, 3 per element;
-on the 10-triangle patch P0 leaves 19 supported zero modes, so 3 per element may not suffice), EAS,
-strain smoothing, a richer director (MITC3+-like bubble: a change of the element).
+nothing. The shear interpolation between P0 and P1, MITC3-like edge tying (`mitc`, 3 per element;
+tests/test_assumed_strain.py checks that it reproduces constant and rotated-linear shears exactly), is
+no better than P0: {zm.get('ansz-am1-mitc', ['-', '-'])[0]} free / {zm.get('ansz-am1-mitc', ['-', '-'])[1]} supported zero modes
+on the patch mesh (cylinder 8x8 {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-mitc', 8)}: a mechanism); with 0.1 of the
+compatible shear (`mitc1`) it is stable but does not converge to the reference (cylinder 16x16
+{v('cylinder', 'corrected', 'FNMC', 'ansz-am1-mitc1', 16)}, twisted-out {v('twisted-out', 'corrected', 'FNMC', 'ansz-am1-mitc1', 4)} /
+{v('twisted-out', 'corrected', 'FNMC', 'ansz-am1-mitc1', 8)} / {v('twisted-out', 'corrected', 'FNMC', 'ansz-am1-mitc1', 16)} at 4 / 8 / 16):
+most likely because FNMC's transverse shear r_x . r_z (a cubic mid-surface with a linear director) is
+not the Reissner-Mindlin shear that MITC3's tying is consistent for (not shown). Not tried: EAS, strain smoothing, a richer director
+(MITC3+-like bubble: a change of the element).
 
-The remedies keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
+The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
 is the plain element's; `st` too (tests/test_assumed_strain.py). Not done: compiled remedied kernels, EAS,
 strain smoothing.
