@@ -13,7 +13,7 @@ Quick start::
 """
 from .elements import ELEMENTS, ANCF_TRIANGLES, element
 from .kernels import ElementInversionError, MeshKernels
-from .material import SaintVenantKirchhoff
+from .material import PlaneStressCorrectedSVK, SaintVenantKirchhoff
 from .mesh import (Mesh, cylindrical_panel, patch_triangulation, plate, quad_grid, rectangle_triangulation, tube,
                    tensor_quad_grid, transform_coordinates,
                    spherical_cap, twisted_plate)
@@ -22,6 +22,6 @@ from .quadrature import table2
 __version__ = "0.1.0"
 
 __all__ = ["ELEMENTS", "ANCF_TRIANGLES", "element", "MeshKernels", "ElementInversionError",
-           "SaintVenantKirchhoff", "Mesh", "plate", "quad_grid", "rectangle_triangulation",
+           "SaintVenantKirchhoff", "PlaneStressCorrectedSVK", "Mesh", "plate", "quad_grid", "rectangle_triangulation",
            "patch_triangulation", "tensor_quad_grid",
            "cylindrical_panel", "twisted_plate", "spherical_cap", "tube", "transform_coordinates", "table2"]

@@ -497,6 +497,9 @@ REMEDIES = {
     # fixed fraction 0.1 (FNMC cylinder 8x8 0.897, hemisphere 0.992, roof 1.008; fraction 0.2 / 0.05:
     # cylinder 0.887 / 0.906, twisted-out 4x4 1.013 / 1.021; SNQ: too soft, cylinder 8x8 1.27)
     "ansz-ams1-st": dict(thickness_tying=True, membrane_degree=1, project_shear=True, higher_order_fraction=0.1),
+    # the same for SNQ (its quadratic director needs more of the P1 part): fraction 0.5 (SNQ 8x8 cylinder
+    # 1.008, hemisphere 0.963, roof 1.006; 0.4 / 0.6: cylinder 1.027 / 0.992, hemisphere 0.976 / 0.950)
+    "ansz-ams1-st5": dict(thickness_tying=True, membrane_degree=1, project_shear=True, higher_order_fraction=0.5),
     # rejected candidate: MITC3-like tied transverse shear (3 per element): spurious modes like P0
     # (25 free / 19 supported on the patch mesh); with 0.1 of the compatible shear stable, but soft
     "ansz-am1-mitc": dict(thickness_tying=True, membrane_degree=1, shear_tying=True),

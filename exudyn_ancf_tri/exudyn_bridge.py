@@ -640,9 +640,9 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     strain:   None (the element's own strains; an assumed-strain variant such as "FNMC-AS" brings
               its remedy) or a remedy of :data:`exudyn_ancf_tri.assumed_strain.REMEDIES`, e.g.
               "ansz-ams1" (E_zz tied at the corners, P1 membrane + shear strain: against locking on
-              curved shells, validation/obstacle_course.py) or "ansz-ams1-st" (the same, stabilized
-              P0 membrane + shear: softer on coarse curved FNMC / TN1Q meshes, like the "-ST"
-              variants); numpy kernels, no ``shear_rule``
+              curved shells, validation/obstacle_course.py) or "ansz-ams1-st" / "ansz-ams1-st5" (the
+              same, stabilized P0 membrane + shear: softer on coarse curved meshes; FNMC / TN1Q take
+              st, SNQ st5, like the "-ST" variants); numpy kernels, no ``shear_rule``
     locking_warning: warn (once, here) when the element locks at this thickness / element size
               (TN1, TN2, TNL; factor from validation/locking.py) or the plain SaintVenantKirchhoff
               law with nu > 0 stiffens bending (Poisson thickness locking), naming the alternative;

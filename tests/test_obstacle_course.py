@@ -96,3 +96,20 @@ def test_quick_course_of_the_stabilized_variant(benchmark, law, st, tol):
     if benchmark in ("cylinder", "hemisphere"):
         a = oc.run_case(dict(benchmark=benchmark, law=law, element="FNMC-AS", n=4))["ratio"]
         assert r["ratio"] > a + 0.1
+
+
+def test_snq_st_passes_the_course_at_8x8():
+    """SNQ-ST (ansz-ams1-st5: the P1 deviation at 0.5) meets issue 12's course at 8 x 8 macro-elements:
+    pinched cylinder and hemisphere >= 0.95, Scordelis-Lo within 1 % of 0.3024 (measured 1.008 /
+    0.963 / 1.006), and no zero-energy mode beyond the rigid ones on the patch mesh."""
+    got = {b: oc.run_case(dict(benchmark=b, law=law, element="SNQ-ST", n=8))["ratio"]
+           for b, law in (("cylinder", "corrected"), ("hemisphere", "corrected"), ("roof", "svk"))}
+    assert got["cylinder"] >= 0.95 and got["hemisphere"] >= 0.95 and abs(got["roof"] - 1) <= 0.01
+    assert got == pytest.approx({"cylinder": 1.008, "hemisphere": 0.963, "roof": 1.006}, abs=0.002)
+    from exudyn_ancf_tri import SaintVenantKirchhoff
+    from exudyn_ancf_tri.mesh import patch_mesh
+    from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues
+    mesh = patch_mesh("SNQ-ST", 0.1, 0.1, 0.01)
+    kern = oc.make_kernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860.0))
+    assert count_zero_modes(generalized_eigenvalues(kern)) == 6
+    assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0

@@ -67,7 +67,7 @@ BENCHMARKS = {"roof": ROOF, "cylinder": CYLINDER, "hemisphere": HEMISPHERE,
               "twisted-in": dict(TWISTED, load="in", reference=TWISTED["reference"]["in"]),
               "twisted-out": dict(TWISTED, load="out", reference=TWISTED["reference"]["out"])}
 #: remedies run on the twisted beam (it does not lock: plain and the "-AS" variants' remedy)
-TWISTED_REMEDIES = (None, "ansz-ams1", "ansz-ams1-st", "ansz-am1-mitc1")
+TWISTED_REMEDIES = (None, "ansz-ams1", "ansz-ams1-st", "ansz-ams1-st5", "ansz-am1-mitc1")
 #: laws per benchmark (the roof has nu = 0, where SVK and the corrected law coincide)
 BENCH_LAWS = {"roof": ["svk"], "twisted-in": ["corrected"], "twisted-out": ["corrected"]}
 ELEMENTS = ["FNMC", "TN1Q", "SNQ"]
@@ -247,7 +247,7 @@ def check_table(checks) -> str:
     """Markdown: each check, plain against the "-AS" variant."""
     what = {"bending": "pure bending, energy / exact", "pendulum": "Sec. 9.3 pendulum nm 2, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 3",
             "sze31": "Sze 3.1 nx 10, w / 6.698", "ring": "pinched ring 16, / theory"}
-    lines = ["| check | element | plain | + ansz-ams1 (-AS) | + ansz-ams1-st (-ST) |", "|---|---|---|---|---|"]
+    lines = ["| check | element | plain | + ansz-ams1 (-AS) | + ansz-ams1-st, SNQ: -st5 (-ST) |", "|---|---|---|---|---|"]
     for c in CHECKS:
         for e in dict.fromkeys(r["params"]["element"].removesuffix("-AS").removesuffix("-ST")
                                for r in checks if r["params"]["check"] == c):

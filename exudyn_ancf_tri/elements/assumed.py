@@ -1,7 +1,7 @@
 """Assumed-strain variants of the ANCF triangles (issue 12, ours; not in the paper).
 
-``FNMC-AS``, ``TN1Q-AS`` and ``SNQ-AS`` (and ``FNMC-ST``, ``TN1Q-ST``: the stabilized remedy
-"ansz-ams1-st", less stiff on curved shells) are FNMC, TN1Q and SNQ with the same shape functions,
+``FNMC-AS``, ``TN1Q-AS`` and ``SNQ-AS`` (and ``FNMC-ST``, ``TN1Q-ST``, ``SNQ-ST``: the stabilized
+remedies "ansz-ams1-st" / "ansz-ams1-st5", less stiff on curved shells) are FNMC, TN1Q and SNQ with the same shape functions,
 nodes and coordinates (and so the same constant mass matrix); only the strain that enters the
 strain energy differs: :class:`~exudyn_ancf_tri.kernels.MeshKernels` of a mesh of a variant is an
 :class:`~exudyn_ancf_tri.assumed_strain.AssumedStrainKernels` with the remedy named by
@@ -20,8 +20,9 @@ from .tn1q import TN1Q
 #: the remedy the variants use (exudyn_ancf_tri.assumed_strain.REMEDIES)
 VARIANT_REMEDY = "ansz-ams1"
 #: the "-ST" variants' remedy: as ansz-ams1, the P1 fields' deviation from the element mean at 0.1
-#: (stabilized P0 membrane and shear; FNMC and TN1Q only: on SNQ it is too soft)
+#: (stabilized P0 membrane and shear) for FNMC and TN1Q, at 0.5 for SNQ (0.1 is too soft there)
 STABILIZED_REMEDY = "ansz-ams1-st"
+STABILIZED_REMEDY_SNQ = "ansz-ams1-st5"
 
 
 class FNMC_AS(FNMC):
@@ -54,3 +55,10 @@ class TN1Q_ST(TN1Q):
     assumed_strain = STABILIZED_REMEDY
     description = ("TN1Q with assumed strains (E_zz tied at the corners, stabilized P0 membrane + shear: "
                    "element mean + 0.1 (P1 - mean))")
+
+
+class SNQ_ST(SNQ):
+    name = "SNQ-ST"
+    assumed_strain = STABILIZED_REMEDY_SNQ
+    description = ("SNQ with assumed strains (E_zz tied at the corners, stabilized P0 membrane + shear: "
+                   "element mean + 0.5 (P1 - mean))")
