@@ -34,7 +34,9 @@ the exact derivatives of U (B and S~ on the extended point set):
     Q = -sum_k B_k^T S~_k,   S~_k = sum_q M[q, k] dV_q S(E*_q)        (per Voigt component)
     K = sum_q B*_q^T (dV_q C) B*_q + sum_k S~_k : d2E_k/dx2,  B*_q = sum_k M[q, k] B_k
 
-Laws with a constant Voigt tangent only (SVK, PlaneStressCorrectedSVK); numpy only. Strain and
+Laws with a constant Voigt tangent only (SVK, PlaneStressCorrectedSVK). Force and strain energy
+also compiled (numba, :mod:`~exudyn_ancf_tri.compiled_assumed`, tested against this numpy path);
+tangent, damping and strain output numpy. Strain and
 stress outputs (strain_at, stress_at, nodal_strain, and so the Exudyn strain / stress sensors) give
 the assumed strain at any material point: the P1 membrane (+ shear) field plus the compatible
 bending part, chi / c (E(+c) - E(-c)) / 2, and E_zz interpolated from the tied corner values
@@ -85,7 +87,8 @@ class AssumedStrainKernels(MeshKernels):
                      with beta = t^2 / (t^2 + alpha h^2) (candidate "sst")
     Other arguments as MeshKernels (``rule``: a triangle rule of in-plane points x two
     symmetric thickness points, default the element's, Table 2; ``shear_rule`` must be None:
-    the assumed strains replace it; ``backend`` "auto" or "numpy": numpy only). With no
+    the assumed strains replace it; ``backend``: "auto" (force and strain energy compiled where
+    numba imports, :mod:`~exudyn_ancf_tri.compiled_assumed`; tangent numpy), "compiled" or "numpy"). With no
     option the plain element comes back exactly. ``MeshKernels(mesh, ...)`` of a variant mesh
     returns this class.
     """
@@ -121,9 +124,16 @@ class AssumedStrainKernels(MeshKernels):
         if shear_rule is not None:
             raise ValueError("AssumedStrainKernels takes no shear_rule (the assumed strains replace the "
                              "reduced shear integration); pass shear_rule=None")
-        if backend not in (None, "auto", "numpy"):
-            raise ValueError(f"AssumedStrainKernels runs on numpy only, got backend={backend!r}")
+        if backend not in (None, "auto", "numpy", "compiled"):
+            raise ValueError(f"backend must be 'auto', 'numpy' or 'compiled', got {backend!r}")
         super().__init__(mesh, material, rule, backend="numpy")
+        #: force and strain energy: "auto" / "compiled" (numba, exudyn_ancf_tri.compiled_assumed;
+        #: "auto" falls back to numpy where numba is missing) or "numpy"; the tangent is numpy
+        self.assumed_backend = backend or "auto"
+        if self.assumed_backend == "compiled":
+            from . import compiled
+            if not compiled.available():
+                raise RuntimeError("backend='compiled' needs numba, which is not installed")
         self.remedy = remedy
         C = np.asarray(self._law.tangent_voigt(np.zeros((3, 3))), float)
         if C.shape != (6, 6):
@@ -355,18 +365,22 @@ class AssumedStrainKernels(MeshKernels):
         lay = compatible(mp.layers)
         Ep, Em = lay[:n], lay[n:]
         chi, c = mp.points[:, -1], self.rule.points[0, -1]
-        Eall = self._state_all(q, None)[1]                                     # (E, K, 6)
+        els, inv = np.unique(mp.elements, return_inverse=True)                 # only the points' elements
+        xu = self._element_vectors(self._displacement(q, None))[els]           # displacements: exact small strains
+        H = np.einsum("eai,ekaJ->ekiJ", xu, self._Gall[els])
+        RH = self._F0all[els].swapaxes(-1, -2) @ H
+        Eall = _voigt_strain(0.5 * (RH + RH.swapaxes(-1, -2) + H.swapaxes(-1, -2) @ H))   # (e, K, 6)
         nQ = self.dV.shape[1]
         Qp = nQ // 2
-        mean = (Eall[:, :Qp] + Eall[:, Qp:nQ]) / 2                             # (E, Qp, 6)
+        mean = (Eall[:, :Qp] + Eall[:, Qp:nQ]) / 2                             # (e, Qp, 6)
         for v, (degree, fit) in self._fits.items():
-            coef = np.einsum("emp,ep->em", fit, mean[..., v])
-            fitted = np.einsum("pm,pm->p", _monomials(mp.points, degree), coef[mp.elements])
+            coef = np.einsum("emp,ep->em", fit[els], mean[..., v])
+            fitted = np.einsum("pm,pm->p", _monomials(mp.points, degree), coef[inv])
             Ev[:, v] = fitted + chi / c * (Ep[:, v] - Em[:, v]) / 2
         if self.thickness_tying:
             L = mp.points[:, :3]
-            zp = np.einsum("pa,pa->p", L, Eall[mp.elements, nQ:nQ + 3, THICKNESS])
-            zm = np.einsum("pa,pa->p", L, Eall[mp.elements, nQ + 3:nQ + 6, THICKNESS])
+            zp = np.einsum("pa,pa->p", L, Eall[inv, nQ:nQ + 3, THICKNESS])
+            zm = np.einsum("pa,pa->p", L, Eall[inv, nQ + 3:nQ + 6, THICKNESS])
             Ev[:, THICKNESS] = (zp + zm) / 2 + chi / c * (zp - zm) / 2
         return _from_voigt_stress(Ev * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
 
@@ -400,7 +414,17 @@ class AssumedStrainKernels(MeshKernels):
         """E* in Voigt form with engineering shears (E, Q, 6) at the rule's points."""
         return self._star(self._state_all(q, u)[1])
 
+    def _compiled_force(self) -> bool:
+        """Whether force and energy take the compiled pass (:mod:`exudyn_ancf_tri.compiled_assumed`)."""
+        if self.assumed_backend == "numpy":
+            return False
+        from . import compiled
+        return compiled.available()
+
     def strain_energy(self, q=None, *, u=None) -> float:
+        if self._compiled_force():
+            from .compiled_assumed import assumed_strain_energy
+            return assumed_strain_energy(self, self._displacement(q, u))
         Ev = self.assumed_strain(q, u=u)
         return float(0.5 * np.einsum("eq,eqi,ij,eqj->", self.dV, Ev, self.C, Ev))
 
@@ -417,7 +441,11 @@ class AssumedStrainKernels(MeshKernels):
         return -np.einsum("emkv,ekv->em", B, St).reshape(self.nE, self.nA, 3), St, B
 
     def elastic_force(self, q=None, *, u=None, out=None) -> np.ndarray:
-        """Q_s = -dU/dq (n,) [N] of the assumed-strain energy; ``out`` as in MeshKernels."""
+        """Q_s = -dU/dq (n,) [N] of the assumed-strain energy; ``out`` as in MeshKernels (the
+        compiled pass then allocates nothing that scales with the mesh)."""
+        if self._compiled_force():
+            from .compiled_assumed import assumed_elastic_force
+            return assumed_elastic_force(self, self._displacement(q, u), out=out)
         Q = self._scatter(self._force(*self._state_all(q, u))[0])
         if out is not None:
             out[...] = Q

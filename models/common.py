@@ -51,7 +51,11 @@ def parser(description: str, **defaults) -> argparse.ArgumentParser:
     d.update(defaults)
     ap = argparse.ArgumentParser(description=description,
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    ap.add_argument("--element", default=d["element"], help="FNMC, TN1, TN2, TNL, SNQ or RECT")
+    ap.add_argument("--element", default=d["element"],
+                    help="FNMC, TN1, TN2, TNL, SNQ or RECT, or an assumed-strain variant (FNMC-AS, SNQ-ST, ...)")
+    ap.add_argument("--strain", default=None,
+                    help="assumed-strain remedy of exudyn_ancf_tri.assumed_strain.REMEDIES for a plain triangle "
+                         "(add_plate's strain=), e.g. ansz-ams1")
     ap.add_argument("--pattern", default=d["pattern"], choices=["symmetric", "asymmetric"])
     ap.add_argument("--nm", type=int, default=d["nm"], help="macro-elements per side (RECT: elements per side)")
     ap.add_argument("--length", type=float, default=d["length"], help="L [m]")

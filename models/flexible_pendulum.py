@@ -30,7 +30,7 @@ def build(args, mbs=None, extra_sensors=None) -> common.Run:
     explicit = getattr(exu.DynamicSolverType, args.solver) in EXPLICIT_SOLVERS
     # explicit solvers: supports by elimination (exact, Sec. 9.1); implicit: Exudyn joints
     body = add_plate(mbs, mesh, common.material(args), gravity=common.GRAVITY,
-                     pinned=[P["A1"], P["A2"]] if explicit else (),
+                     pinned=[P["A1"], P["A2"]] if explicit else (), strain=getattr(args, "strain", None),
                      locking_warning=False)             # the paper's element and law, as Sec. 9.3
     if not explicit:
         body.add_revolute_support(P["A1"], P["A2"])
@@ -41,7 +41,7 @@ def build(args, mbs=None, extra_sensors=None) -> common.Run:
     if extra_sensors is not None:
         sensors.update(extra_sensors(body, P))
     mbs.Assemble()
-    meta = dict(model="flexible_pendulum", element=mesh.element.name,
+    meta = dict(model="flexible_pendulum", element=mesh.element.name, strain=getattr(args, "strain", None),
                 mesh=f"{args.pattern} {args.nm}x{args.nm}, {mesh.n_elements} elements",
                 elements=mesh.n_elements, coordinates=mesh.n_coordinates, solver=args.solver,
                 step=args.step, spectral_radius=args.spectral_radius, end_time=args.end_time,

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff
+from exudyn_ancf_tri import ElementInversionError, MeshKernels, SaintVenantKirchhoff
 from exudyn_ancf_tri.assumed_strain import AssumedStrainKernels, remedy_kernels
 from exudyn_ancf_tri.mesh import patch_mesh, transform_coordinates
 from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues, patch_test, rotation_matrix
@@ -87,8 +87,8 @@ def test_refusals_name_the_option():
         AssumedStrainKernels(mesh, MAT, remedy="ansz", membrane_degree=1)
     with pytest.raises(ValueError, match="no shear_rule"):
         MeshKernels(_curved("FNMC-AS"), MAT, shear_rule=triangle_prism_rule(1, 2))
-    with pytest.raises(ValueError, match="numpy only"):
-        MeshKernels(_curved("FNMC-AS"), MAT, backend="compiled")
+    with pytest.raises(ValueError, match="backend must be 'auto', 'numpy' or 'compiled'"):
+        MeshKernels(_curved("FNMC-AS"), MAT, backend="gpu")
 
 
 def test_kelvin_voigt_on_the_assumed_strain_rate():
@@ -99,7 +99,9 @@ def test_kelvin_voigt_on_the_assumed_strain_rate():
     q = mesh.q0 + 1e-3 * rng.standard_normal(mesh.n_coordinates)
     v = rng.standard_normal(mesh.n_coordinates)
     Q, K, D = kern.viscoelastic_force_and_tangents(q, v=v, eta=eta)
-    np.testing.assert_allclose(kern.viscoelastic_force(q, v=v, eta=0.0), kern.elastic_force(q), rtol=1e-14, atol=0)
+    # the elastic force is compiled, the viscoelastic one numpy: equal to round-off
+    np.testing.assert_allclose(kern.viscoelastic_force(q, v=v, eta=0.0), kern.elastic_force(q), rtol=0,
+                               atol=1e-12 * np.abs(Q).max())
     assert np.abs(Q - kern.elastic_force(q)).max() > 1e-3 * np.abs(Q).max()          # the viscous part is there
     d, h = rng.standard_normal(len(q)), 1e-7
     fq = -(kern.viscoelastic_force(q + h * d, v=v, eta=eta) - kern.viscoelastic_force(q - h * d, v=v, eta=eta)) / (2 * h)
@@ -275,3 +277,41 @@ def test_tied_shear_candidate_as_measured():
         stable.strain_at(q, [0], [[1 / 3, 1 / 3, 1 / 3, 0.0]])
     with pytest.raises(ValueError, match="shear_tying replaces the transverse shear"):
         AssumedStrainKernels(mesh, MAT, membrane_degree=1, project_shear=True, shear_tying=True)
+
+
+@pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
+@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st", "ansz-am1-sst", "ansz-ams1-kb", "ansz-am1-mitc1"])
+def test_compiled_force_and_energy_equal_the_numpy_path(element, remedy):
+    """compiled_assumed (numba) against the numpy path to 1e-12 on a curved mesh at a finite,
+    random state: force (also into out=, no new array), strain energy, and both with the cross terms
+    of kb / mitc1; the energy of the last force pass is reused only at that same state."""
+    pytest.importorskip("numba")
+    if element == "SNQ" and "kb" in remedy:
+        pytest.skip("kirchhoff_bending is refused on SNQ")
+    mesh = _curved(element)
+    fast = AssumedStrainKernels(mesh, MAT, remedy=remedy)
+    ref = AssumedStrainKernels(mesh, MAT, remedy=remedy, backend="numpy")
+    assert fast._compiled_force() and not ref._compiled_force()
+    u = 1e-3 * np.random.default_rng(12).standard_normal(fast.n)
+    Q = ref.elastic_force(u=u)
+    out = np.zeros(fast.n)
+    got = fast.elastic_force(u=u, out=out)
+    assert got is out
+    np.testing.assert_allclose(got, Q, rtol=0, atol=1e-12 * np.abs(Q).max())
+    U = ref.strain_energy(u=u)
+    assert fast.strain_energy(u=u) == pytest.approx(U, rel=1e-12)
+    assert fast.strain_energy(u=2 * u) == pytest.approx(ref.strain_energy(u=2 * u), rel=1e-12)
+
+
+def test_compiled_force_names_an_inverted_element_as_numpy_does():
+    pytest.importorskip("numba")
+    mesh = _curved("FNMC")
+    fast = AssumedStrainKernels(mesh, MAT, remedy="ansz-ams1-st")
+    ref = AssumedStrainKernels(mesh, MAT, remedy="ansz-ams1-st", backend="numpy")
+    u = np.zeros(fast.n)
+    u[fast.dofs[1]] = -3.0 * (mesh.q0[fast.dofs[1]] - mesh.q0[fast.dofs[1]].mean())   # turn element 1 inside out
+    with pytest.raises(ElementInversionError) as want:
+        ref.elastic_force(u=u)
+    with pytest.raises(ElementInversionError) as got:
+        fast.elastic_force(u=u)
+    assert str(got.value) == str(want.value)

@@ -45,3 +45,11 @@ def test_scaling_case_reports_timers_and_settings():
     assert r["steps"] == 5 and r["relTol"] == 1e-4 and r["reuseAnalyzedPattern"]
     assert r["newton_iterations"] >= 5 and r["timers"]["newtonIncrement"] > 0
     assert r["median_step_ms"] > 0 and r["max_rss_mb"] > 0
+
+
+def test_assumed_kernels_case_compares_the_two_paths():
+    pytest.importorskip("numba")
+    import assumed_kernels
+    r = assumed_kernels.measure("SNQ-ST", 1, 1)
+    assert r["remedy"] == "ansz-ams1-st5" and r["E"] == 8
+    assert r["rel_diff"] < 1e-12 and r["numpy_ms"] > 0 and r["compiled_ms"] > 0

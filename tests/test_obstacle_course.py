@@ -85,11 +85,11 @@ def test_quick_course_of_the_variant(benchmark, law, plain, remedied):
     ("twisted-in", "corrected", 0.999, 0.002),
     ("twisted-out", "corrected", 1.016, 0.002),
 ])
-def test_quick_course_of_the_stabilized_variant(benchmark, law, st, tol):
-    """FNMC-ST (ansz-ams1-st) on the quick mesh (REPORT section 13): on the two pinched shells
+def test_quick_course_of_the_stabilized_remedy(benchmark, law, st, tol):
+    """FNMC + ansz-ams1-st on the quick mesh (REPORT section 13): on the two pinched shells
     closer to the reference than FNMC-AS (4x4 cylinder 0.600, hemisphere 0.859), and not more than
     4 % too soft anywhere (roof 4x4 1.037, twisted-out 1.016: the price of the softer membrane)."""
-    r = oc.run_case(dict(benchmark=benchmark, law=law, element="FNMC-ST", n=4))
+    r = oc.run_case(dict(benchmark=benchmark, law=law, element="FNMC", n=4, remedy="ansz-ams1-st"))
     assert r["residual"] < 1e-6
     assert r["ratio"] == pytest.approx(st, abs=tol)
     assert r["ratio"] < 1.04

@@ -43,6 +43,7 @@ rejected Kirchhoff-bending candidate, not run on SNQ). The committed results:
 """
 from __future__ import annotations
 
+import json
 import sys
 import time
 from pathlib import Path
@@ -209,7 +210,9 @@ def make_kernels(mesh, law, remedy: str | None = None):
 
 
 #: checks that must not get worse with the remedy, run side by side for element and its "-AS" variant
-CHECKS = ("bending", "pendulum", "sze31", "ring")
+CHECKS = ("bending", "pendulum", "sze31", "ring", "pendulum1")
+#: the committed Sec. 9.3 reference history of the 1-s pendulum check (validation/convergence.py, FNMC N_m = 14)
+PENDULUM_REFERENCE = Path(__file__).resolve().parent / "results" / "convergence" / "cases" / "FNMC-nm14-h1.0e-03.json"
 
 
 def run_check(p: dict) -> dict:
@@ -219,9 +222,25 @@ def run_check(p: dict) -> dict:
         and of the strains at C from FNMC nm 3 (the quick study's finest);
     sze31: Sze, Liu and Lo 3.1 cantilever under end shear (nx 10, 10 load steps, SVK nu 0), tip w at
         P_max over 6.698 and -u over 3.286;
-    ring: pinched ring (closed_shells, 16 macro-elements around), deflection over thin-ring theory."""
+    ring: pinched ring (closed_shells, 16 macro-elements around), deflection over thin-ring theory;
+    pendulum1: the whole Sec. 9.3 pendulum (nm 4, T 1 s, h 1e-3 s; with ``p["strain"]`` a remedy on a
+        plain element), normalized RMS of B_z against FNMC N_m = 14 (:data:`PENDULUM_REFERENCE`); an
+        element that inverts gives ratio NaN and the message as ``failure``."""
     import _study
     e, t0 = p["element"], time.perf_counter()
+    if p["check"] == "pendulum1":
+        import convergence
+        params = convergence.case_params(e, 4, 1.0, 1e-3, 1e-3)
+        if p.get("strain"):
+            params["strain"] = p["strain"]
+        try:
+            case = _study.run_pendulum_case(params)
+        except Exception as exc:                             # an inverted element: the answer to record
+            return dict(ratio=float("nan"), failure=f"{type(exc).__name__}: {exc}", params=p,
+                        wall_s=time.perf_counter() - t0)
+        ref = json.loads(PENDULUM_REFERENCE.read_text())
+        err = convergence.errors(case, ref)
+        return dict(ratio=err["B_z"], strain_errors=err, params=p, wall_s=time.perf_counter() - t0)
     if p["check"] == "bending":
         r = pure_bending(e)
         out = dict(error=r["error"], ratio=r["energy_ratio"])
@@ -246,17 +265,29 @@ def run_check(p: dict) -> dict:
 def check_table(checks) -> str:
     """Markdown: each check, plain against the "-AS" variant."""
     what = {"bending": "pure bending, energy / exact", "pendulum": "Sec. 9.3 pendulum nm 2, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 3",
-            "sze31": "Sze 3.1 nx 10, w / 6.698", "ring": "pinched ring 16, / theory"}
-    lines = ["| check | element | plain | + ansz-ams1 (-AS) | + ansz-ams1-st, SNQ: -st5 (-ST) |", "|---|---|---|---|---|"]
+            "sze31": "Sze 3.1 nx 10, w / 6.698", "ring": "pinched ring 16, / theory",
+            "pendulum1": "Sec. 9.3 pendulum nm 4, 1 s, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 14"}
+    lines = ["| check | element | plain | + ansz-ams1 (-AS) | + ansz-ams1-st (FNMC, TN1Q) / SNQ-ST (st5) |",
+             "|---|---|---|---|---|"]
+
+    def name(r):                                  # a remedy on a plain element counts as its "-ST"
+        return r["params"]["element"] + ("-ST" if r["params"].get("strain") else "")
+
+    def fmt(c, r):
+        if r is None:
+            return "-"
+        if r.get("failure"):                      # e.g. "... at t = 0.151 s: FNMC element 0 inverted ..."
+            at = r["failure"].split(":")[1].strip() if r["failure"].count(":") > 1 else ""
+            return f"inverted ({at})" if "inverted" in r["failure"] else "failed"
+        if c.startswith("pendulum"):
+            x = r["strain_errors"]
+            return f"{x['B_z']:.1e} / {x['eps_xx']:.3f} / {x['eps_zz']:.3f}"
+        return f"{r['ratio']:.4f}"
     for c in CHECKS:
-        for e in dict.fromkeys(r["params"]["element"].removesuffix("-AS").removesuffix("-ST")
-                               for r in checks if r["params"]["check"] == c):
-            val = {r["params"]["element"]: r["strain_errors"] if c == "pendulum" else r["ratio"]
-                   for r in checks if r["params"]["check"] == c}
-            fmt = ((lambda x: f"{x['B_z']:.1e} / {x['eps_xx']:.3f} / {x['eps_zz']:.3f}") if c == "pendulum"
-                   else (lambda x: f"{x:.4f}"))
-            st = fmt(val[e + "-ST"]) if e + "-ST" in val else "-"
-            lines.append(f"| {what[c]} | {e} | {fmt(val[e])} | {fmt(val[e + '-AS'])} | {st} |")
+        rows = {name(r): r for r in checks if r["params"]["check"] == c}
+        for e in dict.fromkeys(n.removesuffix("-AS").removesuffix("-ST") for n in rows):
+            lines.append(f"| {what[c]} | {e} | {fmt(c, rows.get(e))} | {fmt(c, rows.get(e + '-AS'))} | "
+                         f"{fmt(c, rows.get(e + '-ST'))} |")
     return "\n".join(lines)
 
 
@@ -337,9 +368,13 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
                         cases[key] = dict(benchmark=bench, law=law, element=e, n=n, remedy=rem)
     from exudyn_ancf_tri.elements import VARIANTS
     for c in CHECKS:
+        if quick and c == "pendulum1":
+            continue                                 # 1 s of simulated time per element: full runs only
         for e in elements:
             for name in (e, e + "-AS") + ((e + "-ST",) if e + "-ST" in VARIANTS else ()):
                 cases[f"check-{c}-{name}"] = dict(check=c, element=name)
+            if c == "pendulum1" and e + "-ST" not in VARIANTS:           # the remedy without a variant
+                cases[f"check-{c}-{e}-ansz-ams1-st"] = dict(check=c, element=e, strain="ansz-ams1-st")
     return cases
 
 

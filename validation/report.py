@@ -597,8 +597,8 @@ Raviart-Thomas field of the tangential shear at the three edge midpoints, per th
 stiffness plus beta (P1 - mean), beta = t^2 / (t^2 + 0.1 h^2), h^2 = 2 x the triangle's area:
 Lyly-Stenberg-like, beta -> 1 as h -> 0); `st` stabilized P0 membrane and transverse shear (`ansz-ams1`
 with the P1 fields' deviation from their element mean at the fixed fraction 0.1; `st5`: at 0.5). **Selectable:**
-the registered variants `FNMC-AS`, `TN1Q-AS`, `SNQ-AS` (`ansz-ams1`) and `FNMC-ST`, `TN1Q-ST`
-(`ansz-ams1-st`), `SNQ-ST` (`ansz-ams1-st5`) (`elements.VARIANTS`; `MeshKernels` of their meshes is `AssumedStrainKernels` with
+the registered variants `FNMC-AS`, `TN1Q-AS`, `SNQ-AS` (`ansz-ams1`, the recommended ones) and `SNQ-ST`
+(`ansz-ams1-st5`) (`elements.VARIANTS`; `MeshKernels` of their meshes is `AssumedStrainKernels` with
 that remedy, so the registry-wide invariant tests, the patch test and the modal checks run on them)
 or `add_plate(..., strain="ansz-ams1")`; the paper's elements are unchanged. Strain and stress
 output of the remedied kernels is the assumed strain.
@@ -608,7 +608,8 @@ output of the remedied kernels is the assumed strain.
 {fig(folder, s['figures']['obstacle_course'], 'obstacle course')}
 
 **Candidates** (FNMC, corrected law except the roof; cost: force + tangent per element on the 8x8
-cylinder, best of 3, on the shared 2-core machine; the remedies run on numpy only):
+cylinder, best of 3, on the shared 2-core machine; the remedies' force and tangent here on numpy; their force
+alone also compiled, `exudyn_ancf_tri.compiled_assumed`, benchmarks/kernels.py):
 
 {cand}
 
@@ -619,7 +620,11 @@ Ranked by the course: `ansz-ams1-st` > `ansz-am1-sst` > `ansz-ams1` (the -AS var
 against ansz-ams1's {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 4)} / {v('hemisphere', 'corrected', 'FNMC', 'ansz-ams1', 4)}; TN1Q alike) and
 converges from below or to within 0.3 % at 16x16; the price is a softer coarse mesh where nothing locks: roof 4x4
 {v('roof', 'svk', 'FNMC', 'ansz-ams1-st', 4)} (8x8 {v('roof', 'svk', 'FNMC', 'ansz-ams1-st', 8)}, within 1 %),
-twisted-out 4x4 {v('twisted-out', 'corrected', 'FNMC', 'ansz-ams1-st', 4)}. Its fraction 0.1 was picked by a scan
+twisted-out 4x4 {v('twisted-out', 'corrected', 'FNMC', 'ansz-ams1-st', 4)}, and, decisively, large strains: in the 1-s Sec. 9.3 pendulum
+(checks below) FNMC and TN1Q with `st` turn an element inside out at t = 0.15 s (fractions 0.2 and 0.3 too, at
+0.21 / 0.24 s; 0.5 runs; outside the committed runs): most likely the nearly P0 membrane and shear let
+hourglass-like deformations grow. So there is no FNMC-ST / TN1Q-ST; `add_plate(..., strain="ansz-ams1-st")` is for linear
+and small-strain analyses only. Its fraction 0.1 was picked by a scan
 of 0.05 / 0.1 / 0.2 on these benchmarks (outside the committed runs; cylinder 8x8 0.906 / 0.897 / 0.887, twisted-out
 4x4 1.021 / 1.016 / 1.013); beta = t^2 / (t^2 + 0.1 h^2), as in `sst`, made the thin hemisphere's 4x4 mesh 25 %
 too soft. On SNQ 0.1 is inconsistent (cylinder 16x16 {v('cylinder', 'corrected', 'SNQ', 'ansz-ams1-st', 16)}, rising
@@ -632,8 +637,10 @@ hemisphere {v('hemisphere', 'corrected', 'SNQ', 'ansz-ams1-st5', 8)}, roof {v('r
 {v('hemisphere', 'corrected', 'SNQ', None, 4)} / {v('roof', 'svk', 'SNQ', None, 4)}); its cylinder rises to
 {v('cylinder', 'corrected', 'SNQ', 'ansz-ams1-st5', 16)} at 16x16 and stays there at 32x32 (1.020; SNQ-AS 32x32: 1.012;
 99846 coordinates, one run of `obstacle_course.run_case` outside the committed results): these shear-deformable,
-thickness-stretching elements converge 1-2 % above the thin-shell reference, SNQ-ST 0.8 % above SNQ-AS. On FNMC and TN1Q 0.5 relieves too little (cylinder 8x8
-{v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-st5', 8)}). `sst` is the best on the three curved benchmarks (FNMC 8x8: hemisphere
+thickness-stretching elements converge 1-2 % above the thin-shell reference, SNQ-ST 0.8 % above SNQ-AS. But
+SNQ-ST's error in the 1-s pendulum is 2.4x plain SNQ's (checks below): it passes the linear course and gets
+large-strain dynamics worse, so the recommended variant stays SNQ-AS. On FNMC and TN1Q 0.5 relieves too
+little (cylinder 8x8 {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-st5', 8)}). `sst` is the best on the three curved benchmarks (FNMC 8x8: hemisphere
 {v('hemisphere', 'corrected', 'FNMC', 'ansz-am1-sst', 8)}, cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-sst', 8)}; roof {v('roof', 'svk', 'FNMC', 'ansz-am1-sst', 4)} at 4x4), but its constant 0.1 was
 picked by a scan of 0.1-0.5 on these same benchmarks (outside the committed runs; 0.5: cylinder 8x8 0.894, but 4x4 overshoots to
 1.04 and the hemisphere to 1.008), and on SNQ it is too soft (cylinder 4x4 {v('cylinder', 'corrected', 'SNQ', 'ansz-am1-sst', 4)}, 8x8
@@ -644,15 +651,17 @@ on TN1Q; SNQ needs the P1 membrane + shear (`ansz-ams1`; E_zz tying alone does n
 cost about the same, {ratio('plain (numpy)')} the plain numpy path and {ratio('plain (compiled)')} the compiled one;
 `kb`, `kbd` and `s0` are rejected (below).
 
-**Plain against remedied on the checks that must not get worse** (`-AS` = `ansz-ams1`, `-ST` = `ansz-ams1-st`,
-SNQ-ST `ansz-ams1-st5`; quick sizes):
+**Plain against remedied on the checks that must not get worse** (`-AS` = `ansz-ams1`; last column
+`add_plate(strain="ansz-ams1-st")` on FNMC / TN1Q (1-s pendulum only) and SNQ-ST (`ansz-ams1-st5`); quick
+sizes, and the whole 1-s pendulum on 4x4 macro-elements against the committed FNMC N_m = 14 history):
 
 {s.get('check_table', '')}
 
-`-ST`: pure bending exact, Sze 3.1 within 0.3 % and the ring within 1.1 %, the pendulum's B_z closest to nm 3
-of all, but its strain output at C is coarser (FNMC-ST eps_xx 0.25 against 0.05 plain, SNQ-ST 0.17 against 0.03:
-the reported assumed membrane strain is mostly the element mean; use the plain element or -AS where point
-strains matter).
+SNQ-ST: pure bending exact, Sze 3.1 within 0.3 % and the ring within 1.1 %, the short pendulum's B_z closest
+to nm 3, but over the whole 1-s pendulum its error is 2.4x plain SNQ's and its strain output at C is coarser
+(eps_xx 0.17 against 0.03: the reported assumed membrane strain is mostly the element mean). FNMC and TN1Q
+with `st` invert an element in the 1-s pendulum. The -AS variants get the 1-s pendulum better (FNMC 1.2e-2 ->
+4.5e-3, TN1Q 1.5e-2 -> 1.1e-2, SNQ unchanged).
 
 Not worse, except the strains at the pendulum's point C: pure bending stays exact, Sze 3.1 moves from
 0.4-0.5 % low to 0.1-0.2 % high, the 16-element pinched ring (R/h = 50) goes from 0.80 to 1.00 (FNMC;
@@ -716,7 +725,8 @@ not the Reissner-Mindlin shear that MITC3's tying is consistent for (not shown).
 
 The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
-is the plain element's; `st` too (tests/test_assumed_strain.py). Not done: compiled remedied kernels, EAS,
+is the plain element's; `st` too (tests/test_assumed_strain.py). The remedies' force and strain energy are
+compiled (equal to numpy to 1e-12, kb / mitc cross terms included); not done: their compiled tangent, EAS,
 strain smoothing.
 """
 

@@ -1,7 +1,8 @@
 """Assumed-strain variants of the ANCF triangles (issue 12, ours; not in the paper).
 
-``FNMC-AS``, ``TN1Q-AS`` and ``SNQ-AS`` (and ``FNMC-ST``, ``TN1Q-ST``, ``SNQ-ST``: the stabilized
-remedies "ansz-ams1-st" / "ansz-ams1-st5", less stiff on curved shells) are FNMC, TN1Q and SNQ with the same shape functions,
+``FNMC-AS``, ``TN1Q-AS`` and ``SNQ-AS`` (and ``SNQ-ST``: the stabilized remedy "ansz-ams1-st5",
+less stiff on curved shells; it passes the linear obstacle course at 8 x 8, but its error in the
+large-strain Sec. 9.3 pendulum is 2.4x SNQ's, validation/REPORT.md section 13) are FNMC, TN1Q and SNQ with the same shape functions,
 nodes and coordinates (and so the same constant mass matrix); only the strain that enters the
 strain energy differs: :class:`~exudyn_ancf_tri.kernels.MeshKernels` of a mesh of a variant is an
 :class:`~exudyn_ancf_tri.assumed_strain.AssumedStrainKernels` with the remedy named by
@@ -19,9 +20,9 @@ from .tn1q import TN1Q
 
 #: the remedy the variants use (exudyn_ancf_tri.assumed_strain.REMEDIES)
 VARIANT_REMEDY = "ansz-ams1"
-#: the "-ST" variants' remedy: as ansz-ams1, the P1 fields' deviation from the element mean at 0.1
-#: (stabilized P0 membrane and shear) for FNMC and TN1Q, at 0.5 for SNQ (0.1 is too soft there)
-STABILIZED_REMEDY = "ansz-ams1-st"
+#: SNQ-ST's remedy: as ansz-ams1, the P1 fields' deviation from the element mean at 0.5 (stabilized
+#: P0 membrane and shear). No FNMC-ST / TN1Q-ST: at the fraction that helps them (0.1, "ansz-ams1-st",
+#: selectable as add_plate(strain=...)) the large-strain Sec. 9.3 pendulum inverts an element at 0.15 s
 STABILIZED_REMEDY_SNQ = "ansz-ams1-st5"
 
 
@@ -41,20 +42,6 @@ class SNQ_AS(SNQ):
     name = "SNQ-AS"
     assumed_strain = VARIANT_REMEDY
     description = "SNQ with assumed strains (E_zz tied at the corners, P1 membrane + shear strain)"
-
-
-class FNMC_ST(FNMC):
-    name = "FNMC-ST"
-    assumed_strain = STABILIZED_REMEDY
-    description = ("FNMC with assumed strains (E_zz tied at the corners, stabilized P0 membrane + shear: "
-                   "element mean + 0.1 (P1 - mean))")
-
-
-class TN1Q_ST(TN1Q):
-    name = "TN1Q-ST"
-    assumed_strain = STABILIZED_REMEDY
-    description = ("TN1Q with assumed strains (E_zz tied at the corners, stabilized P0 membrane + shear: "
-                   "element mean + 0.1 (P1 - mean))")
 
 
 class SNQ_ST(SNQ):
