@@ -176,6 +176,8 @@ def test_strain_output_is_the_assumed_strain(element, remedy):
     Es, pts, e = kern.assumed_strain(q), kern.rule.points, kern.nE - 1
     got = _voigt_strain(kern.strain_at(q, np.full(len(pts), e), pts))
     np.testing.assert_allclose(got, Es[e], rtol=0, atol=1e-12 * np.abs(Es[e]).max())
+    both = _voigt_strain(kern.strain_at(q, np.r_[np.full(len(pts), e), np.zeros(len(pts), int)], np.r_[pts, pts]))
+    np.testing.assert_allclose(both, np.r_[Es[e], Es[0]], rtol=0, atol=1e-12 * np.abs(Es).max())   # two elements at once
     compatible = _voigt_strain(MeshKernels.strain_at(kern, q, np.full(len(pts), e), pts))
     assert np.abs(compatible - Es[e]).max() > 1e-4 * np.abs(Es[e]).max()     # the check can tell them apart
     assert kern.nodal_strain(q).shape == (kern.nE, len(kern.element.node_points()), 3, 3)

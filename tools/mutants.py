@@ -26,6 +26,7 @@ class Mutant:
     description: str
     tests: list            # test files or node ids, run with pytest -x
     equivalent: str = ""   # why it is an equivalent mutant, if it survives by design
+    env: tuple = ()        # ((name, value), ...) over tools/mutation.py's environment, e.g. 2 numba threads
 
 
 P = "exudyn_ancf_tri/"
@@ -186,7 +187,8 @@ MUTANTS = [
            "compiled flat-plate F drops the displacement gradient dy/dz", [COMP, KERN]),
     Mutant("comp-small-mesh-threads-not-restored", P + "compiled.py",
            [("            if one:\n                numba.set_num_threads(threads)\n", "")],
-           "a small mesh's one-thread pass leaves numba on one thread", [COMP]),
+           "a small mesh's one-thread pass leaves numba on one thread", [COMP],
+           env=(("NUMBA_NUM_THREADS", "2"),)),    # with the runs' 1 thread the rule never applies
     # ------------------------------------------------------------------ compiled assumed strains
     Mutant("cas-cross-source", P + "compiled_assumed.py",
            [("                St[k, s] += Xq[k] * st", "                St[k, t] += Xq[k] * st")],

@@ -180,11 +180,14 @@ def environment(work: Path, cache: Path) -> dict:
     return env
 
 
-def run_pytest(tests: list[str], work: Path, cache: Path, timeout: float) -> dict:
-    """Run pytest on ``tests`` inside ``work``; returns rc, seconds, output tail, failed ids."""
+def run_pytest(tests: list[str], work: Path, cache: Path, timeout: float, extra_env=()) -> dict:
+    """Run pytest on ``tests`` inside ``work`` (``extra_env``: (name, value) pairs over
+    :func:`environment`); returns rc, seconds, output tail, failed ids."""
     cmd = [sys.executable, "-m", "pytest", *tests, "-q", "-x", "-p", "no:cacheprovider"]
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, cwd=work, env=environment(work, cache), stdout=subprocess.PIPE,
+    env = environment(work, cache)
+    env.update(dict(extra_env))
+    proc = subprocess.Popen(cmd, cwd=work, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, start_new_session=True)
     try:
         out, _ = proc.communicate(timeout=timeout)
@@ -252,7 +255,7 @@ class Slots:
             if m.file.endswith("compiled.py"):           # a throwaway cache: keep the slot's clean
                 own_cache = Path(tempfile.mkdtemp(prefix="numba-", dir=cache.parent))
             try:
-                return run_pytest(tests, work, own_cache, timeout)
+                return run_pytest(tests, work, own_cache, timeout, getattr(m, "env", ()))
             finally:
                 if own_cache is not cache:
                     shutil.rmtree(own_cache, ignore_errors=True)
