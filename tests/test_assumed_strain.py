@@ -303,6 +303,8 @@ def test_compiled_force_and_energy_equal_the_numpy_path(element, remedy):
     U = ref.strain_energy(u=u)
     assert fast.strain_energy(u=u) == pytest.approx(U, rel=1e-12)
     assert fast.strain_energy(u=2 * u) == pytest.approx(ref.strain_energy(u=2 * u), rel=1e-12)
+    import numba
+    assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS      # the small-mesh rule restored them
 
 
 def test_compiled_force_names_an_inverted_element_as_numpy_does():

@@ -66,12 +66,12 @@ def test_scatter_and_thread_count_do_not_change_the_result(scatter, threads, ser
                        shear_rule=triangle_prism_rule(1, 2), backend="numpy")
     u = _displacement(kern.mesh)
     Q, K = kern.force_and_tangent(u=u)
-    before = numba.get_num_threads()
-    numba.set_num_threads(threads or before)
+    before, full = numba.get_num_threads(), numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(threads or full)            # all threads: a leak elsewhere must not hide one here
     try:
         _close(compiled.compiled_elastic_force(kern, u, scatter=scatter), Q)
         Qc, Kc = compiled.compiled_force_and_tangent(kern, u, scatter=scatter)
-        assert numba.get_num_threads() == (threads or before)       # the small-mesh rule restores it
+        assert numba.get_num_threads() == (threads or full)         # the small-mesh rule restores it
         assert numba.get_parallel_chunksize() == 0
     finally:
         numba.set_num_threads(before)

@@ -188,7 +188,7 @@ MUTANTS = [
     Mutant("comp-small-mesh-threads-not-restored", P + "compiled.py",
            [("            if one:\n                numba.set_num_threads(threads)\n", "")],
            "a small mesh's one-thread pass leaves numba on one thread", [COMP],
-           env=(("NUMBA_NUM_THREADS", "2"),)),    # with the runs' 1 thread the rule never applies
+           env=(("NUMBA_NUM_THREADS", "2"), ("OMP_NUM_THREADS", "2"))),   # with 1 thread the rule never applies
     # ------------------------------------------------------------------ compiled assumed strains
     Mutant("cas-cross-source", P + "compiled_assumed.py",
            [("                St[k, s] += Xq[k] * st", "                St[k, t] += Xq[k] * st")],
