@@ -71,7 +71,7 @@ DEFAULT_SCATTER = {"force": "serial", "tangent": "colour"}
 _CHUNKS_PER_THREAD = 8
 #: passes over meshes with fewer elements x quadrature points than this run on one thread:
 #: between two of Exudyn's callbacks numba's idle threads sleep (OMP_WAIT_POLICY=PASSIVE), and
-#: on small meshes waking one costs more than it saves (benchmarks/RESULTS.md, kernels)
+#: on small meshes waking one costs more than it saves (python benchmarks/small_mesh_threads.py)
 SERIAL_BELOW = 5000
 
 
