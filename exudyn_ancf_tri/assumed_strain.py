@@ -36,7 +36,7 @@ the exact derivatives of U (B and S~ on the extended point set):
 
 Laws with a constant Voigt tangent only (SVK, PlaneStressCorrectedSVK). Force and strain energy
 also compiled (numba, :mod:`~exudyn_ancf_tri.compiled_assumed`, tested against this numpy path);
-tangent, damping and strain output numpy. Strain and
+and tangent too; damping and strain output numpy. Strain and
 stress outputs (strain_at, stress_at, nodal_strain, and so the Exudyn strain / stress sensors) give
 the assumed strain at any material point: the P1 membrane (+ shear) field plus the compatible
 bending part, chi / c (E(+c) - E(-c)) / 2, and E_zz interpolated from the tied corner values
@@ -88,7 +88,7 @@ class AssumedStrainKernels(MeshKernels):
     Other arguments as MeshKernels (``rule``: a triangle rule of in-plane points x two
     symmetric thickness points, default the element's, Table 2; ``shear_rule`` must be None:
     the assumed strains replace it; ``backend``: "auto" (force and strain energy compiled where
-    numba imports, :mod:`~exudyn_ancf_tri.compiled_assumed`; tangent numpy), "compiled" or "numpy"). With no
+    numba imports, :mod:`~exudyn_ancf_tri.compiled_assumed`, and the tangent), "compiled" or "numpy"). With no
     option the plain element comes back exactly. ``MeshKernels(mesh, ...)`` of a variant mesh
     returns this class.
     """
@@ -470,6 +470,10 @@ class AssumedStrainKernels(MeshKernels):
         return self._scatter(force), self._assemble(Ke), self._assemble(eta * np.einsum("emqv,enqv->emn", Bs, C0B))
 
     def force_and_tangent(self, q=None, *, u=None) -> tuple[np.ndarray, sp.csr_matrix]:
+        """(Q_s, K = -dQ_s/dq csr in the kernels' fixed pattern) of the assumed-strain energy."""
+        if self._compiled_force():
+            from .compiled_assumed import assumed_force_and_tangent
+            return assumed_force_and_tangent(self, self._displacement(q, u))
         return self._tangent(*self._force(*self._state_all(q, u)))[:2]
 
     # ------------------------------------------------ Kelvin-Voigt damping on the assumed strains

@@ -1,4 +1,4 @@
-"""Compiled (numba) elastic force and strain energy of the assumed-strain kernels.
+"""Compiled (numba) elastic force, tangent and strain energy of the assumed-strain kernels.
 
 The same quantities as :meth:`AssumedStrainKernels.elastic_force` and ``strain_energy`` (the
 numpy path stays the reference they are tested against, to 1e-12, and the fallback where numba
@@ -9,13 +9,15 @@ is missing), in one pass per element over the rule's and the tying points k = 1.
     S*_q = dV_q C E*_q,   S~_k,v = sum_q M[v, q, k] S*_q,v  (+ X^T)  back to the points k
     f_a -= sum_k F_k S~_k G_ka,   U = sum_q E*_q . S*_q / 2
 
-with the fixed maps M (6, E, Q, K) and the cross terms of :class:`AssumedStrainKernels`. The
-tangent (a jacobian, rare under modified Newton) stays on the numpy path. Elements in parallel
+with the fixed maps M (6, E, Q, K) and the cross terms of :class:`AssumedStrainKernels`; the
+tangent K = sum_q B*_q^T (dV C) B*_q + (G_ka . S~_k G_kb) I3 with B*_q = M B (upper block triangle,
+mirrored at the scatter: exactly symmetric). Elements in parallel
 (numba prange over chunks) into per-element buffers, then one serial scatter: the result does not
 depend on the thread count. Small meshes (:data:`compiled.SERIAL_BELOW`) run on one thread.
 
-Measured (``python benchmarks/assumed_kernels.py``, benchmarks/RESULTS.md): FNMC-AS force 11.2 ms
-(numpy) -> 0.75 ms on 128 triangles, 158 -> 7.4 ms on 1152; 12-40x over the variants.
+Measured (``python benchmarks/assumed_kernels.py``, benchmarks/RESULTS.md, shared 2-core Xeon): force
+11-44x faster than numpy over the variants, force + tangent 8-14x (FNMC-AS, 128 triangles: 12.6 ->
+0.76 ms and 59 -> 6.2 ms).
 """
 from __future__ import annotations
 
@@ -24,7 +26,7 @@ import weakref
 import numpy as np
 
 from . import compiled
-from .compiled import _njit, prange
+from .compiled import _njit, _scatter_element, prange
 
 numba = compiled.numba
 
@@ -147,6 +149,115 @@ def _element_assumed(e, u, dofs, GT, F0, M, cv, cs, X, dV, C, x, Fk, Ev, Es, St,
     return nbad, first, det_first, energy
 
 
+@_njit()
+def _element_assumed_tangent(e, GT, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, kg, Ke):
+    """Element e's tangent after :func:`_element_assumed` filled Fk (K, 3, 3) and S~ St (K, 6):
+    the upper block triangle of Ke (3A, 3A) (rows 3a..3a+2, columns >= 3a; the scatter mirrors it),
+    Ke = sum_q B*_q^T (dV_q C) B*_q + (sum_k G_ka . S~_k G_kb) I3, B*_q,v = sum_k M[v, q, k] B_k,v
+    (+ cross terms). Work: Bk (K, 6, 3A), Bs, D (6, 3A), kg (A, A)."""
+    nK, nA = GT.shape[1], GT.shape[3]
+    nQ = M.shape[2]
+    m = 3 * nA
+    for k in range(nK):                                        # B_k = dE_k/dx (6, 3A)
+        F = Fk[k]
+        g = GT[e, k]
+        B = Bk[k]
+        for a in range(nA):
+            g0, g1, g2 = g[0, a], g[1, a], g[2, a]
+            for i in range(3):
+                f0, f1, f2 = F[i, 0], F[i, 1], F[i, 2]
+                c = 3 * a + i
+                B[0, c] = f0 * g0
+                B[1, c] = f1 * g1
+                B[2, c] = f2 * g2
+                B[3, c] = f1 * g2 + f2 * g1
+                B[4, c] = f0 * g2 + f2 * g0
+                B[5, c] = f0 * g1 + f1 * g0
+    for r in range(m):
+        for c in range(m):
+            Ke[r, c] = 0.0
+    Me = M[e]
+    for q in range(nQ):
+        for v in range(6):                                     # B*_q
+            row, b = Me[v, q], Bs[v]
+            for c in range(m):
+                b[c] = 0.0
+            for k in range(nK):
+                w = row[k]
+                if w != 0.0:
+                    bk = Bk[k, v]
+                    for c in range(m):
+                        b[c] += w * bk[c]
+        for j in range(cv.shape[0]):
+            t, s = cv[j], cs[j]
+            Xq, b = X[e, j, q], Bs[t]
+            for k in range(nK):
+                w = Xq[k]
+                if w != 0.0:
+                    bk = Bk[k, s]
+                    for c in range(m):
+                        b[c] += w * bk[c]
+        wq = dV[e, q]
+        for v in range(6):                                     # D = dV C B*
+            d = D[v]
+            for c in range(m):
+                d[c] = 0.0
+            for w in range(6):
+                cvw = wq * C[v, w]
+                if cvw != 0.0:
+                    b = Bs[w]
+                    for c in range(m):
+                        d[c] += cvw * b[c]
+        for a in range(nA):                                    # upper block triangle
+            for i in range(3):
+                r = 3 * a + i
+                kr = Ke[r, 3 * a:]
+                b0, b1, b2, b3, b4, b5 = Bs[0, r], Bs[1, r], Bs[2, r], Bs[3, r], Bs[4, r], Bs[5, r]
+                d0, d1, d2, d3, d4, d5 = D[0, 3 * a:], D[1, 3 * a:], D[2, 3 * a:], D[3, 3 * a:], D[4, 3 * a:], D[5, 3 * a:]
+                for c in range(m - 3 * a):
+                    kr[c] += b0 * d0[c] + b1 * d1[c] + b2 * d2[c] + b3 * d3[c] + b4 * d4[c] + b5 * d5[c]
+    for a in range(nA):                                        # geometric part, b >= a
+        for b_ in range(a, nA):
+            kg[a, b_] = 0.0
+    for k in range(nK):
+        s0, s1, s2, s3, s4, s5 = St[k, 0], St[k, 1], St[k, 2], St[k, 3], St[k, 4], St[k, 5]
+        g = GT[e, k]
+        for b_ in range(nA):
+            h0, h1, h2 = g[0, b_], g[1, b_], g[2, b_]
+            sg0 = s0 * h0 + s5 * h1 + s4 * h2
+            sg1 = s5 * h0 + s1 * h1 + s3 * h2
+            sg2 = s4 * h0 + s3 * h1 + s2 * h2
+            for a in range(b_ + 1):
+                kg[a, b_] += g[0, a] * sg0 + g[1, a] * sg1 + g[2, a] * sg2
+    for a in range(nA):
+        for b_ in range(a, nA):
+            for i in range(3):
+                Ke[3 * a + i, 3 * b_ + i] += kg[a, b_]
+
+
+@_njit(parallel=True)
+def _pass_assumed_tangent(u, dofs, GT, F0, M, cv, cs, X, dV, C, nchunk, csr_map, force, data, nbad, first,
+                          det_first, energy, x, Fk, Ev, Es, St, Bk, Bs, D, kg, fe_all, Ke_all):
+    """Force and tangent of all elements (nchunk chunks) into fe_all (E, 3, A) and Ke_all (E, 3A, 3A),
+    then one serial scatter into force (n,) and the csr data (nnz,) (both overwritten)."""
+    nE = dofs.shape[0]
+    for t in prange(nchunk):
+        for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
+            nbad[e], first[e], det_first[e], energy[e] = _element_assumed(
+                e, u, dofs, GT, F0, M, cv, cs, X, dV, C, x[t], Fk[t], Ev[t], Es[t], St[t], fe_all[e])
+            _element_assumed_tangent(e, GT, M, cv, cs, X, dV, C, Fk[t], St[t], Bk[t], Bs[t], D[t], kg[t], Ke_all[e])
+    for i in range(force.shape[0]):
+        force[i] = 0.0
+    for i in range(data.shape[0]):
+        data[i] = 0.0
+    bad, total = 0, 0.0
+    for e in range(nE):
+        _scatter_element(e, dofs, csr_map, fe_all[e], Ke_all[e], True, force, data)
+        bad += nbad[e]
+        total += energy[e]
+    return bad, total
+
+
 @_njit(parallel=True)
 def _pass_assumed(u, dofs, GT, F0, M, cv, cs, X, dV, C, nchunk, force, nbad, first, det_first, energy,
                   x, Fk, Ev, Es, St, fe_all):
@@ -196,6 +307,7 @@ class _AssumedPlan:
         self.first = np.zeros(nE, np.int64)
         self.det = np.zeros(nE)
         self.energy_e = np.zeros(nE)
+        self.Ke_all = None                                     # tangent buffers, on the first tangent
         self.last_u = np.full(self.n, np.nan)                  # displacement of the last pass ...
         self.last_energy = np.nan                              # ... and its strain energy [J]
 
@@ -224,6 +336,36 @@ class _AssumedPlan:
         self.last_u[:] = u
         self.last_energy = energy
         return force
+
+    def run_tangent(self, kern, u: np.ndarray):
+        """(force (n,), csr data (nnz,)) at the displacement u, in the kernels' fixed pattern."""
+        if self.Ke_all is None:                                 # made on the first tangent
+            m = 3 * self.nA
+            itype = np.int32 if kern.nnz < 2**31 else np.int64
+            self.csr_map = np.ascontiguousarray(kern._csr_map.reshape(self.nE, m, m), dtype=itype)
+            T, nK = self.slots, self.GT.shape[1]
+            self.tangent_work = (np.empty((T, nK, 6, m)), np.empty((T, 6, m)), np.empty((T, 6, m)),
+                                 np.empty((T, self.nA, self.nA)))
+            self.Ke_all = np.empty((self.nE, m, m))
+        force, data = np.empty(self.n), np.empty(kern.nnz)
+        threads = numba.get_num_threads()
+        nchunk = min(compiled._CHUNKS_PER_THREAD * threads, self.slots)
+        self.last_u[0] = np.nan
+        previous = numba.set_parallel_chunksize(1)
+        try:
+            nbad, energy = _pass_assumed_tangent(u, self.dofs, self.GT, self.F0, self.M, self.cv, self.cs, self.X,
+                                                 self.dV, self.C, nchunk, self.csr_map, force, data, self.nbad,
+                                                 self.first, self.det, self.energy_e, *self.work,
+                                                 *self.tangent_work, self.fe_all, self.Ke_all)
+        finally:
+            numba.set_parallel_chunksize(previous)
+        if nbad:
+            kern._state_all(None, u)                           # the numpy path's own error
+            raise FloatingPointError(f"{kern.element.name}: compiled assumed-strain pass found {nbad} "
+                                     "inverted point(s) the numpy check did not")      # cannot happen
+        self.last_u[:] = u
+        self.last_energy = energy
+        return force, data
 
     def energy(self, kern, u: np.ndarray) -> float:
         """Strain energy [J] at u: the last pass's when it was at this state, else a pass of its own."""
@@ -264,3 +406,14 @@ def assumed_strain_energy(kern, u) -> float:
     if u.shape != (kern.n,):
         raise ValueError(f"coordinate vector must have shape ({kern.n},), got {u.shape}")
     return plan(kern).energy(kern, u)
+
+
+def assumed_force_and_tangent(kern, u):
+    """(Q_s (n,) [N], K = -dQ_s/dq csr (n, n) [N/m]) at the displacement u: equals the numpy
+    ``kern.force_and_tangent(u=u)``, in its csr pattern."""
+    import scipy.sparse as sp
+    u = np.ascontiguousarray(u, dtype=float)
+    if u.shape != (kern.n,):
+        raise ValueError(f"coordinate vector must have shape ({kern.n},), got {u.shape}")
+    force, data = plan(kern).run_tangent(kern, u)
+    return force, sp.csr_matrix((data, kern._indices.copy(), kern._indptr.copy()), shape=(kern.n, kern.n))

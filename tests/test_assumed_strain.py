@@ -319,3 +319,25 @@ def test_compiled_force_names_an_inverted_element_as_numpy_does():
     with pytest.raises(ElementInversionError) as got:
         fast.elastic_force(u=u)
     assert str(got.value) == str(want.value)
+
+
+@pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
+@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st5", "ansz-ams1-kb", "ansz-am1-mitc1"])
+def test_compiled_tangent_equals_the_numpy_path(element, remedy):
+    """The compiled force + tangent of the assumed-strain kernels against numpy to 1e-12 (same csr
+    pattern, exactly symmetric), cross terms (kb, mitc1) included, at a finite random state."""
+    pytest.importorskip("numba")
+    if element == "SNQ" and "kb" in remedy:
+        pytest.skip("kirchhoff_bending is refused on SNQ")
+    mesh = _curved(element, nm=2)
+    fast = AssumedStrainKernels(mesh, MAT, remedy=remedy)
+    ref = AssumedStrainKernels(mesh, MAT, remedy=remedy, backend="numpy")
+    u = 1e-4 * np.random.default_rng(13).standard_normal(fast.n)
+    Q, K = ref.force_and_tangent(u=u)
+    Qc, Kc = fast.force_and_tangent(u=u)
+    np.testing.assert_allclose(Qc, Q, rtol=0, atol=1e-12 * np.abs(Q).max())
+    np.testing.assert_array_equal(Kc.indices, K.indices)
+    np.testing.assert_array_equal(Kc.indptr, K.indptr)
+    np.testing.assert_allclose(Kc.data, K.data, rtol=0, atol=1e-12 * np.abs(K.data).max())
+    Kd = Kc.toarray()
+    np.testing.assert_array_equal(Kd, Kd.T)

@@ -308,13 +308,16 @@ def zero_modes(element: str, remedies) -> dict:
 
 def kernel_costs(remedies, n: int = 8, repeat: int = 3) -> dict:
     """Force + tangent time per element [us] on the FNMC n x n pinched cylinder, best of ``repeat``:
-    plain compiled (backend auto), plain numpy, and each remedy (numpy)."""
+    plain compiled (backend auto), plain numpy, each remedy (numpy) and ansz-ams1 compiled."""
     from exudyn_ancf_tri import MeshKernels
     mesh, *_ = build("cylinder", "FNMC", n)
     law = law_of("cylinder", "corrected")
     u = 1e-6 * np.random.default_rng(0).standard_normal(mesh.n_coordinates)
+    from exudyn_ancf_tri.assumed_strain import AssumedStrainKernels
     kerns = {"plain (compiled)": MeshKernels(mesh, law), "plain (numpy)": MeshKernels(mesh, law, backend="numpy")}
-    kerns.update({rem: make_kernels(mesh, law, rem) for rem in remedies})
+    kerns.update({rem: AssumedStrainKernels(mesh, law, remedy=rem, backend="numpy") for rem in remedies})
+    if "ansz-ams1" in remedies:
+        kerns["ansz-ams1 (compiled)"] = AssumedStrainKernels(mesh, law, remedy="ansz-ams1")
     out = {}
     for name, k in kerns.items():
         k.force_and_tangent(u=u)                                  # warm (numba compilation)

@@ -563,7 +563,7 @@ def obstacle_course(s, folder):
     zm = s.get("zero_modes_fnmc", {})
 
     def ratio(base):
-        r = [costs[k] / costs[base] for k in costs if not k.startswith("plain")] if base in costs else []
+        r = [costs[k] / costs[base] for k in costs if not k.startswith("plain") and "compiled" not in k] if base in costs else []
         return f"{min(r):.0f}-{max(r):.0f}x" if r else "-"
     cand = ["| FNMC + candidate | hemisphere 8x8 | cylinder 8x8 | roof 4x4 / 8x8 / 16x16 | twisted in / out 8 | pure bending | "
             "zero modes free / supported | force + tangent [us / element] |", "|---|---|---|---|---|---|---|---|"]
@@ -608,8 +608,8 @@ output of the remedied kernels is the assumed strain.
 {fig(folder, s['figures']['obstacle_course'], 'obstacle course')}
 
 **Candidates** (FNMC, corrected law except the roof; cost: force + tangent per element on the 8x8
-cylinder, best of 3, on the shared 2-core machine; the remedies' force and tangent here on numpy; their force
-alone also compiled, `exudyn_ancf_tri.compiled_assumed`, benchmarks/kernels.py):
+cylinder, best of 3, on the shared 2-core machine; the remedies on numpy here; compiled
+(`exudyn_ancf_tri.compiled_assumed`, the default) `ansz-ams1` takes {cost('ansz-ams1 (compiled)')} us, benchmarks/assumed_kernels.py):
 
 {cand}
 
@@ -726,7 +726,7 @@ not the Reissner-Mindlin shear that MITC3's tying is consistent for (not shown).
 The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
 is the plain element's; `st` too (tests/test_assumed_strain.py). The remedies' force and strain energy are
-compiled (equal to numpy to 1e-12, kb / mitc cross terms included); not done: their compiled tangent, EAS,
+compiled, and their tangent (equal to numpy to 1e-12, kb / mitc cross terms included); not done: EAS,
 strain smoothing.
 """
 
