@@ -61,7 +61,8 @@ def main(argv=None):
     run = build(args)
     res = common.simulate(run, args)
     B = res["B"]
-    print(f"{run.meta['element']} {run.meta['mesh']}: B at t = {res['t'][-1]:.3f} s: "
+    strain = f" + {run.meta['strain']}" if run.meta.get("strain") else ""
+    print(f"{run.meta['element']}{strain} {run.meta['mesh']}: B at t = {res['t'][-1]:.3f} s: "
           f"{B[-1].round(5).tolist()}; wall {res['meta']['wall_time_s']:.1f} s; "
           f"wrote {args.out or '-'} {args.plot or '-'}")
     return res
