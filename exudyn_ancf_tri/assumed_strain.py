@@ -85,6 +85,9 @@ class AssumedStrainKernels(MeshKernels):
                      from its element mean enters at this fraction (needs membrane_degree=1)
     shear_degree, shear_stabilization: a transverse shear of its own degree; stabilized P0
                      with beta = t^2 / (t^2 + alpha h^2) (candidate "sst")
+    shear_tying:     MITC3-like tied transverse shear, True or a compatible fraction in [0, 1)
+                     (a rejected candidate: spurious modes / inconsistent; no strain output)
+    kirchhoff_bending: the rejected bending-from-curvature candidate ("kb", "kbd")
     Other arguments as MeshKernels (``rule``: a triangle rule of in-plane points x two
     symmetric thickness points, default the element's, Table 2; ``shear_rule`` must be None:
     the assumed strains replace it; ``backend``: "auto" (force and strain energy compiled where

@@ -2,7 +2,8 @@
 
 ``FNMC-AS``, ``TN1Q-AS`` and ``SNQ-AS`` (and ``SNQ-ST``: the stabilized remedy "ansz-ams1-st5",
 less stiff on curved shells; it passes the linear obstacle course at 8 x 8, but its error in the
-large-strain Sec. 9.3 pendulum is 2.4x SNQ's, validation/REPORT.md section 13) are FNMC, TN1Q and SNQ with the same shape functions,
+large-strain Sec. 9.3 pendulum is 2.4x SNQ's, validation/REPORT.md section 13) are FNMC, TN1Q and
+SNQ with the same shape functions,
 nodes and coordinates (and so the same constant mass matrix); only the strain that enters the
 strain energy differs: :class:`~exudyn_ancf_tri.kernels.MeshKernels` of a mesh of a variant is an
 :class:`~exudyn_ancf_tri.assumed_strain.AssumedStrainKernels` with the remedy named by
