@@ -141,10 +141,15 @@ def benchmark_mesh(name, nm):
     return plate(name, 1.0, 1.0, 0.1, nm=2 * nm if ELEMENTS[name].cell == "quad" else nm, pattern="symmetric")
 
 
+def numpy_kernels(mesh) -> MeshKernels:
+    """The numpy path, named explicitly: MeshKernels' default ("auto") is the compiled one."""
+    return MeshKernels(mesh, MATERIAL, backend="numpy")
+
+
 def numpy_times(name, nm, repeat) -> tuple[float, float]:
     """Best wall times [s] of the numpy force and force + tangent."""
     mesh = benchmark_mesh(name, nm)
-    kern = MeshKernels(mesh, MATERIAL)
+    kern = numpy_kernels(mesh)
     u = bent_state(mesh) - mesh.q0
     kern.force_and_tangent(u=u)            # warm up
     return best_of(lambda: kern.elastic_force(u=u), repeat), best_of(lambda: kern.force_and_tangent(u=u), repeat)
@@ -177,7 +182,7 @@ def main(argv=None):
     for name in ELEMENT_NAMES:
         mesh = benchmark_mesh(name, a.nm)
         t0 = time.perf_counter()
-        kern = MeshKernels(mesh, MATERIAL)
+        kern = numpy_kernels(mesh)           # kern.* on numpy, compiled.compiled_*(kern, ...) compiled
         setup = time.perf_counter() - t0
         u = bent_state(mesh) - mesh.q0
         kern.force_and_tangent(u=u)            # warm up

@@ -53,3 +53,11 @@ def test_assumed_kernels_case_compares_the_two_paths():
     r = assumed_kernels.measure("SNQ-ST", 1, 1)
     assert r["remedy"] == "ansz-ams1-st5" and r["E"] == 8
     assert r["rel_diff"] < 1e-12 and r["numpy_ms"] > 0 and r["compiled_ms"] > 0
+
+
+def test_kernel_benchmark_times_the_numpy_path_as_numpy():
+    """benchmarks/kernels.py's numpy columns must time numpy: MeshKernels' default is compiled
+    (a run once timed the compiled path in both columns, ratio 1.0)."""
+    import kernels
+    kern = kernels.numpy_kernels(kernels.benchmark_mesh("FNMC", 1))
+    assert kern.backend == "numpy" and not kern._use_compiled()
