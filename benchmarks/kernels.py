@@ -225,7 +225,7 @@ def main(argv=None):
              "below comes from this one run, the same meshes and states.",
              f"Plate 1 x 1 x 0.1 m, N_m = {a.nm} symmetric macro-elements (rectangle: {2*a.nm} x {2*a.nm} grid), "
              f"bent state, SVK; best of {a.repeat} (numpy) and {4 * a.repeat} / {2 * a.repeat} (compiled force / "
-             "force + tangent) wall times. Numpy: MeshKernels.elastic_force / force_and_tangent(u=...), in this "
+             "force + tangent) wall times. Numpy: MeshKernels(..., backend='numpy').elastic_force / force_and_tangent(u=...), in this "
              "process (BLAS threads as installed) and in a child process with one BLAS thread "
              "(OPENBLAS_NUM_THREADS=1); the ratio is against the faster of the two. Compiled: "
              f"exudyn_ancf_tri.compiled (numba; default scatters {compiled.DEFAULT_SCATTER}), equal to numpy to "
