@@ -97,8 +97,8 @@ def write_main_job(rows: dict, repeat: int) -> str:
         cb = r["callbacks"] or {}
         lines.append(f"| {name} | {min(r['process']):.2f} | {min(r['solve']):.2f} | "
                      f"{cb.get('force_calls', 0) / 1000:.2f} | {cb.get('jacobian_calls', '-')} | {cb.get('sensor_calls', '-')} |")
-    lines += ["", f"**{min(b['process']) / min(n['process']):.1f}x faster as a process, "
-              f"{min(b['solve']) / min(n['solve']):.1f}x in the solve.** Same answer: B's history (x, y, z) differs by "
+    lines += ["", f"**{min(b['process']) / min(n['process']):.2f}x faster as a process, "
+              f"{min(b['solve']) / min(n['solve']):.2f}x in the solve.** Same answer: B's history (x, y, z) differs by "
               f"{err[0]:.1e}, {err[1]:.1e}, {err[2]:.1e} of its range; the total energy's history by "
               f"{np.abs(e1 - e0).max():.2e} J (kinetic energy reached {b['energy'][:, 0].max():.0f} J).", "",
              "Where it came from: the compiled kernels (issue 11 item 2); the Newton settings (models/common.py: the "
