@@ -645,8 +645,10 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
               st, SNQ st5, like the "-ST" variants); numpy kernels, no ``shear_rule``
     locking_warning: warn (once, here) when the element locks at this thickness / element size
               (TN1, TN2, TNL; factor from validation/locking.py) or the plain SaintVenantKirchhoff
-              law with nu > 0 stiffens bending (Poisson thickness locking), naming the alternative;
-              False: the element and law as they are (e.g. the paper's), without the warning
+              law with nu > 0 stiffens bending (Poisson thickness locking), or a curved triangle mesh
+              is too coarse for its curvature and thickness (sagitta / thickness against the shell
+              obstacle course's measurements, input_checks.curved_locking_warning), naming the
+              alternative; False: the element and law as they are (e.g. the paper's), without the warning
     The mesh's ``ties`` (seam of a closed surface) become coordinate constraints.
     Returns a :class:`PlateBody` with the node and object numbers.
     """
@@ -654,17 +656,17 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     g = np.asarray(gravity, float)
     if g.shape != (3,) or not np.all(np.isfinite(g)):
         raise ValueError(f"gravity must be a finite vector [gx, gy, gz] of shape (3,), got {np.asarray(gravity).tolist()}")
-    if locking_warning:
-        from .input_checks import LockingWarning, locking_warning as _locking_message
-        message = _locking_message(mesh, material, shear_rule, element_remedy=strain is not None)
-        if message:
-            import warnings
-            warnings.warn(message, LockingWarning, stacklevel=2)
     if strain is None:
         kernels = MeshKernels(mesh, material, rule, shear_rule)
     else:
         from .assumed_strain import AssumedStrainKernels
         kernels = AssumedStrainKernels(mesh, material, rule, shear_rule, remedy=strain)
+    if locking_warning:
+        from .input_checks import LockingWarning, locking_warning as _locking_message
+        message = _locking_message(mesh, material, shear_rule, element_remedy=strain is not None, kernels=kernels)
+        if message:
+            import warnings
+            warnings.warn(message, LockingWarning, stacklevel=2)
     n = mesh.n_coordinates
     pinned_nodes = sorted({mesh.node_at(p) for p in pinned})
     fixed = np.zeros(n, bool)

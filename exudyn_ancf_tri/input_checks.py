@@ -41,6 +41,66 @@ NON_LOCKING = "TN1Q, FNMC or SNQ"
 POISSON_MEASURED = ((0.0, 1.0, 1.0), (0.3, 0.884, 0.986), (0.45, 0.710, 0.969), (0.499, 0.603, 0.961))
 
 
+#: curved-shell locking measured on the obstacle course (validation/obstacle_course.py, REPORT section
+#: 13): (sagitta / thickness of the mesh (:func:`sagitta_ratio`), worst displacement / reference of
+#: FNMC, TN1Q and SNQ on that mesh, case), plain elements and the assumed-strain variants; sorted by x
+CURVED_MEASURED = {
+    "plain": ((0.0238, 0.991, "roof 8x8"), (0.0301, 0.954, "pinched cylinder 16x16"),
+              (0.0870, 0.944, "pinched hemisphere 16x16"), (0.0952, 0.947, "roof 4x4"),
+              (0.1204, 0.810, "pinched cylinder 8x8"), (0.3482, 0.554, "pinched hemisphere 8x8"),
+              (0.4814, 0.391, "pinched cylinder 4x4"), (1.3930, 0.075, "pinched hemisphere 4x4")),
+    "assumed": ((0.0238, 0.994, "roof 8x8"), (0.0301, 0.958, "pinched cylinder 16x16"),
+                (0.0870, 0.986, "pinched hemisphere 16x16"), (0.0952, 0.985, "roof 4x4"),
+                (0.1204, 0.843, "pinched cylinder 8x8"), (0.3482, 0.891, "pinched hemisphere 8x8"),
+                (0.4814, 0.560, "pinched cylinder 4x4"), (1.3930, 0.401, "pinched hemisphere 4x4")),
+}
+
+
+def sagitta_ratio(kernels) -> float:
+    """How curved a mesh is for its element size and thickness: per element, the largest distance
+    of the reference mid-surface (at the rule's in-plane points) from the plane of the element's
+    corners, over its thickness; the median over the elements (0 for a flat plate). A sphere of
+    radius R meshed with edge a has about a^2 / (8 R h) of it (membrane and curvature locking grow
+    with it)."""
+    mesh = kernels.mesh
+    if kernels.element.cell != "triangle" or mesh.n_elements == 0:
+        return 0.0
+    pts = np.array(kernels.rule.points, float)
+    pts[:, -1] = 0.0
+    pts = np.unique(pts, axis=0)
+    E = mesh.n_elements
+    mp = kernels.material_points(np.repeat(np.arange(E), len(pts)), np.tile(pts, (E, 1)))
+    X = np.asarray(kernels.position_at(mesh.q0, mp)).reshape(E, len(pts), 3)
+    v = mesh.positions(mesh.q0)[mesh.connectivity[:, :3]]
+    n = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    n = n / np.maximum(np.linalg.norm(n, axis=1), 1e-300)[:, None]
+    s = np.abs(np.einsum("eqi,ei->eq", X - v[:, None, 0], n)).max(axis=1)
+    return float(np.median(s / np.asarray(mesh.thickness, float)))
+
+
+def curved_locking_warning(kernels, remedy: bool) -> str | None:
+    """The warning for a curved mesh this coarse, or None: the worst obstacle-course case
+    (:data:`CURVED_MEASURED`) at a sagitta ratio no larger than this mesh's was more than 5 %
+    too stiff."""
+    x = sagitta_ratio(kernels)
+    table = CURVED_MEASURED["assumed" if remedy else "plain"]
+    below = [row for row in table if row[0] <= x]
+    if not below:
+        return None
+    worst = min(below, key=lambda row: row[1])
+    if worst[1] >= LOCKING_TOLERANCE:
+        return None
+    what = "with its assumed strains " if remedy else ""
+    advice = ("refine the mesh (the sagitta falls with the element size squared)" if remedy else
+              "use an assumed-strain variant (FNMC-AS, TN1Q-AS or SNQ-AS) or refine the mesh (the sagitta "
+              "falls with the element size squared)")
+    return (f"{kernels.element.name} {what}on a curved shell this coarse: sagitta / thickness = {x:.3g} (median "
+            f"over the elements); where loads bend the shell wall, the shell obstacle course "
+            f"(validation/obstacle_course.py) measured {worst[1]:.2f} of the reference at this coarseness "
+            f"({worst[2]}, sagitta / thickness {worst[0]:.3g}: {_too_stiff(worst[1])}), while a closed tube bent "
+            f"as a beam locks far less (models/tube_cantilever.py, FNMC at 0.85: f1 1.7 % high); {advice}")
+
+
 def poisson_strip_ratio(nu: float) -> tuple[float, float]:
     """(w/w_beam with SVK, with PlaneStressCorrectedSVK) of the locking strip at ``nu`` (interpolated)."""
     x = np.array(POISSON_MEASURED)
@@ -61,14 +121,16 @@ def poisson_stiffening(nu: float) -> float:
     return (1.0 - nu) ** 2 / (1.0 - 2.0 * nu)
 
 
-def locking_warning(mesh, material, shear_rule=None, element_remedy: bool = False) -> str | None:
+def locking_warning(mesh, material, shear_rule=None, element_remedy: bool = False, kernels=None) -> str | None:
     """The warning for a body that locks in bending, or None.
 
     Two causes: the element (TN1, TN2, TNL) at a thickness / element-size ratio where the
     locking study measured the strip more than 5 % too stiff (w/w_beam < 0.95, interpolated in
     log(h/a); thicker than the study's thickest case: no warning), and the plain
     SaintVenantKirchhoff law with nu > 0 (Poisson thickness locking of every element with a
-    thickness fibre). ``element_remedy``: an assumed-strain remedy is on (no element part)."""
+    thickness fibre), and a curved mesh too coarse for its curvature and thickness
+    (:func:`curved_locking_warning`, with ``kernels``). ``element_remedy``: an assumed-strain
+    remedy is on (no element part; the curved-shell part with the remedies' measurements)."""
     from .material import SaintVenantKirchhoff
     out = []
     name = mesh.element.name
@@ -87,6 +149,10 @@ def locking_warning(mesh, material, shear_rule=None, element_remedy: bool = Fals
                            f"safe above h/a = {_safe_ratio(table):.2g}); use {NON_LOCKING}, or refine the mesh"
                            + (", or shear_rule=triangle_prism_rule(1, 2) (exudyn_ancf_tri.quadrature)"
                               if name == "TNL" and shear_rule is None else ""))
+    if kernels is not None:
+        curved = curved_locking_warning(kernels, element_remedy or bool(getattr(mesh.element, "assumed_strain", None)))
+        if curved:
+            out.append(curved)
     if type(material) is SaintVenantKirchhoff and material.poisson_ratio > 0:
         nu = material.poisson_ratio
         w_svk, w_corr = poisson_strip_ratio(nu)

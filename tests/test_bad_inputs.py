@@ -137,6 +137,31 @@ def test_locking_elements_on_thin_shells_warn_once_with_the_measured_factor(elem
         add_plate(mbs, plate(element, 10.0, 1.0, 2.0, nm=20, ny=1), STEEL)   # thick: safe
 
 
+def test_coarse_curved_shell_warns_with_the_obstacle_course_measurement():
+    """A curved panel with sagitta / thickness above the obstacle course's locking cases warns once,
+    quoting the measured case and the -AS variants (the remedy's own measurements for -AS); a finer or
+    a flat mesh does not, nor locking_warning=False."""
+    from exudyn_ancf_tri import cylindrical_panel
+    from exudyn_ancf_tri.input_checks import sagitta_ratio
+    coarse = plate("FNMC", 0.4, 0.3, 0.002, nm=2, reference=cylindrical_panel(0.5))
+    fine = plate("FNMC", 0.4, 0.3, 0.002, nm=8, reference=cylindrical_panel(0.5))
+    flat = plate("FNMC", 0.4, 0.3, 0.002, nm=2)
+    x = [sagitta_ratio(MeshKernels(m, STEEL, backend="numpy")) for m in (coarse, fine, flat)]
+    assert x[0] > 1.0 and 0 < x[1] < x[0] / 10 and x[2] == 0.0        # the sagitta falls as a^2: 4x finer, 16x less
+    mbs = exu.SystemContainer().AddSystem()
+    with pytest.warns(LockingWarning, match=r"FNMC on a curved shell this coarse: sagitta / thickness = 1\.\d+ .*"
+                                         r"measured 0\.39 of the reference at this coarseness \(pinched cylinder 4x4.*FNMC-AS") as record:
+        add_plate(mbs, coarse, STEEL)
+    assert len(record) == 1
+    with pytest.warns(LockingWarning, match=r"FNMC-AS with its assumed strains on a curved shell.*measured 0\.56"):
+        add_plate(mbs, plate("FNMC-AS", 0.4, 0.3, 0.002, nm=2, reference=cylindrical_panel(0.5)), STEEL)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        add_plate(mbs, fine, STEEL)
+        add_plate(mbs, flat, STEEL)
+        add_plate(mbs, coarse, STEEL, locking_warning=False)
+
+
 def test_plain_svk_with_poisson_warns_and_the_corrected_law_does_not():
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 1.0, 1.0, 0.05, nm=1)
