@@ -226,6 +226,10 @@ MUTANTS = [
              "            fitted = np.einsum(\"pm,pm->p\", _monomials(mp.points, degree), coef[0 * inv])")],
            "assumed-strain output: every point takes the first element's membrane fit",
            ["tests/test_assumed_strain.py"]),
+    Mutant("ic-sagitta-straight-plane", P + "input_checks.py",
+           [("    v = mesh.positions(mesh.q0)[mesh.connectivity[:, :3]]\n", "    v = mesh.corner_vertices()\n")],
+           "curved-shell warning measures the sagitta from the flat parameter plane, not the element's corners",
+           ["tests/test_bad_inputs.py"]),
     # ------------------------------------------------------------------ Exudyn bridge
     Mutant("bridge-jacobian-ignores-factor", P + "exudyn_bridge.py",
            [("        J = K * fODE2\n", "        J = K\n")],
