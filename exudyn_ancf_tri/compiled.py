@@ -85,7 +85,8 @@ def _njit(**options):
     (never called then: the public functions check :func:`available` first)."""
     if numba is None:
         return lambda f: f
-    return numba.njit(cache=True, fastmath=False, **options)
+    options.setdefault("fastmath", False)
+    return numba.njit(cache=True, **options)
 
 
 # ------------------------------------------------------------------ per element (compiled)

@@ -31,13 +31,13 @@ from .compiled import _njit, _scatter_element, prange
 numba = compiled.numba
 
 
-@_njit()
-def _element_assumed(e, u, dofs, GT, F0, M, cv, cs, X, dV, C, x, Fk, Ev, Es, St, fe):
+@_njit(fastmath={"reassoc", "contract"})
+def _element_assumed(e, u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, x, Fk, Ev, Es, St, fe):
     """Element e: force fe (3, A) (overwritten); returns (points of the rule with det F <= 0 or
     non-finite, the first such point, its det F, the element's strain energy [J]).
-    GT (E, K, 3, A): G transposed; F0 (E, K, 3, 3); M (E, 6, Q, K); cross terms: target cv (nc,),
-    source cs (nc,), X (E, nc, Q, K). Work buffers: x (A, 3), Fk (K, 3, 3), Ev (K, 6), Es (Q, 6),
-    St (K, 6)."""
+    GT (E, K, 3, A): G transposed; F0 (E, K, 3, 3); element e's maps M[mi[e]] (M: (U, 6, Q, K), the
+    distinct maps of the mesh); cross terms: target cv (nc,), source cs (nc,), X[mi[e]] (X: (U, nc, Q, K)). Work buffers: x (A, 3), Fk (K, 3, 3), Ev (6, K), Es (Q, 6),
+    St (6, K) (component first: the map rows M[v, q] run over k)."""
     nK, nA = GT.shape[1], GT.shape[3]
     nQ = M.shape[2]
     for a in range(nA):
@@ -81,33 +81,33 @@ def _element_assumed(e, u, dofs, GT, F0, M, cv, cs, X, dV, C, x, Fk, Ev, Es, St,
         r20 = R[0, 2] * h00 + R[1, 2] * h10 + R[2, 2] * h20
         r21 = R[0, 2] * h01 + R[1, 2] * h11 + R[2, 2] * h21
         r22 = R[0, 2] * h02 + R[1, 2] * h12 + R[2, 2] * h22
-        Ev[k, 0] = r00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20)
-        Ev[k, 1] = r11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21)
-        Ev[k, 2] = r22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22)
-        Ev[k, 3] = r12 + r21 + (h01 * h02 + h11 * h12 + h21 * h22)
-        Ev[k, 4] = r02 + r20 + (h00 * h02 + h10 * h12 + h20 * h22)
-        Ev[k, 5] = r01 + r10 + (h00 * h01 + h10 * h11 + h20 * h21)
+        Ev[0, k] = r00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20)
+        Ev[1, k] = r11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21)
+        Ev[2, k] = r22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22)
+        Ev[3, k] = r12 + r21 + (h01 * h02 + h11 * h12 + h21 * h22)
+        Ev[4, k] = r02 + r20 + (h00 * h02 + h10 * h12 + h20 * h22)
+        Ev[5, k] = r01 + r10 + (h00 * h01 + h10 * h11 + h20 * h21)
     # E* = M E (+ cross terms), S* = dV C E*, energy
-    Me = M[e]
+    Me = M[mi[e]]
     energy = 0.0
     for q in range(nQ):
         for v in range(6):
             row = Me[v, q]
             acc = 0.0
             for k in range(nK):
-                acc += row[k] * Ev[k, v]
+                acc += row[k] * Ev[v, k]
             Es[q, v] = acc
     for c in range(cv.shape[0]):
-        Xc = X[e, c]
+        Xc = X[mi[e], c]
         t, s = cv[c], cs[c]
         for q in range(nQ):
             acc = 0.0
             for k in range(nK):
-                acc += Xc[q, k] * Ev[k, s]
+                acc += Xc[q, k] * Ev[s, k]
             Es[q, t] += acc
     for k in range(nK):
         for v in range(6):
-            St[k, v] = 0.0
+            St[v, k] = 0.0
     for q in range(nQ):
         w = dV[e, q]
         e0, e1, e2, e3, e4, e5 = Es[q, 0], Es[q, 1], Es[q, 2], Es[q, 3], Es[q, 4], Es[q, 5]
@@ -116,20 +116,20 @@ def _element_assumed(e, u, dofs, GT, F0, M, cv, cs, X, dV, C, x, Fk, Ev, Es, St,
             energy += 0.5 * Es[q, v] * sv
             row = Me[v, q]
             for k in range(nK):                                # S~ = M^T S*
-                St[k, v] += row[k] * sv
+                St[v, k] += row[k] * sv
         for c in range(cv.shape[0]):
             t, s = cv[c], cs[c]
             st = w * (C[t, 0] * e0 + C[t, 1] * e1 + C[t, 2] * e2 + C[t, 3] * e3 + C[t, 4] * e4 + C[t, 5] * e5)
-            Xq = X[e, c, q]
+            Xq = X[mi[e], c, q]
             for k in range(nK):
-                St[k, s] += Xq[k] * st
+                St[s, k] += Xq[k] * st
     # f_a -= sum_k (F_k S~_k) G_ka
     for i in range(3):
         for a in range(nA):
             fe[i, a] = 0.0
     f0, f1, f2 = fe[0], fe[1], fe[2]
     for k in range(nK):
-        s0, s1, s2, s3, s4, s5 = St[k, 0], St[k, 1], St[k, 2], St[k, 3], St[k, 4], St[k, 5]
+        s0, s1, s2, s3, s4, s5 = St[0, k], St[1, k], St[2, k], St[3, k], St[4, k], St[5, k]
         F = Fk[k]
         p00 = F[0, 0] * s0 + F[0, 1] * s5 + F[0, 2] * s4
         p01 = F[0, 0] * s5 + F[0, 1] * s1 + F[0, 2] * s3
@@ -149,9 +149,9 @@ def _element_assumed(e, u, dofs, GT, F0, M, cv, cs, X, dV, C, x, Fk, Ev, Es, St,
     return nbad, first, det_first, energy
 
 
-@_njit()
-def _element_assumed_tangent(e, GT, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, kg, Ke):
-    """Element e's tangent after :func:`_element_assumed` filled Fk (K, 3, 3) and S~ St (K, 6):
+@_njit(fastmath={"reassoc", "contract"})
+def _element_assumed_tangent(e, GT, mi, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, kg, Ke):
+    """Element e's tangent after :func:`_element_assumed` filled Fk (K, 3, 3) and S~ St (6, K):
     the upper block triangle of Ke (3A, 3A) (rows 3a..3a+2, columns >= 3a; the scatter mirrors it),
     Ke = sum_q B*_q^T (dV_q C) B*_q + (sum_k G_ka . S~_k G_kb) I3, B*_q,v = sum_k M[v, q, k] B_k,v
     (+ cross terms). Work: Bk (K, 6, 3A), Bs, D (6, 3A), kg (A, A)."""
@@ -176,7 +176,7 @@ def _element_assumed_tangent(e, GT, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, kg, 
     for r in range(m):
         for c in range(m):
             Ke[r, c] = 0.0
-    Me = M[e]
+    Me = M[mi[e]]
     for q in range(nQ):
         for v in range(6):                                     # B*_q
             row, b = Me[v, q], Bs[v]
@@ -190,7 +190,7 @@ def _element_assumed_tangent(e, GT, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, kg, 
                         b[c] += w * bk[c]
         for j in range(cv.shape[0]):
             t, s = cv[j], cs[j]
-            Xq, b = X[e, j, q], Bs[t]
+            Xq, b = X[mi[e], j, q], Bs[t]
             for k in range(nK):
                 w = Xq[k]
                 if w != 0.0:
@@ -220,7 +220,7 @@ def _element_assumed_tangent(e, GT, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, kg, 
         for b_ in range(a, nA):
             kg[a, b_] = 0.0
     for k in range(nK):
-        s0, s1, s2, s3, s4, s5 = St[k, 0], St[k, 1], St[k, 2], St[k, 3], St[k, 4], St[k, 5]
+        s0, s1, s2, s3, s4, s5 = St[0, k], St[1, k], St[2, k], St[3, k], St[4, k], St[5, k]
         g = GT[e, k]
         for b_ in range(nA):
             h0, h1, h2 = g[0, b_], g[1, b_], g[2, b_]
@@ -236,7 +236,7 @@ def _element_assumed_tangent(e, GT, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, kg, 
 
 
 @_njit(parallel=True)
-def _pass_assumed_tangent(u, dofs, GT, F0, M, cv, cs, X, dV, C, nchunk, csr_map, force, data, nbad, first,
+def _pass_assumed_tangent(u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, nchunk, csr_map, force, data, nbad, first,
                           det_first, energy, x, Fk, Ev, Es, St, Bk, Bs, D, kg, fe_all, Ke_all):
     """Force and tangent of all elements (nchunk chunks) into fe_all (E, 3, A) and Ke_all (E, 3A, 3A),
     then one serial scatter into force (n,) and the csr data (nnz,) (both overwritten)."""
@@ -244,8 +244,8 @@ def _pass_assumed_tangent(u, dofs, GT, F0, M, cv, cs, X, dV, C, nchunk, csr_map,
     for t in prange(nchunk):
         for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
             nbad[e], first[e], det_first[e], energy[e] = _element_assumed(
-                e, u, dofs, GT, F0, M, cv, cs, X, dV, C, x[t], Fk[t], Ev[t], Es[t], St[t], fe_all[e])
-            _element_assumed_tangent(e, GT, M, cv, cs, X, dV, C, Fk[t], St[t], Bk[t], Bs[t], D[t], kg[t], Ke_all[e])
+                e, u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, x[t], Fk[t], Ev[t], Es[t], St[t], fe_all[e])
+            _element_assumed_tangent(e, GT, mi, M, cv, cs, X, dV, C, Fk[t], St[t], Bk[t], Bs[t], D[t], kg[t], Ke_all[e])
     for i in range(force.shape[0]):
         force[i] = 0.0
     for i in range(data.shape[0]):
@@ -259,7 +259,7 @@ def _pass_assumed_tangent(u, dofs, GT, F0, M, cv, cs, X, dV, C, nchunk, csr_map,
 
 
 @_njit(parallel=True)
-def _pass_assumed(u, dofs, GT, F0, M, cv, cs, X, dV, C, nchunk, force, nbad, first, det_first, energy,
+def _pass_assumed(u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, nchunk, force, nbad, first, det_first, energy,
                   x, Fk, Ev, Es, St, fe_all):
     """All elements in nchunk chunks into fe_all (E, 3, A), then one serial scatter into force (n,)
     (overwritten). Returns (rule points with det F <= 0 or non-finite, strain energy [J])."""
@@ -267,7 +267,7 @@ def _pass_assumed(u, dofs, GT, F0, M, cv, cs, X, dV, C, nchunk, force, nbad, fir
     for t in prange(nchunk):
         for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
             nbad[e], first[e], det_first[e], energy[e] = _element_assumed(
-                e, u, dofs, GT, F0, M, cv, cs, X, dV, C, x[t], Fk[t], Ev[t], Es[t], St[t], fe_all[e])
+                e, u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, x[t], Fk[t], Ev[t], Es[t], St[t], fe_all[e])
     for i in range(force.shape[0]):
         force[i] = 0.0
     bad, total = 0, 0.0
@@ -281,6 +281,18 @@ def _pass_assumed(u, dofs, GT, F0, M, cv, cs, X, dV, C, nchunk, force, nbad, fir
     return bad, total
 
 
+def shared_maps(flat: np.ndarray, digits: int = 13) -> tuple[np.ndarray, np.ndarray]:
+    """Group the rows of ``flat`` (E, m) that agree to ``digits`` significant digits of the
+    largest entry: (index (E,) int64 of each row's group, the first row (U,) of every group).
+    A group's members differ from its first row by less than 10^-digits of that scale."""
+    scale = float(np.abs(flat).max()) if flat.size else 0.0
+    if scale == 0.0 or flat.shape[0] < 2:
+        return np.zeros(flat.shape[0], np.int64), np.zeros(min(flat.shape[0], 1), np.int64)
+    keys = np.round(flat / scale, digits)
+    _, first, index = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    return np.ascontiguousarray(index.reshape(-1), dtype=np.int64), first
+
+
 class _AssumedPlan:
     """The arrays of one AssumedStrainKernels in the kernel's layout, and work buffers."""
 
@@ -290,18 +302,22 @@ class _AssumedPlan:
         self.dofs = np.ascontiguousarray(kern.dofs, dtype=np.int64)
         self.GT = np.ascontiguousarray(kern._Gall.transpose(0, 1, 3, 2), dtype=float)      # (E, K, 3, A)
         self.F0 = np.ascontiguousarray(kern._F0all, dtype=float)                          # (E, K, 3, 3)
-        self.M = np.ascontiguousarray(kern.M.transpose(1, 0, 2, 3), dtype=float)          # (E, 6, Q, K)
+        M = kern.M.transpose(1, 0, 2, 3)                                                # (E, 6, Q, K)
         nE, nQ, nK = kern.nE, kern.M.shape[2], kern.M.shape[3]
         cross = list(kern._cross)
         self.cv = np.array([c[0] for c in cross], np.int64)
         self.cs = np.array([c[1] for c in cross], np.int64)
-        self.X = (np.ascontiguousarray(np.stack([c[2] for c in cross], axis=1), dtype=float) if cross
-                  else np.zeros((nE, 0, nQ, nK)))
+        X = np.stack([c[2] for c in cross], axis=1) if cross else np.zeros((nE, 0, nQ, nK))
+        # the maps of congruent elements (a flat mesh of one pattern: all of them) are equal:
+        # keep each once, so that they stay in cache (34 kB an element for FNMC's 6 x 24 x 30)
+        self.mi, first = shared_maps(np.concatenate([M.reshape(nE, -1), X.reshape(nE, -1)], axis=1))
+        self.M = np.ascontiguousarray(M[first], dtype=float)                             # (U, 6, Q, K)
+        self.X = np.ascontiguousarray(X[first], dtype=float)                             # (U, nc, Q, K)
         self.dV = np.ascontiguousarray(kern.dV, dtype=float)
         self.n, self.nE, self.nA, self.nQ = kern.n, nE, kern.nA, nQ
         T = self.slots = compiled._CHUNKS_PER_THREAD * numba.config.NUMBA_NUM_THREADS
-        self.work = (np.empty((T, kern.nA, 3)), np.empty((T, nK, 3, 3)), np.empty((T, nK, 6)),
-                     np.empty((T, nQ, 6)), np.empty((T, nK, 6)))
+        self.work = (np.empty((T, kern.nA, 3)), np.empty((T, nK, 3, 3)), np.empty((T, 6, nK)),
+                     np.empty((T, nQ, 6)), np.empty((T, 6, nK)))
         self.fe_all = np.empty((nE, 3, kern.nA))
         self.nbad = np.zeros(nE, np.int64)
         self.first = np.zeros(nE, np.int64)
@@ -322,7 +338,7 @@ class _AssumedPlan:
         if one:
             numba.set_num_threads(1)
         try:
-            nbad, energy = _pass_assumed(u, self.dofs, self.GT, self.F0, self.M, self.cv, self.cs, self.X, self.dV,
+            nbad, energy = _pass_assumed(u, self.dofs, self.GT, self.F0, self.mi, self.M, self.cv, self.cs, self.X, self.dV,
                                          self.C, nchunk, force, self.nbad, self.first, self.det, self.energy_e,
                                          *self.work, self.fe_all)
         finally:
@@ -353,7 +369,7 @@ class _AssumedPlan:
         self.last_u[0] = np.nan
         previous = numba.set_parallel_chunksize(1)
         try:
-            nbad, energy = _pass_assumed_tangent(u, self.dofs, self.GT, self.F0, self.M, self.cv, self.cs, self.X,
+            nbad, energy = _pass_assumed_tangent(u, self.dofs, self.GT, self.F0, self.mi, self.M, self.cv, self.cs, self.X,
                                                  self.dV, self.C, nchunk, self.csr_map, force, data, self.nbad,
                                                  self.first, self.det, self.energy_e, *self.work,
                                                  *self.tangent_work, self.fe_all, self.Ke_all)

@@ -307,6 +307,33 @@ def test_compiled_force_and_energy_equal_the_numpy_path(element, remedy):
     assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS      # the small-mesh rule restored them
 
 
+def test_compiled_pass_keeps_the_maps_of_congruent_elements_once():
+    """On a flat plate of one pattern every element has the same assumed-strain maps: the compiled
+    plan keeps them once (34 kB an element for FNMC), and force, energy and tangent still equal the
+    numpy path to 1e-12; on the curved panel the maps differ and are kept apart (the curved-mesh
+    tests above compare each with numpy). shared_maps groups rows equal to 13 digits only."""
+    pytest.importorskip("numba")
+    from exudyn_ancf_tri import plate
+    from exudyn_ancf_tri.compiled_assumed import plan, shared_maps
+    rows = np.array([[1.0, 2.0], [1.0 + 1e-15, 2.0], [1.0, 2.0 + 1e-9], [1.0, 2.0]])
+    index, first = shared_maps(rows)
+    assert index[0] == index[1] == index[3] != index[2] and len(first) == 2
+    np.testing.assert_array_equal(rows[first[index]][[0, 1, 3]], rows[[0, 0, 0]])
+    mesh = plate("FNMC", 1.0, 1.0, 0.1, nm=2, pattern="symmetric")
+    fast = AssumedStrainKernels(mesh, MAT, remedy="ansz-ams1")
+    ref = AssumedStrainKernels(mesh, MAT, remedy="ansz-ams1", backend="numpy")
+    u = 1e-3 * np.random.default_rng(14).standard_normal(fast.n)
+    Q, K = ref.force_and_tangent(u=u)
+    Qc, Kc = fast.force_and_tangent(u=u)
+    assert plan(fast).M.shape[0] == 1 < fast.nE
+    np.testing.assert_allclose(fast.elastic_force(u=u), Q, rtol=0, atol=1e-12 * np.abs(Q).max())
+    np.testing.assert_allclose(Qc, Q, rtol=0, atol=1e-12 * np.abs(Q).max())
+    np.testing.assert_allclose(Kc.data, K.data, rtol=0, atol=1e-12 * np.abs(K.data).max())
+    assert fast.strain_energy(u=u) == pytest.approx(ref.strain_energy(u=u), rel=1e-12)
+    curved = AssumedStrainKernels(_curved("FNMC", nm=2), MAT, remedy="ansz-ams1")
+    assert plan(curved).M.shape[0] > 1
+
+
 def test_compiled_force_names_an_inverted_element_as_numpy_does():
     pytest.importorskip("numba")
     mesh = _curved("FNMC")

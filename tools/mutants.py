@@ -191,7 +191,7 @@ MUTANTS = [
            env=(("NUMBA_NUM_THREADS", "2"), ("OMP_NUM_THREADS", "2"))),   # with 1 thread the rule never applies
     # ------------------------------------------------------------------ compiled assumed strains
     Mutant("cas-cross-source", P + "compiled_assumed.py",
-           [("                St[k, s] += Xq[k] * st", "                St[k, t] += Xq[k] * st")],
+           [("                St[s, k] += Xq[k] * st", "                St[t, k] += Xq[k] * st")],
            "compiled assumed strain: cross terms' stress sent back to the target component",
            ["tests/test_assumed_strain.py"]),
     Mutant("cas-energy-component", P + "compiled_assumed.py",
@@ -203,6 +203,12 @@ MUTANTS = [
              "    nK, nA = M.shape[2], GT.shape[3]\n    nQ = M.shape[2]\n    for a in range(nA):\n")],
            "compiled assumed strain: only the rule's points, the tying points dropped",
            ["tests/test_assumed_strain.py"]),
+    Mutant("cas-first-map-for-all", P + "compiled_assumed.py",
+           [("    Me = M[mi[e]]\n    energy = 0.0\n", "    Me = M[0]\n    energy = 0.0\n")],
+           "compiled assumed strain: every element takes the first element's maps", ["tests/test_assumed_strain.py"]),
+    Mutant("cas-shared-maps-coarse", P + "compiled_assumed.py",
+           [("def shared_maps(flat: np.ndarray, digits: int = 13)", "def shared_maps(flat: np.ndarray, digits: int = 3)")],
+           "compiled assumed strain: maps that differ in the 4th digit are shared", ["tests/test_assumed_strain.py"]),
     Mutant("cas-tangent-geometric-sign", P + "compiled_assumed.py",
            [("                Ke[3 * a + i, 3 * b_ + i] += kg[a, b_]", "                Ke[3 * a + i, 3 * b_ + i] -= kg[a, b_]")],
            "compiled assumed-strain tangent: geometric part with the wrong sign", ["tests/test_assumed_strain.py"]),
