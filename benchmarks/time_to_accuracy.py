@@ -10,13 +10,15 @@ The native plate runs at its fastest setting, ``useReducedOrderIntegration=1`` (
 headline), and with full 5 x 5 integration (reported beside it: the two settings do not
 give the same error). Error: normalized RMS of the vertical-displacement history of B
 against our finest FNMC (N_m = 14, from validation/results/convergence, shown converged
-by its mesh sequence); the native plate also against its own finest mesh.
+by its mesh sequence); the native plate also against its own finest mesh. Ours: the paper's
+elements, RECT, and the assumed-strain variants FNMC-AS, TN1Q-AS, SNQ-AS (``strain="ansz-ams1"``,
+validation/REPORT.md Sec. 13), each a registered element a user picks by name.
 
 Every case runs in a child process of its own, one at a time, both codes on one thread
 (Exudyn's default parallel.numberOfThreads = 1; NUMBA_NUM_THREADS=1 for our compiled
 kernels, whose first call (numba's cache load) is made before the timed solve and reported
 apart). Wall = SolveDynamic only; building the model is reported apart. The headline cases
-(native reduced, FNMC) run ``--repeat`` times in interleaved order (the machine may be
+(native reduced, FNMC, FNMC-AS) run ``--repeat`` times in interleaved order (the machine may be
 shared) and count with their fastest run; the load average is recorded around every case.
 Writes the "time_to_accuracy" section of benchmarks/RESULTS.md,
 benchmarks/time_to_accuracy.json and benchmarks/time_to_accuracy.png.
@@ -46,10 +48,17 @@ REFERENCE = ROOT / "validation" / "results" / "convergence" / "cases" / "FNMC-nm
 NATIVE = "ObjectANCFThinPlate (C++)"
 #: native plate: n x n elements per setting; ours: N_m (RECT: n x n)
 PEER = {"reduced": [4, 8, 12, 14, 16], "full": [4, 8, 10, 12]}
-OURS = {"FNMC": [2, 3, 4, 5, 6], "TN2": [2, 4, 6], "TN1": [2, 4, 6], "SNQ": [2, 4, 6], "TNL": [4, 8, 12],
-        "RECT": [4, 8, 12]}
-HEADLINE = ("peer-reduced", "FNMC")          # repeated, interleaved
-QUICK_PEER, QUICK_OURS = {"reduced": [8, 12]}, {"FNMC": [3, 4]}
+OURS = {"FNMC": [2, 3, 4, 5, 6], "FNMC-AS": [1, 2, 3, 4, 6], "TN2": [2, 4, 6], "TN1": [2, 4, 6],
+        "TN1Q-AS": [2, 3, 4], "SNQ": [2, 4, 6], "SNQ-AS": [2, 3, 4], "TNL": [4, 8, 12], "RECT": [4, 8, 12]}
+HEADLINE = ("peer-reduced", "FNMC", "FNMC-AS")          # repeated, interleaved
+QUICK_PEER, QUICK_OURS = {"reduced": [8, 12]}, {"FNMC": [3, 4], "FNMC-AS": [2]}
+#: fine runs of other elements, to say how far the reference itself may be from the converged history
+CROSS_CHECKS = ("SNQ-nm14", "TN2-nm14", "RECT-nm14")
+#: the second reference: FNMC-AS on N_m = 12 (and 8, its own convergence check), made once by this
+#: script (``--make-reference``, about 3 min) and kept here; every plain element's sequence of
+#: validation/results/convergence approaches it (the report prints how)
+REFERENCE_AS = ROOT / "benchmarks" / "time_to_accuracy-reference.json"
+REFERENCE_AS_MESHES = (8, 12)
 TARGET = 0.01
 
 
@@ -94,10 +103,17 @@ def run_case(case: dict) -> dict:
         out = dict(t=hist[:, 0], zB=hist[:, 3], wall=wall, build=build, first_call=first_call,
                    coordinates=mesh.n_coordinates, elements=mesh.n_elements, settings=settings_summary(s),
                    force_s=body.times.force, force_calls=body.times.n_force, jacobian_s=body.times.jacobian,
-                   backend=body.kernels.backend + (" (compiled)" if body.kernels._use_compiled() else " (numpy)"),
+                   backend=backend_label(body.kernels),
                    **solver_stats(mbs))
     out["load"] = [load0, os.getloadavg()[0]]
     return out
+
+
+def backend_label(kern) -> str:
+    """Which path computed the force: the assumed-strain kernels (-AS variants) have their own."""
+    if hasattr(kern, "_compiled_force"):
+        return "assumed strain, " + ("compiled" if kern._compiled_force() else "numpy")
+    return kern.backend + (" (compiled)" if kern._use_compiled() else " (numpy)")
 
 
 def code_state() -> str:
@@ -135,6 +151,24 @@ def wall_at(error_target, rows):
             return float(np.exp(np.log(w1) + a * (np.log(w2) - np.log(w1))))
     below = [w for e, w in pts if e <= error_target]
     return min(below) if below else None
+
+
+def make_reference_as(path=REFERENCE_AS) -> dict:
+    """Run FNMC-AS on REFERENCE_AS_MESHES (one child each) and write their z_B histories (finest
+    last) with the code state; written whole at the end (never half)."""
+    from exudyn_ancf_tri.results import write_json
+    runs = {}
+    for n in REFERENCE_AS_MESHES:
+        r = run_child(dict(code="ours", element="FNMC-AS", n=n, T=1.0, reltol=None, correction=False))
+        runs[n] = r
+        print(f"reference FNMC-AS N_m = {n}: {r['coordinates']} coordinates, {r['wall']:.1f} s", flush=True)
+    finest, coarser = runs[REFERENCE_AS_MESHES[-1]], runs[REFERENCE_AS_MESHES[0]]
+    data = dict(element="FNMC-AS", nm=REFERENCE_AS_MESHES[-1], t=finest["t"], zB=finest["zB"],
+                coarser=dict(nm=REFERENCE_AS_MESHES[0], zB=coarser["zB"]),
+                self_check=nrms(np.asarray(coarser["zB"]), np.asarray(finest["zB"])),
+                coordinates=finest["coordinates"], settings=finest["settings"], code=code_state())
+    write_json(path, data, indent=None)
+    return data
 
 
 def code_name(case: dict) -> str:
@@ -186,13 +220,14 @@ def study(peer: dict, ours: dict, T: float, repeat: int, reltol=None, correction
     return list(runs.values())
 
 
-def summarize(runs: list, ref_z) -> dict:
+def summarize(runs: list, ref_z, ref_as=None) -> dict:
     rows = []
     for r in runs:
         c = r["case"]
+        extra = {} if ref_as is None else dict(error_as=nrms(np.asarray(r["zB"]), ref_as))
         rows.append(dict(code=code_name(c), group=group(c), n=c["n"],
                          mesh=f"{c['n']}x{c['n']}" + ("" if c["code"] == "peer" or c["element"] == "RECT" else " macro"),
-                         error=nrms(np.asarray(r["zB"]), ref_z), z=np.asarray(r["zB"]),
+                         error=nrms(np.asarray(r["zB"]), ref_z), z=np.asarray(r["zB"]), **extra,
                          **{k: v for k, v in r.items() if k not in ("t", "zB", "case")}))
     for g in {r["group"] for r in rows if r["group"].startswith("peer")}:
         own = sorted((r for r in rows if r["group"] == g), key=lambda r: r["n"])
@@ -204,13 +239,15 @@ def summarize(runs: list, ref_z) -> dict:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--end-time", type=float, default=1.0)
-    ap.add_argument("--repeat", type=int, default=2, help="runs of each headline case (native reduced, FNMC)")
+    ap.add_argument("--repeat", type=int, default=2, help="runs of each headline case (native reduced, FNMC, FNMC-AS)")
     ap.add_argument("--variants", nargs="*", default=["residual:1e-5", "residual:1e-4", "correction:1e-8"],
                     help="also run the headline cases with these Newton tests for both codes: residual:RELTOL "
                          "(Exudyn's residual test) or correction:TOL (residualMode 1, RMS correction per "
                          "coordinate, the policy default_settings is moving to); none: skip")
     ap.add_argument("--quick", action="store_true", help="two meshes per headline code, 0.2 s (files *-quick.*, no RESULTS.md)")
     ap.add_argument("--report-only", action="store_true", help="rewrite the section from time_to_accuracy.json")
+    ap.add_argument("--make-reference", action="store_true",
+                    help=f"(re)make {REFERENCE_AS.name}, the FNMC-AS N_m = 12 history (about 3 min), and stop")
     ap.add_argument("--case", default=None, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     from exudyn_ancf_tri.results import read_json, write_json
@@ -223,22 +260,49 @@ def main(argv=None):
     if not REFERENCE.exists():
         raise SystemExit(f"missing {REFERENCE}: run python validation/convergence.py first")
     ref_z = np.asarray(read_json(REFERENCE)["B"])[:, 2]
+    if a.make_reference:
+        make_reference_as()
+        return None
+    if REFERENCE_AS.exists() or not a.quick:           # --quick does not make it (3 min)
+        ref_as_data = read_json(REFERENCE_AS) if REFERENCE_AS.exists() else make_reference_as()
+        ref_as = np.asarray(ref_as_data["zB"])
+    else:
+        ref_as_data, ref_as = None, None
     T = 0.2 if a.quick else a.end_time
     peer, ours, repeat = (QUICK_PEER, QUICK_OURS, 1) if a.quick else (PEER, OURS, a.repeat)
     from kernels import machine_details          # benchmarks/kernels.py: CPU model, clock, vector extensions
     t0 = time.perf_counter()
     load = [os.getloadavg()[0]]
-    rows = summarize(study(peer, ours, T, repeat), ref_z)
+    rows = summarize(study(peer, ours, T, repeat), ref_z, ref_as)
     variants = {}
     for spec in ([] if a.quick else a.variants):
         kind, tol = spec.split(":")
         label = (f"Newton's residual test with relative tolerance {float(tol):g}" if kind == "residual" else
                  f"Newton's correction test (residualMode 1, RMS correction per coordinate <= {float(tol):g} m)")
         variants[label] = summarize(study(peer, ours, T, 1, reltol=float(tol), correction=kind == "correction",
-                                          headline_only=True), ref_z)
+                                          headline_only=True), ref_z, ref_as)
     load.append(os.getloadavg()[0])
     strip = lambda rr: [{k: v for k, v in r.items() if k != "z"} for r in rr]     # noqa: E731
-    data = dict(rows=strip(rows), variants={k: strip(v) for k, v in variants.items()}, end_time=T, code=code_state(), quick=a.quick, repeat=repeat, machine=machine_details(),
+    cross = {}
+    for name_ in CROSS_CHECKS:
+        path = REFERENCE.parent / f"{name_}-h1.0e-03.json"
+        if path.exists():
+            cross[name_] = nrms(np.asarray(read_json(path)["B"])[:, 2], ref_z)
+    toward, shapes = {}, []                      # plain sequences against the FNMC-AS reference
+    for el in ("FNMC", "SNQ", "TN2") if ref_as is not None else ():
+        for n_ in (4, 8, 14):
+            path = REFERENCE.parent / f"{el}-nm{n_:02d}-h1.0e-03.json"
+            if path.exists():
+                z_ = np.asarray(read_json(path)["B"])[:, 2]
+                toward.setdefault(el, {})[n_] = nrms(z_, ref_as)
+                shapes.append(z_[:len(ref_as)] - ref_as[:len(z_)])
+    # do they differ from it in the same way? (smallest correlation of the difference histories)
+    same_shape = (min(float(a @ b / np.linalg.norm(a) / np.linalg.norm(b)) for a in shapes for b in shapes)
+                  if shapes else None)
+    data = dict(rows=strip(rows), cross_checks=cross, toward_as=toward, same_shape=same_shape,
+                reference_as=None if ref_as is None else dict(
+                    element=ref_as_data["element"], nm=ref_as_data["nm"], coarser_nm=ref_as_data["coarser"]["nm"],
+                    self_check=ref_as_data["self_check"], vs_reference=nrms(ref_as, ref_z), code=ref_as_data.get("code")), variants={k: strip(v) for k, v in variants.items()}, end_time=T, code=code_state(), quick=a.quick, repeat=repeat, machine=machine_details(),
                 load=load, study_s=time.perf_counter() - t0,
                 settings=next(r["settings"] for r in rows if r["group"] == "FNMC"))
     write_json(ROOT / "benchmarks" / f"{name}.json", data, indent=1)
@@ -246,9 +310,12 @@ def main(argv=None):
 
 
 # ---------------------------------------------------------------- report
-def reach_table(rows: list) -> dict:
+def reach_table(rows: list, error: str = "error") -> dict:
+    """Time to TARGET per code group, with the error column ``error`` ("error": against FNMC N_m = 14,
+    "error_as": against the FNMC-AS reference)."""
     groups = list(dict.fromkeys(r["group"] for r in rows))
-    return {g: wall_at(TARGET, [r for r in rows if r["group"] == g]) for g in groups}
+    return {g: wall_at(TARGET, [dict(error=r[error], wall=r["wall"]) for r in rows if r["group"] == g and error in r])
+            for g in groups}
 
 
 def fmt_s(w) -> str:
@@ -261,6 +328,9 @@ def report(data: dict, write: bool = True) -> list:
     variants = data.get("variants") or {}
     names = {r["group"]: r["code"] for r in rows}
     reach = reach_table(rows)
+    reach_as = reach_table(rows, "error_as") if any("error_as" in r for r in rows) else {}
+    native_as = reach_as.get("peer-reduced")
+    ras = data.get("reference_as")
     native = reach.get("peer-reduced")
     native_full = reach.get("peer-full")
     own = {g: wall_at(TARGET, [dict(error=r["error_vs_own_finest"], wall=r["wall"]) for r in rows
@@ -290,8 +360,9 @@ def report(data: dict, write: bool = True) -> list:
 
     def table(rr):
         out = ["| code | mesh | coordinates | wall [s] (runs) | build [s] | Newton it./step | jacobians | "
-               "Exudyn solve / factorization / RHS [s] | error against FNMC N_m = 14 | native: against its own finest |",
-               "|---|---|---|---|---|---|---|---|---|---|"]
+               "Exudyn solve / factorization / RHS [s] | error against FNMC N_m = 14 | against FNMC-AS N_m = 12 | "
+               "native: against its own finest |",
+               "|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in rr:
             tm = r["timers"]
             steps = round(T / 1e-3)
@@ -299,6 +370,7 @@ def report(data: dict, write: bool = True) -> list:
                        + ", ".join(f"{w:.2f}" for w in r["walls"]) + f") | {r['build']:.2f} | "
                        f"{r['newton_iterations'] / steps:.2f} | {r['jacobians']} | {tm['newtonIncrement']:.2f} / "
                        f"{tm['factorization']:.2f} / {tm['ODE2RHS']:.2f} | {r['error']:.2e} | "
+                       + (f"{r['error_as']:.2e}" if "error_as" in r else "") + " | "
                        + (f"{r['error_vs_own_finest']:.2e}" if "error_vs_own_finest" in r else "") + " |")
         return out
 
@@ -309,7 +381,7 @@ def report(data: dict, write: bool = True) -> list:
              f"Machine: {data['machine']} (this process; every case ran in a child with NUMBA_NUM_THREADS=1); "
              f"exudyn 1.13.6; code: {data.get('code', '?')}. Load average (1 min) {data['load'][0]:.1f} at the start, "
              f"{data['load'][1]:.1f} at the end, {min(loads):.1f} ... {max(loads):.1f} around the cases: the "
-             f"machine is shared with other jobs, so the headline cases (native reduced, FNMC) ran {data['repeat']} "
+             f"machine is shared with other jobs, so the headline cases (native reduced, FNMC, FNMC-AS) ran {data['repeat']} "
              "times in interleaved order and count with their fastest run (all runs listed); the study took "
              f"{data['study_s'] / 60:.0f} min.",
              "",
@@ -320,18 +392,45 @@ def report(data: dict, write: bool = True) -> list:
              "our FNMC N_m = 14 (1568 triangles). **Native plate at its fastest setting, "
              "`CreateANCFThinPlateElements(mbs, useReducedOrderIntegration=1)`**, and with full 5 x 5 integration "
              "(`=0`, the setting this study used before) for comparison; both pinned at A1, A2 by CoordinateConstraints.",
-             "", "**Time to 1 % error** (log-log interpolation between meshes; - : not reached on these meshes):", "",
-             "| code | time to 1 % | native reduced / this |", "|---|---|---|"]
-    lines += [f"| {names[g]} | {fmt_s(w)} | " + (f"{native / w:.2f}" if native and w else "-") + " |"
+             "", "**Time to 1 % error** (log-log interpolation between meshes; - : not reached on these meshes), "
+             "against the issue's reference (FNMC N_m = 14) and against the converged FNMC-AS N_m = 12 (below):", "",
+             "| code | time to 1 %, against FNMC N_m = 14 | native reduced / this | time to 1 %, against FNMC-AS N_m = 12 "
+             "| native reduced / this |", "|---|---|---|---|---|"]
+    lines += [f"| {names[g]} | {fmt_s(w)} | " + (f"{native / w:.2f}" if native and w else "-") + " | "
+              + fmt_s(reach_as.get(g)) + " | "
+              + (f"{native_as / reach_as[g]:.2f}" if native_as and reach_as.get(g) else "-") + " |"
               for g, w in reach.items()]
     lines += ["", f"Native plate against its own finest mesh instead of our reference: reduced {fmt_s(own.get('peer-reduced'))}, "
               f"full {fmt_s(own.get('peer-full'))}.", ""]
     if best[0] is not None and native:
         verdict = "met" if native / best[0] >= 5 else "not met"
+        plain = ours.get("FNMC")
         lines.append(f"**Fastest of ours: {names[best[1]]}, {best[0]:.1f} s against the native plate's {native:.1f} s "
                      f"(reduced integration): {native / best[0]:.1f}x sooner; the 5x goal is {verdict}.** Against full "
                      f"integration ({fmt_s(native_full)}): "
-                     + (f"{native_full / best[0]:.1f}x." if native_full else "-"))
+                     + (f"{native_full / best[0]:.1f}x." if native_full else "-")
+                     + (f" The paper's FNMC alone: {plain:.1f} s, {native / plain:.1f}x." if plain else ""))
+    best_as = min(((w, g) for g, w in reach_as.items() if w is not None and not g.startswith("peer")), default=None)
+    if best_as and native_as:
+        lines.append("")
+        lines.append(f"Against the FNMC-AS reference: fastest of ours {names[best_as[1]]}, {best_as[0]:.1f} s, native "
+                     f"reduced {native_as:.1f} s: {native_as / best_as[0]:.1f}x"
+                     + (f"; the paper's FNMC {reach_as['FNMC']:.1f} s ({native_as / reach_as['FNMC']:.1f}x)."
+                        if reach_as.get("FNMC") else "; the paper's FNMC does not reach 1 % of it on these meshes."))
+    if ras:
+        tw = data.get("toward_as") or {}
+        lines += ["", f"**The second reference.** FNMC-AS (`strain=\"ansz-ams1\"`) on N_m = {ras['nm']} differs from "
+                  f"its own N_m = {ras['coarser_nm']} run by {ras['self_check']:.1e} and from the issue's reference "
+                  f"(plain FNMC N_m = 14) by {ras['vs_reference']:.1e}. Every plain element's sequence approaches it "
+                  "(validation/results/convergence): "
+                  + "; ".join(f"{el} " + ", ".join(f"N_m = {n}: {e:.1e}" for n, e in sorted(v.items(), key=lambda x: int(x[0])))
+                              for el, v in tw.items())
+                  + (f"; their differences from it have one shape (correlation >= {data['same_shape']:.2f} between "
+                     "any two of these runs)" if data.get("same_shape") is not None else "")
+                  + ", and plain FNMC N_m = 14 and SNQ N_m = 14 agree with each other: the plain elements converge "
+                  "slowly (about 1 / N_m) to the same history from the same side, so the issue's reference is itself "
+                  f"some {ras['vs_reference']:.0e} away from the converged answer, and a code that converges to it "
+                  "shows that much error against the issue's reference however fine its mesh."]
     lines += ["", "All cases:", ""] + table(rows)
     for reltol, variant in variants.items():
         vr = reach_table(variant)
@@ -340,9 +439,9 @@ def report(data: dict, write: bool = True) -> list:
                   f"(one run each, after the main table, load {min(vl):.1f} ... {max(vl):.1f}: compare its times with "
                   "each other, not with the main table's; the error column shows what the looser tolerance costs):",
                   ""] + table(variant)
-        lines += ["", "Time to 1 % with it: " + "; ".join(f"{names[g]}: {fmt_s(w)}" for g, w in vr.items())
-                  + ("" if not (vr.get("peer-reduced") and vr.get("FNMC")) else
-                     f"; native reduced / FNMC = {vr['peer-reduced'] / vr['FNMC']:.2f}.")]
+        lines += ["", "Time to 1 % with it (against FNMC N_m = 14): " + "; ".join(f"{names[g]}: {fmt_s(w)}" for g, w in vr.items()) + "; "
+                  + "; ".join(f"native reduced / {names[g]} = {vr['peer-reduced'] / w:.2f}" for g, w in vr.items()
+                              if not g.startswith("peer") and w and vr.get("peer-reduced")) + "."]
     same_mesh = [(r["n"], r["error"], f["error"]) for r in rows if r["group"] == "peer-reduced"
                  for f in rows if f["group"] == "peer-full" and f["n"] == r["n"]]
     finest = max((r for r in rows if r["group"].startswith("peer")), key=lambda r: (r["coordinates"], r["group"]))
@@ -353,8 +452,12 @@ def report(data: dict, write: bool = True) -> list:
               "integration changes the native plate's accuracy: history error reduced / full on the same mesh "
               + ", ".join(f"{n}x{n}: {e_r:.2e} / {e_f:.2e}" for n, e_r, e_f in same_mesh)
               + ". Its time to 1 % is therefore counted on its own meshes, as above. Our FNMC reference is converged by its own sequence "
-              "(validation/REPORT.md, Sec. 3: 1.0e-3 at 1152 triangles against 1568).",
-              "", "![time to accuracy](time_to_accuracy.png)"]
+              "(validation/REPORT.md, Sec. 3: 1.0e-3 at 1152 triangles against 1568)"
+              + (": the finest runs of other elements differ from it by " + ", ".join(
+                  f"{k.replace('-nm', ' N_m = ')}: {e:.1e}" for k, e in data["cross_checks"].items()) if data.get("cross_checks") else "")
+              + "."]
+    lines += ["",
+              "![time to accuracy](time_to_accuracy.png)"]
     if write:
         from _results import write_section
         write_section("time_to_accuracy", "\n".join(lines))

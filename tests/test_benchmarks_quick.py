@@ -37,6 +37,22 @@ def test_time_to_accuracy_case_and_interpolation():
     assert tta.wall_at(1e-3, rows) is None
     assert tta.interleaved({"a": [1, 2, 3], "b": [4]}) == [1, 4, 2, 3]
     assert tta.nrms(np.array([0.0, 1.0]), np.array([0.0, 1.0])) == 0.0
+    # the second reference's column: each code's time to 1 % from its own error column
+    rows = [dict(group="g", error=2e-2, error_as=2e-2, wall=1.0), dict(group="g", error=5e-3, error_as=3e-2, wall=4.0)]
+    assert tta.reach_table(rows) == {"g": pytest.approx(2.0)}
+    assert tta.reach_table(rows, "error_as") == {"g": None}
+
+
+def test_time_to_accuracy_names_the_assumed_strain_path():
+    """The -AS variants' force comes from the assumed-strain kernels: the case's backend says which
+    path ran (their MeshKernels-level backend attribute is the plain part's "numpy")."""
+    pytest.importorskip("numba")
+    import time_to_accuracy as tta
+    from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
+    kern = MeshKernels(plate("FNMC-AS", 1.0, 1.0, 0.1, nm=1), SaintVenantKirchhoff(2.1e6, 0.27, 7860))
+    assert tta.backend_label(kern) == "assumed strain, compiled"
+    plain = MeshKernels(plate("FNMC", 1.0, 1.0, 0.1, nm=1), SaintVenantKirchhoff(2.1e6, 0.27, 7860))
+    assert tta.backend_label(plain).endswith("(compiled)")
 
 
 def test_scaling_case_reports_timers_and_settings():
