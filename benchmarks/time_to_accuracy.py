@@ -396,8 +396,14 @@ def report(data: dict, write: bool = True) -> list:
              "against the issue's reference (FNMC N_m = 14) and against the converged FNMC-AS N_m = 12 (below):", "",
              "| code | time to 1 %, against FNMC N_m = 14 | native reduced / this | time to 1 %, against FNMC-AS N_m = 12 "
              "| native reduced / this |", "|---|---|---|---|---|"]
-    lines += [f"| {names[g]} | {fmt_s(w)} | " + (f"{native / w:.2f}" if native and w else "-") + " | "
-              + fmt_s(reach_as.get(g)) + " | "
+    def closest(g, error):                       # what a code that misses 1 % gets at best
+        rr = [r for r in rows if r["group"] == g and error in r]
+        b = min(rr, key=lambda r: r[error]) if rr else None
+        return "" if b is None else f" (best {b[error]:.1e}, {b['mesh']}, {b['wall']:.1f} s)"
+
+    lines += [f"| {names[g]} | {fmt_s(w)}" + (closest(g, "error") if w is None else "") + " | "
+              + (f"{native / w:.2f}" if native and w else "-") + " | "
+              + fmt_s(reach_as.get(g)) + (closest(g, "error_as") if reach_as and reach_as.get(g) is None else "") + " | "
               + (f"{native_as / reach_as[g]:.2f}" if native_as and reach_as.get(g) else "-") + " |"
               for g, w in reach.items()]
     lines += ["", f"Native plate against its own finest mesh instead of our reference: reduced {fmt_s(own.get('peer-reduced'))}, "
@@ -411,6 +417,15 @@ def report(data: dict, write: bool = True) -> list:
                      + (f"{native_full / best[0]:.1f}x." if native_full else "-")
                      + (f" The paper's FNMC alone: {plain:.1f} s, {native / plain:.1f}x." if plain else ""))
     best_as = min(((w, g) for g, w in reach_as.items() if w is not None and not g.startswith("peer")), default=None)
+    own_finest_gap = min((r["error_vs_own_finest"] for r in rows if r["group"] == "peer-reduced"
+                          and "error_vs_own_finest" in r), default=float("nan"))
+    if best_as and not native_as and "peer-reduced" in reach_as:
+        lines += ["", f"Against the FNMC-AS reference the native plate (reduced) does not reach 1 % on its meshes"
+                  f"{closest('peer-reduced', 'error_as')}, though its own meshes agree to {own_finest_gap:.1e}: the "
+                  "Kirchhoff plate (no transverse shear, no thickness strain) converges to another history on this "
+                  f"thick plate (side / thickness 10); the fastest of ours, {names[best_as[1]]}, reaches it in {best_as[0]:.1f} s"
+                  + (f", the paper's FNMC in {reach_as['FNMC']:.1f} s." if reach_as.get("FNMC") else
+                     f"; the paper's FNMC does not on its meshes{closest('FNMC', 'error_as')}.")]
     if best_as and native_as:
         lines.append("")
         lines.append(f"Against the FNMC-AS reference: fastest of ours {names[best_as[1]]}, {best_as[0]:.1f} s, native "
