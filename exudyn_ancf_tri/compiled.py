@@ -90,7 +90,7 @@ def _njit(**options):
 
 
 # ------------------------------------------------------------------ per element (compiled)
-@_njit()
+@_njit(fastmath={"reassoc", "contract"})
 def _element(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
              x, F, Bt, D, SG, kg, fe, Ke):
     """Element e: force fe (3, A) (fe[i, a] belongs to coordinate 3a+i) and, with ``tangent``,

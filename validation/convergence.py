@@ -2,13 +2,14 @@
 
 Plate 1 x 1 x 0.1 m, E = 2.1e6 Pa, nu = 0.27, rho = 7860, gravity, spherical joints at
 A1, A2, T = 1 s; symmetric macro-element meshes N_m = 4 ... 14 (TNL to 16) for the
-triangles, 10 x 10, 12 x 12, 14 x 14 for the ANCF rectangle. GeneralizedAlpha
+triangles, 10 x 10, 12 x 12, 14 x 14 for the ANCF rectangle; beyond the paper FNMC-AS (the
+assumed-strain variant of issue 12) on N_m = 2 ... 12. GeneralizedAlpha
 (rho_inf = 0.9), h = 1e-3 s, outputs every 1e-3 s.
 
 Errors: normalized RMS, sqrt(mean((y - y_ref)^2)) / (max(y_ref) - min(y_ref)) over the
 whole history, of the vertical displacement of B and of eps_xx, eps_yy, eps_zz at C:
 (a) each element against its own finest mesh (the paper's layout), (b) every element
-against the finest FNMC mesh. Time-step study: FNMC N_m = 4 at h = 2e-3 ... 2.5e-4.
+against the finest FNMC mesh, (c) every element against the finest FNMC-AS mesh. Time-step study: FNMC N_m = 4 at h = 2e-3 ... 2.5e-4.
 
     python validation/convergence.py            # full: ~40 cases
     python validation/convergence.py --quick    # N_m = 1 ... 3, T = 0.1 s (CI)
@@ -28,6 +29,8 @@ from exudyn_ancf_tri.results import write_json
 from paper_data import REFERENCE_NM, TABLES
 
 TRIANGLES = ["TNL", "SNQ", "TN1", "TN2", "FNMC"]
+#: beyond the paper: the assumed-strain variant (issue 12), also a second common reference
+ASSUMED = "FNMC-AS"
 QUANTITIES = ["B_z", "eps_xx", "eps_yy", "eps_zz"]
 
 
@@ -35,12 +38,14 @@ def plan(quick: bool) -> dict:
     if quick:
         meshes = {e: [1, 2, 3] for e in TRIANGLES}
         meshes["RECT"] = [2, 3, 4]
+        meshes[ASSUMED] = [1, 2, 3]
         T, steps = 0.1, [2e-3, 1e-3, 5e-4]
         ts_nm = 1
     else:
         meshes = {e: [4, 6, 8, 10, 12, 14] for e in TRIANGLES}
         meshes["TNL"] = meshes["TNL"] + [16]
         meshes["RECT"] = [10, 12, 14]
+        meshes[ASSUMED] = [2, 4, 6, 8, 10, 12]
         T, steps = 1.0, [2e-3, 1e-3, 5e-4, 2.5e-4]
         ts_nm = 4
     return dict(meshes=meshes, T=T, h=1e-3, steps=steps, ts_nm=ts_nm, write_period=1e-3)
@@ -77,7 +82,7 @@ def main(argv=None):
             k = key(element, nm, p["h"])
             cases[k] = case_params(element, nm, p["T"], p["h"], p["write_period"])
             n_el = nm * nm if element == "RECT" else 8 * nm * nm
-            cost[k] = n_el * (3 if element in ("SNQ",) else 1) * p["T"] / p["h"]
+            cost[k] = n_el * (3 if element in ("SNQ",) else 2 if element == ASSUMED else 1) * p["T"] / p["h"]
     for h in p["steps"]:
         k = key("FNMC", p["ts_nm"], h)
         cases.setdefault(k, case_params("FNMC", p["ts_nm"], p["T"], h, p["write_period"]))
@@ -86,6 +91,7 @@ def main(argv=None):
 
     finest = {e: max(nms) for e, nms in p["meshes"].items()}
     common_ref = res[key("FNMC", finest["FNMC"], p["h"])]
+    assumed_ref = res[key(ASSUMED, finest[ASSUMED], p["h"])]
     tables = {}
     for element, nms in p["meshes"].items():
         own = res[key(element, finest[element], p["h"])]
@@ -95,6 +101,8 @@ def main(argv=None):
             m = c["meta"]
             row = dict(nm=nm, elements=m["elements"], coordinates=m["coordinates"],
                        wall_time_s=m["case_wall_time_s"], vs_common=errors(c, common_ref))
+            if c is not assumed_ref:
+                row["vs_assumed"] = errors(c, assumed_ref)
             if nm != finest[element]:
                 row["vs_own"] = errors(c, own)
             rows.append(row)
@@ -111,7 +119,8 @@ def main(argv=None):
                    for el, t in TABLES.items() if t}
     figures = dict({q: f"history_{q}.png" for q in QUANTITIES}, errors="errors.png", timestep="timestep.png")
     summary = dict(study="convergence", quick=args.quick, plan={k: v for k, v in p.items()},
-                   finest=finest, common_reference=f"FNMC N_m = {finest['FNMC']}", tables=tables,
+                   finest=finest, common_reference=f"FNMC N_m = {finest['FNMC']}",
+                   second_reference=f"{ASSUMED} N_m = {finest[ASSUMED]}", tables=tables,
                    paper_tables={e: {str(n): v for n, v in t.items()} for e, t in TABLES.items()},
                    paper_reference_nm=REFERENCE_NM, rates=rates, paper_rates=paper_rates, timestep=timestep, timestep_nm=p["ts_nm"],
                    spatial_error_at_timestep_mesh=spatial, figures=figures,
@@ -145,7 +154,7 @@ def plot(summary: dict, cases: dict) -> dict:
     paper_fig = {"B_z": "17/21", "eps_xx": "18/22", "eps_yy": "19/23", "eps_zz": "20/24"}
     for q in QUANTITIES:
         fig, ax = plt.subplots(figsize=(7, 4))
-        for element in ["TNL", "SNQ", "TN1", "TN2", "FNMC", "RECT"]:
+        for element in [e for e in ["TNL", "SNQ", "TN1", "TN2", "FNMC", ASSUMED, "RECT"] if e in finest]:
             c = res[key(element, finest[element], p["h"])]
             s = series(c)
             ax.plot(s["t"], s[q], label=f"{element} ({c['meta']['elements']} el)",
@@ -155,7 +164,7 @@ def plot(summary: dict, cases: dict) -> dict:
         name = f"history_{q}.png"
         figs[name] = captioned(fig, f"Sec. 9.3 pendulum, symmetric meshes (RECT: square grid), finest mesh of "
                                f"each element; GeneralizedAlpha rho_inf 0.9, h = {p['h']} s, T = {p['T']} s")
-    fig, axs = plt.subplots(1, 3, figsize=(14, 4))
+    fig, axs = plt.subplots(1, 4, figsize=(18, 4))
     for element, rows in tables.items():
         own = [r for r in rows if "vs_own" in r]
         if own:
@@ -163,6 +172,9 @@ def plot(summary: dict, cases: dict) -> dict:
         rc = [r for r in rows if r["vs_common"]["B_z"] > 0]          # the reference itself is left out
         axs[1].loglog([r["coordinates"] for r in rc], [r["vs_common"]["B_z"] for r in rc], "o-", label=element)
         axs[2].loglog([r["wall_time_s"] for r in rc], [r["vs_common"]["B_z"] for r in rc], "o-", label=element)
+        ra = [r for r in rows if "vs_assumed" in r]
+        axs[3].loglog([r["coordinates"] for r in ra], [r["vs_assumed"]["B_z"] for r in ra], "o-", label=element)
+    axs[3].set(xlabel="coordinates", title=f"against finest {ASSUMED} (N_m = {finest.get(ASSUMED)})")
     axs[0].set(xlabel="elements", ylabel="normalized RMS error of B_z", title="against own finest mesh")
     axs[1].set(xlabel="coordinates", title="against finest FNMC")
     axs[2].set(xlabel="wall time [s]", title="against finest FNMC")

@@ -142,6 +142,8 @@ row next to the reference mesh exaggerates it, in the paper as here):
 |---|---|
 {common}
 
+{second_reference(s)}
+
 {fig(folder, s['figures']['errors'], 'errors against elements, coordinates and wall time')}
 
 **Time step.** FNMC, N_m = {s['timestep_nm']}, against the smallest step (h = {min(s['plan']['steps']):.1e} s):
@@ -185,6 +187,41 @@ the text does not explain (strain averaging cannot affect the B error); the othe
 agree with the paper within a factor of 1 to 4.
 """)
     return "\n".join(out)
+
+
+def second_reference(s) -> str:
+    """The table and plain statements of the second common reference (FNMC-AS, issue 12), computed
+    from the convergence summary; empty for a summary made before it existed."""
+    name = s.get("second_reference")
+    if not name:
+        return ""
+    el = name.split()[0]
+    table = "\n".join(f"| {e_} | " + " | ".join(f"{r['elements']}: {e(r['vs_assumed']['B_z'])}" for r in rows if "vs_assumed" in r)
+                      + " |" for e_, rows in s["tables"].items())
+    own = [r for r in s["tables"][el] if "vs_own" in r]
+    plain = {e_: [(r["elements"], r["vs_assumed"]) for r in rows if "vs_assumed" in r]
+             for e_, rows in s["tables"].items() if e_ not in (el, "RECT")}
+    import numpy as np                      # error ~ N_e^-p, log-log least squares (as convergence.fitted_rates)
+    rates = {e_: float(-np.polyfit(np.log([n for n, _ in v]), np.log([max(x["B_z"], 1e-300) for _, x in v]), 1)[0])
+             for e_, v in plain.items() if len(v) > 1}
+    finest_plain = {e_: v[-1] for e_, v in plain.items() if v}
+    levels = ", ".join(f"N_m = {r['nm']}: {e(r['vs_common']['B_z'])}" for r in s["tables"][el])
+    return (f"""**A second common reference: {name}** (the assumed-strain variant, `strain="ansz-ams1"`,
+Sec. 13). Error of B against it (elements: error):
+
+| element | meshes |
+|---|---|
+{table}
+
+Its own sequence converges fast ({el} on {own[-1]['elements']} triangles is {e(own[-1]['vs_own']['B_z'])} from
+its finest) while every plain triangle's sequence approaches it slowly, at B rates of
+""" + ", ".join(f"{e_} {p:.1f}" for e_, p in rates.items()) + " (triangles), and is still "
+            + ", ".join(f"{e_} {e(v[1]['B_z'])} ({v[0]} triangles)" for e_, v in finest_plain.items())
+            + f" away at the finest meshes. Against the plain common reference ({s['common_reference']}) {el} "
+            f"levels off instead of converging ({levels}): the plain elements converge (at about 1 / N_m) to the "
+            f"history {el} reaches on coarse meshes, so the common reference above is itself some "
+            f"{finest_plain.get('FNMC', (0, {'B_z': float('nan')}))[1]['B_z']:.0e} from the converged answer. "
+            "benchmarks/time_to_accuracy.py reports against both.")
 
 
 def observations(s) -> str:
@@ -661,7 +698,10 @@ SNQ-ST: pure bending exact, Sze 3.1 within 0.3 % and the ring within 1.1 %, the 
 to nm 3, but over the whole 1-s pendulum its error is 2.4x plain SNQ's and its strain output at C is coarser
 (eps_xx 0.17 against 0.03: the reported assumed membrane strain is mostly the element mean). FNMC and TN1Q
 with `st` invert an element in the 1-s pendulum. The -AS variants get the 1-s pendulum better (FNMC 1.2e-2 ->
-4.5e-3, TN1Q 1.5e-2 -> 1.1e-2, SNQ unchanged).
+4.5e-3, TN1Q 1.5e-2 -> 1.1e-2, SNQ unchanged), and better than this column says: against the FNMC-AS N_m = 12
+history (Sec. 3's second reference, which every plain element's sequence approaches) FNMC-AS on nm 4 is 3.0e-3
+off and plain FNMC on nm 4 1.7e-2; most of FNMC-AS's 4.5e-3 here is the distance of the FNMC N_m = 14
+reference itself from the converged history (4.9e-3).
 
 Not worse, except the strains at the pendulum's point C: pure bending stays exact, Sze 3.1 moves from
 0.4-0.5 % low to 0.1-0.2 % high, the 16-element pinched ring (R/h = 50) goes from 0.80 to 1.00 (FNMC;
