@@ -214,8 +214,8 @@ Sec. 13). Error of B against it (elements: error):
 {table}
 
 Its own sequence converges fast ({el} on {own[-1]['elements']} triangles is {e(own[-1]['vs_own']['B_z'])} from
-its finest) while every plain triangle's sequence approaches it slowly, at B rates of
-""" + ", ".join(f"{e_} {p:.1f}" for e_, p in rates.items()) + " (triangles), and is still "
+its finest) while every plain triangle's sequence approaches it slowly, at B rates (error ~ triangles^-p; p = 0.5 is
+1 / N_m) of """ + ", ".join(f"{e_} {p:.1f}" for e_, p in rates.items()) + ", and is still "
             + ", ".join(f"{e_} {e(v[1]['B_z'])} ({v[0]} triangles)" for e_, v in finest_plain.items())
             + f" away at the finest meshes. Against the plain common reference ({s['common_reference']}) {el} "
             f"levels off instead of converging ({levels}): the plain elements converge (at about 1 / N_m) to the "
