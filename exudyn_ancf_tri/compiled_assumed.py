@@ -16,8 +16,10 @@ mirrored at the scatter: exactly symmetric). Elements in parallel
 depend on the thread count. Small meshes (:data:`compiled.SERIAL_BELOW`) run on one thread.
 
 Measured (``python benchmarks/assumed_kernels.py``, benchmarks/RESULTS.md, shared 2-core Xeon): force
-11-44x faster than numpy over the variants, force + tangent 8-14x (FNMC-AS, 128 triangles: 12.6 ->
-0.76 ms and 59 -> 6.2 ms).
+18-69x faster than numpy over the variants, force + tangent 8-15x (FNMC-AS, 128 triangles: 9.9 ->
+0.43 ms and 53 -> 6.8 ms; 2.4x the plain FNMC force). The map loops run over the points k with the
+component first (contiguous rows, reassociation allowed: they vectorize), and the maps of congruent
+elements are kept once (:func:`shared_maps`): together 1.8x on the force.
 """
 from __future__ import annotations
 
