@@ -279,7 +279,7 @@ def test_readme_results_at_a_glance_are_the_committed_numbers():
     rows = lambda study, **kw: [r for r in S(study)["rows"] if all(r.get(k) == v for k, v in kw.items())]
     rates = S("convergence")["rates"]
     paper = S("convergence")["paper_rates"]
-    tri = [el for el in rates if el != "RECT"]
+    tri = [el for el in rates if el != "RECT" and not el.endswith("-AS")]      # the paper's triangles
     annular = rows("sze_annular", element="FNMC", mesh="5 x 60")[0]
     pullout = rows("sze_pullout", element="FNMC", mesh="24 x 16")[0]["P1.0"]
     cantilever = [r for r in rows("sze_cantilever", element="FNMC")][-1]["P1.0"]

@@ -228,7 +228,7 @@ def observations(s) -> str:
     """Plain statements computed from the convergence summary."""
     at = {}
     for el, rows in s["tables"].items():
-        r = [x for x in rows if x["elements"] == 1152 and el != "FNMC"]
+        r = [x for x in rows if x["elements"] == 1152 and el != "FNMC" and not el.endswith("-AS")]   # FNMC-AS: below
         if r:
             at[el] = r[0]["vs_common"]["B_z"]
     order = sorted(at, key=at.get)
@@ -238,7 +238,7 @@ def observations(s) -> str:
         common = [ours[n] / v[0] for n, v in ((int(k), v) for k, v in table.items()) if n in ours]
         if common:
             ratio[el] = (min(common), max(common))
-    tri = [el for el in s["rates"] if el != "RECT"]
+    tri = [el for el in s["rates"] if el != "RECT" and not el.endswith("-AS")]      # the paper's triangles
     lo_b, hi_b = (f(s["rates"][el]["B_z"] for el in tri) for f in (min, max))
     strains = [s["rates"][el][k] for el in tri for k in ("eps_xx", "eps_yy", "eps_zz")]
     lo_e, hi_e = min(strains), max(strains)
@@ -247,7 +247,9 @@ def observations(s) -> str:
             ". Against each element's own finest mesh our B errors are "
             + "; ".join(f"{el} {lo:.1f} to {hi:.1f} times the paper's" for el, (lo, hi) in ratio.items()) +
             f". Our fitted rates are {lo_b:.1f} to {hi_b:.1f} for B and {lo_e:.1f} to {hi_e:.1f} for the strains over "
-            f"all triangles (RECT about {s['rates']['RECT']['B_z']:.1f} over its three grids): we do not see the paper's ordering (TNL slowest, FNMC fastest) in the rates; FNMC and SNQ "
+            f"the paper's triangles (RECT about {s['rates']['RECT']['B_z']:.1f} over its three grids"
+            + "".join(f", {el} {r['B_z']:.1f} from 32 triangles on" for el, r in s["rates"].items() if el.endswith("-AS") and r)
+            + f"): we do not see the paper's ordering (TNL slowest, FNMC fastest) in the rates; FNMC and SNQ "
             "reach a given error with the fewest triangles, TNL is clearly the least accurate per triangle.")
     return text
 
