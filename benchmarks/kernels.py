@@ -189,10 +189,10 @@ def main(argv=None):
         t0 = time.perf_counter()
         compiled.compiled_force_and_tangent(kern, u)          # plan: colouring, scatter map, buffers
         plan_s = time.perf_counter() - t0
-        tf = best_of(lambda: kern.elastic_force(u=u), a.repeat)
-        tk = best_of(lambda: kern.force_and_tangent(u=u), a.repeat)
         cf = best_of(lambda: compiled.compiled_elastic_force(kern, u), 4 * a.repeat)
         ck = best_of(lambda: compiled.compiled_force_and_tangent(kern, u), 2 * a.repeat)
+        tf = best_of(lambda: kern.elastic_force(u=u), a.repeat)
+        tk = best_of(lambda: kern.force_and_tangent(u=u), a.repeat)
         peak = peak_mib(lambda: kern.force_and_tangent(u=u))
         cpeak = peak_mib(lambda: compiled.compiled_force_and_tangent(kern, u))
         sf, sk = single[name]
