@@ -213,6 +213,9 @@ def make_kernels(mesh, law, remedy: str | None = None):
 CHECKS = ("bending", "pendulum", "sze31", "ring", "pendulum1")
 #: the committed Sec. 9.3 reference history of the 1-s pendulum check (validation/convergence.py, FNMC N_m = 14)
 PENDULUM_REFERENCE = Path(__file__).resolve().parent / "results" / "convergence" / "cases" / "FNMC-nm14-h1.0e-03.json"
+#: the converged history (REPORT Sec. 3: every plain element's sequence approaches it; plain FNMC
+#: N_m = 14 is 4.9e-3 from it): FNMC-AS on N_m = 12
+CONVERGED_REFERENCE = PENDULUM_REFERENCE.parent / "FNMC-AS-nm12-h1.0e-03.json"
 
 
 def run_check(p: dict) -> dict:
@@ -224,8 +227,9 @@ def run_check(p: dict) -> dict:
         P_max over 6.698 and -u over 3.286;
     ring: pinched ring (closed_shells, 16 macro-elements around), deflection over thin-ring theory;
     pendulum1: the whole Sec. 9.3 pendulum (nm 4, T 1 s, h 1e-3 s; with ``p["strain"]`` a remedy on a
-        plain element), normalized RMS of B_z against FNMC N_m = 14 (:data:`PENDULUM_REFERENCE`); an
-        element that inverts gives ratio NaN and the message as ``failure``."""
+        plain element), normalized RMS of B_z against FNMC N_m = 14 (:data:`PENDULUM_REFERENCE`) and
+        against the converged FNMC-AS N_m = 12 (:data:`CONVERGED_REFERENCE`, when the convergence study
+        has made it); an element that inverts gives ratio NaN and the message as ``failure``."""
     import _study
     e, t0 = p["element"], time.perf_counter()
     if p["check"] == "pendulum1":
@@ -240,7 +244,10 @@ def run_check(p: dict) -> dict:
                         wall_s=time.perf_counter() - t0)
         ref = json.loads(PENDULUM_REFERENCE.read_text())
         err = convergence.errors(case, ref)
-        return dict(ratio=err["B_z"], strain_errors=err, params=p, wall_s=time.perf_counter() - t0)
+        extra = {}
+        if CONVERGED_REFERENCE.exists():
+            extra["converged_errors"] = convergence.errors(case, json.loads(CONVERGED_REFERENCE.read_text()))
+        return dict(ratio=err["B_z"], strain_errors=err, params=p, wall_s=time.perf_counter() - t0, **extra)
     if p["check"] == "bending":
         r = pure_bending(e)
         out = dict(error=r["error"], ratio=r["energy_ratio"])
@@ -266,7 +273,8 @@ def check_table(checks) -> str:
     """Markdown: each check, plain against the "-AS" variant."""
     what = {"bending": "pure bending, energy / exact", "pendulum": "Sec. 9.3 pendulum nm 2, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 3",
             "sze31": "Sze 3.1 nx 10, w / 6.698", "ring": "pinched ring 16, / theory",
-            "pendulum1": "Sec. 9.3 pendulum nm 4, 1 s, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 14"}
+            "pendulum1": "Sec. 9.3 pendulum nm 4, 1 s, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 14 "
+                         "[B_z vs the converged FNMC-AS nm 12]"}
     lines = ["| check | element | plain | + ansz-ams1 (-AS) | + ansz-ams1-st (FNMC, TN1Q) / SNQ-ST (st5) |",
              "|---|---|---|---|---|"]
 
@@ -281,7 +289,8 @@ def check_table(checks) -> str:
             return f"inverted ({at})" if "inverted" in r["failure"] else "failed"
         if c.startswith("pendulum"):
             x = r["strain_errors"]
-            return f"{x['B_z']:.1e} / {x['eps_xx']:.3f} / {x['eps_zz']:.3f}"
+            conv = f" [{r['converged_errors']['B_z']:.1e}]" if r.get("converged_errors") else ""
+            return f"{x['B_z']:.1e} / {x['eps_xx']:.3f} / {x['eps_zz']:.3f}" + conv
         return f"{r['ratio']:.4f}"
     for c in CHECKS:
         rows = {name(r): r for r in checks if r["params"]["check"] == c}

@@ -700,12 +700,11 @@ SNQ-ST: pure bending exact, Sze 3.1 within 0.3 % and the ring within 1.1 %, the 
 to nm 3, but over the whole 1-s pendulum its error is 2.4x plain SNQ's and its strain output at C is coarser
 (eps_xx 0.17 against 0.03: the reported assumed membrane strain is mostly the element mean). FNMC and TN1Q
 with `st` invert an element in the 1-s pendulum. The -AS variants get the 1-s pendulum better (FNMC 1.2e-2 ->
-4.5e-3, TN1Q 1.5e-2 -> 1.1e-2, SNQ unchanged), and better than this column says: against the FNMC-AS N_m = 12
-history (Sec. 3's second reference, which every plain element's sequence approaches) FNMC-AS on nm 4 is 3.0e-3
-off and plain FNMC on nm 4 1.7e-2; most of FNMC-AS's 4.5e-3 here is the distance of the FNMC N_m = 14
-reference itself from the converged history (4.9e-3). Against that history SNQ-ST's nm 4 run is still the
-worst of the SNQ family (2.2e-2, SNQ 1.6e-2, SNQ-AS 1.6e-2; TN1Q 2.0e-2, TN1Q-AS 1.6e-2: one run each outside
-the committed results, `benchmarks/time_to_accuracy.py`'s case runner): the SNQ-ST verdict stands.
+4.5e-3, TN1Q 1.5e-2 -> 1.1e-2, SNQ unchanged), and better than that: against the FNMC-AS N_m = 12 history
+(in brackets; Sec. 3's second reference, which every plain element's sequence approaches) FNMC-AS on nm 4 is
+3.0e-3 off and plain FNMC 1.7e-2; most of FNMC-AS's 4.5e-3 against FNMC N_m = 14 is the distance of that
+reference itself from the converged history (4.9e-3). Against the converged history SNQ-ST is still the worst
+of the SNQ family (2.2e-2 against 1.6e-2 for SNQ and SNQ-AS): the SNQ-ST verdict stands.
 
 Not worse, except the strains at the pendulum's point C: pure bending stays exact, Sze 3.1 moves from
 0.4-0.5 % low to 0.1-0.2 % high, the 16-element pinched ring (R/h = 50) goes from 0.80 to 1.00 (FNMC;
