@@ -96,7 +96,8 @@ def main(argv=None):
     lines += ["", "A jacobian is rare under modified Newton on the pendulum (4-14 in the 1-s Sec. 9.3 pendulum "
               "against some 3500 force calls) but about 2 per step on the clamped spinning blade, where the "
               "compiled tangent pays (models/spinning_blade.py --element FNMC-AS --end-time 0.3: 15.7 s with "
-              "the numpy tangent, 8.1 s compiled, measured once on this machine; plain FNMC 4.6 s)."]
+              "the numpy tangent, 8.1 s with the first compiled pass, 5.5 s with this one (plain FNMC 4.2 s in the same "
+              "session), each measured once on this machine)."]
     if not a.no_write:
         write_section("assumed_kernels", "\n".join(lines))
     return rows
