@@ -290,9 +290,11 @@ def shared_maps(flat: np.ndarray, digits: int = 13) -> tuple[np.ndarray, np.ndar
     scale = float(np.abs(flat).max()) if flat.size else 0.0
     if scale == 0.0 or flat.shape[0] < 2:
         return np.zeros(flat.shape[0], np.int64), np.zeros(min(flat.shape[0], 1), np.int64)
-    keys = np.round(flat / scale, digits)
-    _, first, index = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    return np.ascontiguousarray(index.reshape(-1), dtype=np.int64), first
+    keys = np.round(flat / scale, digits) + 0.0              # + 0.0: -0.0 and 0.0 alike
+    groups: dict = {}                                          # the rows' bytes (hashing, not sorting)
+    index = np.array([groups.setdefault(row.tobytes(), len(groups)) for row in keys], dtype=np.int64)
+    first = np.unique(index, return_index=True)[1]             # group ids count up in order of appearance
+    return index, first.astype(np.int64)
 
 
 class _AssumedPlan:

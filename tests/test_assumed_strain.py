@@ -315,9 +315,10 @@ def test_compiled_pass_keeps_the_maps_of_congruent_elements_once():
     pytest.importorskip("numba")
     from exudyn_ancf_tri import plate
     from exudyn_ancf_tri.compiled_assumed import plan, shared_maps
-    rows = np.array([[1.0, 2.0], [1.0 + 1e-15, 2.0], [1.0, 2.0 + 1e-9], [1.0, 2.0]])
+    rows = np.array([[1.0, 2.0], [1.0 + 1e-15, 2.0], [1.0, 2.0 + 1e-9], [1.0, 2.0], [-0.0, 1.0], [1e-16, 1.0]])
     index, first = shared_maps(rows)
-    assert index[0] == index[1] == index[3] != index[2] and len(first) == 2
+    assert index[0] == index[1] == index[3] != index[2] and index[4] == index[5] and len(first) == 3
+    np.testing.assert_array_equal(first, [0, 2, 4])                  # each group's first row
     np.testing.assert_array_equal(rows[first[index]][[0, 1, 3]], rows[[0, 0, 0]])
     mesh = plate("FNMC", 1.0, 1.0, 0.1, nm=2, pattern="symmetric")
     fast = AssumedStrainKernels(mesh, MAT, remedy="ansz-ams1")
