@@ -90,6 +90,8 @@ def _njit(**options):
 
 
 # ------------------------------------------------------------------ per element (compiled)
+# reassociation and contraction (FMA) let LLVM vectorize the sums; no "nnan"/"ninf": the
+# inversion check ``not det > 0`` must still see a NaN
 @_njit(fastmath={"reassoc", "contract"})
 def _element(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
              x, F, Bt, D, SG, kg, fe, Ke):

@@ -37,9 +37,10 @@ numba = compiled.numba
 def _element_assumed(e, u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, x, Fk, Ev, Es, St, fe):
     """Element e: force fe (3, A) (overwritten); returns (points of the rule with det F <= 0 or
     non-finite, the first such point, its det F, the element's strain energy [J]).
-    GT (E, K, 3, A): G transposed; F0 (E, K, 3, 3); element e's maps M[mi[e]] (M: (U, 6, Q, K), the
-    distinct maps of the mesh); cross terms: target cv (nc,), source cs (nc,), X[mi[e]] (X: (U, nc, Q, K)). Work buffers: x (A, 3), Fk (K, 3, 3), Ev (6, K), Es (Q, 6),
-    St (6, K) (component first: the map rows M[v, q] run over k)."""
+    GT (E, K, 3, A): G transposed; F0 (E, K, 3, 3); element e's maps M[mi[e]] (M: (U, 6, Q, K),
+    the distinct maps of the mesh); cross terms: target cv (nc,), source cs (nc,), X[mi[e]]
+    (X: (U, nc, Q, K)). Work buffers: x (A, 3), Fk (K, 3, 3), Ev (6, K), Es (Q, 6), St (6, K)
+    (component first: the map rows M[v, q] run over k)."""
     nK, nA = GT.shape[1], GT.shape[3]
     nQ = M.shape[2]
     for a in range(nA):
