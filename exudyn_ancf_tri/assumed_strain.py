@@ -13,6 +13,15 @@ fields, each a fixed linear map of compatible Green-Lagrange strains, used alone
 * ``kirchhoff_bending`` (a rejected candidate, FNMC / TN1Q only): the bending strain from the
   mid-surface curvature, E*_ab = E_ab - z (d_b g_a + d_a g_b) / 2 with the shear g fitted by P2;
   non-conforming (misses the exact pure-bending state, diverges on refinement).
+* ``kirchhoff_bending="dkt"`` (candidate "kt", FNMC / TN1Q): the same correction with g~ the P2
+  interpolant of the shear tied at the corners and (tangentially) at the edge midpoints, as
+  covariant components on the straight triangle; g~ is continuous between elements, so the
+  corrected rotation is conforming: pure bending stays exact, and in a flat plate the curvature
+  is DKT's of the cubic mid-surface (linear per element), whatever the director.
+  ``dkt_shear`` s: the transverse shear from g~ too, beside the fraction s of the P1 shear.
+* ``membrane_tying`` (a rejected candidate): the thickness mean of the membrane strain replaced by
+  its P1 Regge interpolant (tangential strains at the edges' Gauss points, element means; after
+  Neunteufel and Schoeberl 2021); spurious zero-energy modes on FNMC and TN1Q.
 * ``membrane_degree`` d (a Hu-Washizu membrane strain, discontinuous polynomial of degree d
   per element, condensed): on the rule's in-plane points p x two layers +-c,
   E_m(p) = (E(p, +c) + E(p, -c)) / 2 (thickness mean), E_b(p) = (E(p, +c) - E(p, -c)) / 2,
@@ -87,7 +96,11 @@ class AssumedStrainKernels(MeshKernels):
                      with beta = t^2 / (t^2 + alpha h^2) (candidate "sst")
     shear_tying:     MITC3-like tied transverse shear, True or a compatible fraction in [0, 1)
                      (a rejected candidate: spurious modes / inconsistent; no strain output)
-    kirchhoff_bending: the rejected bending-from-curvature candidate ("kb", "kbd")
+    kirchhoff_bending: the rejected bending-from-curvature candidates: True ("kb"), "deviatoric"
+                     ("kbd"), "dkt" ("kt": the DKT-like curvature, conforming)
+    dkt_shear:       with "dkt": the transverse shear from the same tied interpolant, beside this
+                     fraction in [0, 1) of the P1 shear (a candidate: no gain)
+    membrane_tying:  Regge-interpolated membrane strain (a rejected candidate: spurious modes)
     Other arguments as MeshKernels (``rule``: a triangle rule of in-plane points x two
     symmetric thickness points, default the element's, Table 2; ``shear_rule`` must be None:
     the assumed strains replace it; ``backend``: "auto" (force and strain energy compiled where
@@ -100,10 +113,11 @@ class AssumedStrainKernels(MeshKernels):
                  membrane_degree: int | None = None, project_shear: bool = False, thickness_tying: bool = False,
                  kirchhoff_bending: bool | str = False, shear_degree: int | None = None,
                  shear_stabilization: float | None = None, higher_order_fraction: float | None = None,
-                 shear_tying: bool | float = False):
+                 shear_tying: bool | float = False, membrane_tying: bool = False,
+                 dkt_shear: float | None = None):
         explicit = (membrane_degree is not None or project_shear or thickness_tying or kirchhoff_bending
                     or shear_degree is not None or shear_stabilization is not None
-                    or higher_order_fraction is not None or bool(shear_tying))
+                    or higher_order_fraction is not None or bool(shear_tying) or membrane_tying)
         if remedy is None and not explicit:
             remedy = getattr(mesh.element, "assumed_strain", None)
         if remedy is not None:
@@ -120,10 +134,19 @@ class AssumedStrainKernels(MeshKernels):
             shear_stabilization = opts.get("shear_stabilization")
             higher_order_fraction = opts.get("higher_order_fraction")
             shear_tying = opts.get("shear_tying", False)
+            membrane_tying = opts.get("membrane_tying", False)
+            dkt_shear = opts.get("dkt_shear")
         if project_shear and shear_degree is not None:
             raise ValueError("give project_shear (the membrane's degree) or shear_degree, not both")
         if shear_tying and (project_shear or shear_degree is not None):
             raise ValueError("shear_tying replaces the transverse shear: no project_shear / shear_degree with it")
+        if kirchhoff_bending not in (False, True, "deviatoric", "dkt"):
+            raise ValueError(f"kirchhoff_bending must be False, True, 'deviatoric' or 'dkt', got {kirchhoff_bending!r}")
+        if dkt_shear is not None and kirchhoff_bending != "dkt":
+            raise ValueError("dkt_shear ties the shear to the DKT curvature's interpolant: it needs kirchhoff_bending='dkt'")
+        if membrane_tying and (membrane_degree is not None or higher_order_fraction is not None):
+            raise ValueError("membrane_tying replaces the membrane strain: no membrane_degree / "
+                             "higher_order_fraction with it (shear_degree for the shear)")
         if shear_rule is not None:
             raise ValueError("AssumedStrainKernels takes no shear_rule (the assumed strains replace the "
                              "reduced shear integration); pass shear_rule=None")
@@ -202,10 +225,17 @@ class AssumedStrainKernels(MeshKernels):
             raise ValueError(f"kirchhoff_bending is set up for the elements with a linear director field "
                              f"(FNMC, TN1Q); {self.element.name} has a quadratic one (with P1 shear it gets "
                              "spurious zero modes)")
-        self._cross = self._bending_from_shear_gradient(pts, Qp, nK) if kirchhoff_bending else []
+        self._cross = (self._bending_from_shear_gradient(pts, Qp, nK)
+                       if kirchhoff_bending and kirchhoff_bending != "dkt" else [])
+        self.dkt_shear = dkt_shear
+        if kirchhoff_bending == "dkt":
+            self._bending_dkt(mesh, pts, Qp, chi)
         self.shear_tying = shear_tying
         if shear_tying:
             self._tie_shear(mesh, pts, Qp, chi, 0.0 if shear_tying is True else float(shear_tying))
+        self.membrane_tying = membrane_tying
+        if membrane_tying:
+            self._tie_membrane(mesh, pts, Qp, chi)
 
     def _tie_shear(self, mesh, pts, Qp, chi, compatible: float) -> None:
         """MITC3-like transverse shear (a rejected candidate): per thickness layer, the rotated
@@ -221,7 +251,7 @@ class AssumedStrainKernels(MeshKernels):
         mids = np.array([[0, .5, .5], [.5, 0, .5], [.5, .5, 0]])         # edge k lies opposite corner k
         tie = np.array([[*mids[k], c] for c in chi for k in range(3)])    # (6, 4), layer-major
         _, Gx = _shape_gradients(self.element, tie, self.D, self.T)
-        _, _, Gt, Rt = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+        J0t, _, Gt, Rt = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
         K0 = self._Gall.shape[1]
         self._Gall = np.ascontiguousarray(np.concatenate([self._Gall, Gt], axis=1))
         self._F0all = np.ascontiguousarray(np.concatenate([self._F0all, Rt], axis=1))
@@ -240,8 +270,12 @@ class AssumedStrainKernels(MeshKernels):
             nk = np.stack([d[:, 1], -d[:, 0]], axis=1) / lk[:, k:k + 1]
             nk[np.einsum("ei,ei->e", nk, w[:, a] - w[:, k]) < 0] *= -1    # outward
             tk[:, k] = np.stack([-nk[:, 1], nk[:, 0]], axis=1)            # R90 n_k
-        Pq = np.einsum("eij,epjl->epil", E2, self.F0[..., :2])             # (E, Q, 2, 2) plane <- (xz, yz)
-        Pk = np.einsum("eij,epjl->epil", E2, Rt[..., :2])                  # (E, 6, 2, 2)
+        # covariant components on the straight triangle, g_cov = T^T g_loc with T = R^T J0 E2^T (2 x 2;
+        # E2 . R, as before 2026-12-15, mixed the straight plane with the curved frame: singular at 90 deg)
+        Tq = np.einsum("epji,epjk,elk->epil", self.F0[..., :2], self.J0, E2)
+        Tk = np.einsum("epji,epjk,elk->epil", Rt[..., :2], J0t, E2)
+        Pq = np.linalg.inv(Tq)                                             # (E, Q, 2, 2): g_loc = Pq^T g_cov
+        Pk = Tk.swapaxes(-1, -2)                                           # (E, 6, 2, 2): t.g_cov = (Pk^T t).g_loc
         pq = np.einsum("pa,eai->epi", pts[:, :3], w)                       # (E, Q, 2)
         B = np.zeros((nE, nQ, 6, 2, 2))
         for q in range(nQ):
@@ -262,6 +296,189 @@ class AssumedStrainKernels(MeshKernels):
         X01[..., K0:], X10[..., K0:] = f * B[..., 0, 1], f * B[..., 1, 0]
         self._cross = [(v_, s_, np.pad(X, ((0, 0), (0, 0), (0, K0 + 6 - X.shape[-1]))))
                        for v_, s_, X in self._cross] + [(XZ, YZ, X01), (YZ, XZ, X10)]
+
+    def _append_points(self, mesh, tie):
+        """Append tying points (T, 4) to the extended point set; pads M and the cross terms.
+        Returns (K0, J0 (E, T, 3, 3), R (E, T, 3, 3)) at the new points."""
+        _, Gx = _shape_gradients(self.element, tie, self.D, self.T)
+        J0t, _, Gt, Rt = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+        K0, nT = self._Gall.shape[1], len(tie)
+        self._Gall = np.ascontiguousarray(np.concatenate([self._Gall, Gt], axis=1))
+        self._F0all = np.ascontiguousarray(np.concatenate([self._F0all, Rt], axis=1))
+        self.M = np.concatenate([self.M, np.zeros(self.M.shape[:3] + (nT,))], axis=-1)
+        self._cross = [(v, s, np.pad(X, ((0, 0), (0, 0), (0, K0 + nT - X.shape[-1])))) for v, s, X in self._cross]
+        return K0, J0t, Rt
+
+    def _straight_frame(self, mesh):
+        """Per element: E2 (E, 2, 3) an orthonormal frame of the straight triangle's plane, the
+        corners w (E, 3, 2) in it and the barycentric gradients dL (E, 3, 2)."""
+        v = mesh.corner_vertices()
+        e1 = v[:, 1] - v[:, 0]
+        e1 = e1 / np.linalg.norm(e1, axis=1)[:, None]
+        nrm = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+        E2 = np.stack([e1, np.cross(nrm / np.linalg.norm(nrm, axis=1)[:, None], e1)], axis=1)
+        w = np.einsum("eij,eaj->eai", E2, v - v[:, :1])
+        Jw = np.stack([w[:, 1] - w[:, 0], w[:, 2] - w[:, 0]], axis=1)          # (E, 2, 2) rows: L2, L3 directions
+        inv = np.linalg.inv(Jw)                                               # d(L2, L3)/dw = inv columns
+        dL23 = inv.swapaxes(-1, -2)                                           # (E, 2 [L2, L3], 2)
+        dL = np.concatenate([-dL23.sum(axis=1, keepdims=True), dL23], axis=1)
+        return E2, w, dL
+
+    def _mid_surface_T(self, mesh, bary, E2) -> np.ndarray:
+        """T = R^T J0 E2^T (E, P, 2, 2) on the mid-surface (chi = 0) at barycentric points (P, 3):
+        the local shell frame's components of the straight plane's axes mapped onto the reference;
+        covariant components on the straight triangle are g_cov = T^T g_loc, E_cov = T^T E_loc T.
+        Taken on the mid-surface for both thickness layers: the layers' own T differ by 1 +- z / R,
+        which would turn the thickness mean into a spurious bending part."""
+        _, Gx = _shape_gradients(self.element, np.c_[bary, np.zeros(len(bary))], self.D, self.T)
+        J0, _, _, R = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+        return np.einsum("epji,epjk,elk->epil", R[..., :2], J0, E2)
+
+    def _bending_dkt(self, mesh, pts, Qp, chi) -> None:
+        """Bending strain with a DKT-like curvature (candidate "kt"): as ``kirchhoff_bending``,
+        E*_ab = E_ab - z (d_b g~_a + d_a g~_b) / 2, but g~ is the P2 interpolant of the transverse
+        shear (thickness mean) with the values at the corners and the tangential values at the
+        edge midpoints (normal there: mean of the corners'), as covariant components on the
+        straight triangle: g~ is continuous between elements (its edge values depend on the edge's
+        coordinates only), so the corrected rotation is conforming; in a flat plate the curvature
+        is DKT's of the cubic mid-surface (linear per element) whatever the director."""
+        nE, nQ = self.nE, len(pts)
+        edges = [(1, 2), (2, 0), (0, 1)]
+        bary = np.array([*np.eye(3), *[(np.eye(3)[a] + np.eye(3)[b]) / 2 for a, b in edges]])   # (6, 3)
+        tie = np.array([[*p, c] for c in chi for p in bary])                 # (12, 4), layer-major
+        K0 = self._append_points(mesh, tie)[0]
+        nK = self.M.shape[-1]
+        E2, w, dL = self._straight_frame(mesh)
+        Tt = np.tile(self._mid_surface_T(mesh, bary, E2), (1, 2, 1, 1))      # (E, 12, 2 loc, 2 straight)
+        Tq = np.tile(self._mid_surface_T(mesh, pts[:Qp, :3], E2), (1, 2, 1, 1))   # (E, Q, 2, 2)
+        tk = np.stack([w[:, b] - w[:, a] for a, b in edges], axis=1)
+        tk = tk / np.linalg.norm(tk, axis=-1, keepdims=True)                  # (E, 3, 2)
+        nk = np.stack([tk[..., 1], -tk[..., 0]], axis=-1)
+        # nodal values g_n (E, 6 nodes, 2 straight comps) from the local shears (x: xz, y: yz) at the
+        # 12 tying points: g_cov,i = sum_l T[l, i] g_loc,l; as a map Gn[e, node, i, l, K]
+        gc = np.zeros((nE, 6, 2, 2, nK))
+        for lay in range(2):
+            for a in range(6):
+                gc[:, a, :, :, K0 + 6 * lay + a] = Tt[:, 6 * lay + a].swapaxes(-1, -2) / 2
+        Gn = gc[:, :3].copy()
+        mid = []
+        for k, (a, b) in enumerate(edges):
+            P_t = np.einsum("ei,ej->eij", tk[:, k], tk[:, k])
+            P_n = np.einsum("ei,ej->eij", nk[:, k], nk[:, k])
+            mid.append(np.einsum("eij,ejlk->eilk", P_t, gc[:, 3 + k])
+                       + np.einsum("eij,ejlk->eilk", P_n, (gc[:, a] + gc[:, b]) / 2))
+        Gn = np.concatenate([Gn, np.stack(mid, axis=1)], axis=1)              # (E, 6, 2, 2, K)
+        # gradients of the P2 basis at the rule points (straight plane) (E, Q, 6, 2)
+        L = np.concatenate([pts[:Qp, :3], pts[:Qp, :3]])                      # (Q, 3)
+        dN = np.zeros((nE, nQ, 6, 2))
+        for a in range(3):
+            dN[:, :, a] = (4 * L[:, a] - 1)[None, :, None] * dL[:, None, a]
+        for k, (a, b) in enumerate(edges):
+            dN[:, :, 3 + k] = 4 * (L[:, a][None, :, None] * dL[:, None, b] + L[:, b][None, :, None] * dL[:, None, a])
+        self._dkt_maps = (Gn, dL, E2)                                         # for strain_at
+        Gg = np.einsum("eqnj,enilk->eqijlk", dN, Gn)                          # d_j g~_i (E, Q, 2, 2, 2 src, K)
+        Ti = np.linalg.inv(Tq)
+        Kl = np.einsum("eqia,eqijlk,eqjb->eqablk", Ti, Gg, Ti)                # local (a, b), source comp l
+        z = pts[:, -1][None] / np.linalg.norm(self.D[:, 3], axis=-1)[:, None]  # (E, Q)
+        XZ, YZ, XX, YY, XY = 4, 3, 0, 1, 5
+        src = {XZ: 0, YZ: 1}
+        if self.dkt_shear is not None:
+            # the transverse shear itself from g~ (tied at the corners and edge midpoints): thickness
+            # mean g~, linear part compatible; fraction s of the element's P1 shear field beside it
+            f = self._dkt_fraction()[:, None, None]
+            Nv = np.zeros((nQ, 6))
+            for a in range(3):
+                Nv[:, a] = L[:, a] * (2 * L[:, a] - 1)
+            for k, (a, b) in enumerate(edges):
+                Nv[:, 3 + k] = 4 * L[:, a] * L[:, b]
+            gq = np.einsum("qn,enilk->eqilk", Nv, Gn)                         # (E, Q, 2 straight, 2 src, K)
+            gl = np.einsum("eqai,eqilk->eqalk", Ti.swapaxes(-1, -2), gq)     # local comps (T^-T g_cov)
+            I = np.eye(Qp)
+            lin = np.block([[I / 2, -I / 2], [-I / 2, I / 2]])
+            for v_, a in src.items():
+                Mold = self.M[v_].copy()
+                self.M[v_] = (1 - f) * gl[:, :, a, a]
+                self.M[v_, :, :, :nQ] += (1 - f) * lin + f * Mold[:, :, :nQ]
+                s_ = XZ if v_ == YZ else YZ
+                self._cross = self._cross + [(v_, s_, np.ascontiguousarray((1 - f) * gl[:, :, a, src[s_]]))]
+        cross = []
+        for v_, ab in ((XX, (0, 0)), (YY, (1, 1)), (XY, None)):
+            for s_, l in src.items():
+                X = Kl[:, :, 0, 1, l] + Kl[:, :, 1, 0, l] if ab is None else Kl[:, :, ab[0], ab[1], l]
+                cross.append((v_, s_, np.ascontiguousarray(-z[:, :, None] * X)))
+        self._cross = self._cross + cross
+
+    def _tie_membrane(self, mesh, pts, Qp, chi) -> None:
+        """Regge-interpolated membrane strain (Neunteufel and Schoeberl 2021's remedy of membrane
+        locking, in ANCF's Green-Lagrange setting): the thickness mean E_m of the membrane strain,
+        as covariant components on the straight triangle, E_cov = T^T E_loc T (T = R^T J0 E2^T: the
+        local shell frame's components of the straight plane's axes), is replaced by the P1 Regge
+        field with the same tangential strains t.E_cov.t at the two Gauss points of each edge and
+        the same element means of E_cov; bending part (E(+c) - E(-c)) / 2 compatible. The
+        tangential strain along an edge depends only on that edge's coordinates, so neighbours
+        share the 6 edge constraints: 1.5 + 3 per element against the element-wise P1's 9."""
+        nE, nQ = self.nE, len(pts)
+        g = np.array([0.5 - np.sqrt(3) / 6, 0.5 + np.sqrt(3) / 6])
+        edges = [(1, 2), (2, 0), (0, 1)]
+        bary = np.array([(1 - s) * np.eye(3)[a] + s * np.eye(3)[b] for a, b in edges for s in g])   # (6, 3)
+        tie = np.array([[*p, c] for c in chi for p in bary])                 # (12, 4), layer-major
+        K0 = self._append_points(mesh, tie)[0]
+        E2, w, _ = self._straight_frame(mesh)
+        Tq = np.tile(self._mid_surface_T(mesh, pts[:Qp, :3], E2), (1, 2, 1, 1))   # (E, Q, 2, 2)
+        Tt = np.tile(self._mid_surface_T(mesh, bary, E2), (1, 2, 1, 1))      # (E, 12, 2, 2)
+        # Voigt (xx, yy, 2xy) of E_loc -> covariant components (i, j) through T: c[.., i, j, s]
+        def cov(T):
+            return np.stack([T[..., 0, :, None] * T[..., 0, None, :], T[..., 1, :, None] * T[..., 1, None, :],
+                             (T[..., 0, :, None] * T[..., 1, None, :] + T[..., 1, :, None] * T[..., 0, None, :]) / 2],
+                            axis=-1)                                          # (..., 2, 2, 3)
+        Cq, Ct = cov(Tq), cov(Tt)
+        tk = np.stack([w[:, b] - w[:, a] for a, b in edges], axis=1)          # (E, 3, 2)
+        tk = tk / np.linalg.norm(tk, axis=-1, keepdims=True)
+        S = np.zeros((3, 2, 2))
+        S[0, 0, 0] = S[1, 1, 1] = 1.0
+        S[2, 0, 1] = S[2, 1, 0] = 1.0
+        Lq = pts[:Qp, :3]                                                     # (Qp, 3) barycentric
+        W = self.dV[:, :Qp] + self.dV[:, Qp:]
+        W = W / W.sum(axis=1, keepdims=True)                                  # (E, Qp)
+        pick = [(0, 0), (1, 1), (0, 1)]
+        # A[i, j] = dof_i(psi_j), psi_{3a+b} = L_a S_b (straight-plane components)
+        A = np.zeros((nE, 9, 9))
+        tSt = np.einsum("eki,bij,ekj->ekb", tk, S, tk)                        # (E, 3, 3 basis)
+        for k in range(3):
+            for gi in range(2):
+                A[:, 2 * k + gi] = (bary[2 * k + gi][:, None] * tSt[:, k][:, None, :]).reshape(nE, 9)
+        for m, (i, j) in enumerate(pick):
+            A[:, 6 + m] = np.einsum("ep,pa,b->eab", W, Lq, S[:, i, j]).reshape(nE, 9)
+        # dofs from the compatible strains: D_[e, dof, source comp, point in K]
+        nK = self.M.shape[-1]
+        Dm = np.zeros((nE, 9, 3, nK))
+        ttC = np.einsum("eki,etijs,ekj->etks", tk, Ct, tk)                    # (E, 12, 3 edges, 3)
+        for k in range(3):
+            for gi in range(2):
+                for lay in range(2):
+                    t = 6 * lay + 2 * k + gi
+                    Dm[:, 2 * k + gi, :, K0 + t] = ttC[:, t, k] / 2           # thickness mean
+        for m, (i, j) in enumerate(pick):
+            Dm[:, 6 + m, :, :Qp] = (W[:, :, None] * Cq[:, :Qp, i, j]).swapaxes(1, 2) / 2
+            Dm[:, 6 + m, :, Qp:nQ] = (W[:, :, None] * Cq[:, Qp:, i, j]).swapaxes(1, 2) / 2
+        coef = np.linalg.solve(A, Dm.reshape(nE, 9, -1)).reshape(nE, 3, 3, 3, nK)   # (E, a, b, s, K)
+        # field at the rule points, straight-plane tensor (E, Q, 2, 2, s, K), back to local Voigt
+        Lall = np.concatenate([Lq, Lq])                                       # (Q, 3)
+        Ecov = np.einsum("qa,bij,eabsk->eqijsk", Lall, S, coef)
+        Ti = np.linalg.inv(Tq)                                                # E_loc = T^-T E_cov T^-1
+        Eloc = np.einsum("eqia,eqijsk,eqjb->eqabsk", Ti, Ecov, Ti)
+        R = np.stack([Eloc[:, :, 0, 0], Eloc[:, :, 1, 1], 2 * Eloc[:, :, 0, 1]], axis=2)   # (E, Q, 3 out, 3 s, K)
+        I = np.eye(Qp)
+        bend = np.block([[I / 2, -I / 2], [-I / 2, I / 2]])                   # (Q, Q)
+        self._fits = {v_: f for v_, f in self._fits.items() if v_ not in MEMBRANE}
+        cross = [(v_, s_, X) for v_, s_, X in self._cross if v_ not in MEMBRANE or s_ not in MEMBRANE]
+        for o, vo in enumerate(MEMBRANE):
+            self.M[vo] = R[:, :, o, o]
+            self.M[vo, :, :, :nQ] += bend
+            for si, vs in enumerate(MEMBRANE):
+                if si != o:
+                    cross.append((vo, vs, np.ascontiguousarray(R[:, :, o, si])))
+        self._cross = cross
 
     def _shear_beta(self, alpha: float) -> np.ndarray:
         """beta (E,) = t^2 / (t^2 + alpha h^2), h^2 = 2 x the straight triangle's area (sst)."""
@@ -352,7 +569,7 @@ class AssumedStrainKernels(MeshKernels):
     def strain_at(self, q, elements, points=None) -> np.ndarray:
         """The assumed Green-Lagrange strain (P, 3, 3) at material points (``(elements, points)`` or
         :meth:`material_points`), local shell frame; see the module docstring."""
-        if self.kirchhoff_bending:
+        if self.kirchhoff_bending and self.kirchhoff_bending != "dkt":
             raise NotImplementedError("strain output of the kirchhoff_bending candidate is not implemented")
         mp = elements if isinstance(elements, AssumedMaterialPoints) else self.material_points(elements, points)
         if self.shear_tying:
@@ -380,12 +597,51 @@ class AssumedStrainKernels(MeshKernels):
             coef = np.einsum("emp,ep->em", fit[els], mean[..., v])
             fitted = np.einsum("pm,pm->p", _monomials(mp.points, degree), coef[inv])
             Ev[:, v] = fitted + chi / c * (Ep[:, v] - Em[:, v]) / 2
+        if self.kirchhoff_bending == "dkt":
+            self._dkt_strain(Ev, Eall, els, inv, mp, fitted={v: Ev[:, v] - chi / c * (Ep[:, v] - Em[:, v]) / 2
+                                                                for v in SHEAR})
         if self.thickness_tying:
             L = mp.points[:, :3]
             zp = np.einsum("pa,pa->p", L, Eall[inv, nQ:nQ + 3, THICKNESS])
             zm = np.einsum("pa,pa->p", L, Eall[inv, nQ + 3:nQ + 6, THICKNESS])
             Ev[:, THICKNESS] = (zp + zm) / 2 + chi / c * (zp - zm) / 2
         return _from_voigt_stress(Ev * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
+
+    def _dkt_fraction(self) -> np.ndarray:
+        """Per element (E,): the P1 shear's fraction ``dkt_shear`` beside the tied one."""
+        f = float(self.dkt_shear)
+        if not 0.0 <= f < 1.0:
+            raise ValueError(f"dkt_shear must lie in [0, 1), got {self.dkt_shear!r}")
+        return np.full(self.nE, f)
+
+    def _dkt_strain(self, Ev, Eall, els, inv, mp, fitted) -> None:
+        """Add the "dkt" bending correction (and the tied shear, with ``dkt_shear``) to the strain
+        Ev (P, 6) at material points, in place; as :meth:`_bending_dkt` at the rule's points."""
+        Gn, dL, E2 = self._dkt_maps
+        el = mp.elements
+        g = np.einsum("enilk,ekl->eni", Gn[els], Eall[..., [4, 3]])[inv]      # (P, 6, 2) straight comps
+        L = mp.points[:, :3]
+        dLp = dL[el]                                                          # (P, 3, 2)
+        edges = [(1, 2), (2, 0), (0, 1)]
+        dN = np.concatenate([(4 * L - 1)[:, :, None] * dLp,
+                             np.stack([4 * (L[:, a, None] * dLp[:, b] + L[:, b, None] * dLp[:, a])
+                                       for a, b in edges], axis=1)], axis=1)  # (P, 6, 2)
+        Nv = np.concatenate([L * (2 * L - 1), np.stack([4 * L[:, a] * L[:, b] for a, b in edges], axis=1)], axis=1)
+        vals, ders = self.element.tabulate(np.c_[mp.points[:, :-1], np.zeros(len(el))])   # mid-surface T
+        Gx = np.einsum("pbj,pba->paj", np.einsum("vpb,pvj->pbj", ders, self.D[el]), self.T[el])
+        J0, _, _, R = _reference_metric(self._element_vectors(self.mesh.q0)[el], Gx[:, None], self.director[el])
+        Tp = np.einsum("pji,pjk,plk->pil", R[:, 0, :, :2], J0[:, 0], E2[el])  # (P, 2, 2)
+        Ti = np.linalg.inv(Tp)
+        Kl = np.einsum("pia,pij,pjb->pab", Ti, np.einsum("pni,pnj->pij", g, dN), Ti)
+        z = mp.points[:, -1] / np.linalg.norm(self.D[el, 3], axis=-1)
+        Ev[:, 0] -= z * Kl[:, 0, 0]
+        Ev[:, 1] -= z * Kl[:, 1, 1]
+        Ev[:, 5] -= z * (Kl[:, 0, 1] + Kl[:, 1, 0])
+        if self.dkt_shear is not None:
+            f = self._dkt_fraction()[el]
+            gl = np.einsum("pia,pi->pa", Ti, np.einsum("pn,pni->pi", Nv, g))  # local (x: xz, y: yz)
+            for v, a in ((4, 0), (3, 1)):
+                Ev[:, v] += (1 - f) * (gl[:, a] - fitted[v])
 
     def nodal_strain(self, q, chi: float = 0.0) -> np.ndarray:
         """The assumed strain (E, n_nodes_per_element, 3, 3) at each element's nodes, layer ``chi``
@@ -539,6 +795,27 @@ REMEDIES = {
     # (25 free / 19 supported on the patch mesh); with 0.1 of the compatible shear stable, but soft
     "ansz-am1-mitc": dict(thickness_tying=True, membrane_degree=1, shear_tying=True),
     "ansz-am1-mitc1": dict(thickness_tying=True, membrane_degree=1, shear_tying=0.1),
+    # rejected candidate: Regge-interpolated membrane strain (the tangential strains at two Gauss points
+    # per edge and the element means tied; Neunteufel-Schoeberl 2021), P1 shear: spurious modes (FNMC 32
+    # free / 26 supported on the patch mesh: its centre-node bubbles; TN1Q 12 / 6), cylinder 8x8 no gain
+    "ansz-rm-s1": dict(thickness_tying=True, shear_degree=1, membrane_tying=True),
+    # candidate: DKT-like curvature (the gradient of a tied P2 interpolant of the shear corrects the
+    # director's bending strain: in a flat plate DKT's curvature of the cubic mid-surface); conforming,
+    # pure bending exact, no spurious modes; cylinder 8x8 FNMC 0.848 -> 0.857, TN1Q 0.843 -> 0.850
+    "ansz-ams1-kt": dict(thickness_tying=True, membrane_degree=1, project_shear=True, kirchhoff_bending="dkt"),
+    # candidate: and the shear from the same tied interpolant (0.1 of the P1 shear beside it): no gain
+    "ansz-ams1-ktt": dict(thickness_tying=True, membrane_degree=1, project_shear=True, kirchhoff_bending="dkt",
+                          dkt_shear=0.1),
+    # candidate: kt with the stabilized P0 shear (sst, alpha 0.3)
+    "ansz-am1-sst3-kt": dict(thickness_tying=True, membrane_degree=1, shear_degree=1, shear_stabilization=0.3,
+                             kirchhoff_bending="dkt"),
+    # candidate: kt with the stabilized P0 membrane and shear at the fraction 0.05 (inverts an element
+    # in the 1-s Sec. 9.3 pendulum at 0.11 s, as st does)
+    "ansz-ams1-st05-kt": dict(thickness_tying=True, membrane_degree=1, project_shear=True, higher_order_fraction=0.05,
+                              kirchhoff_bending="dkt"),
+    # not a remedy, a bound: the fewest constraints of the projected fields (P0 membrane and P0 shear)
+    # with the DKT curvature; spurious modes (FNMC: a mechanism)
+    "ansz-am0-s0-kt": dict(thickness_tying=True, membrane_degree=0, shear_degree=0, kirchhoff_bending="dkt"),
 }
 
 

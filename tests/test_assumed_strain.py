@@ -166,11 +166,13 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
-@pytest.mark.parametrize("remedy", ["ansz", "am1", "ansz-ams1", "ansz-am1-sst"])
+@pytest.mark.parametrize("remedy", ["ansz", "am1", "ansz-ams1", "ansz-am1-sst", "ansz-ams1-kt", "ansz-ams1-ktt"])
 def test_strain_output_is_the_assumed_strain(element, remedy):
     """strain_at (and so the Exudyn strain / stress sensors) at the rule's points = the strain the
     energy integrates, not the compatible one; nodal_strain has one value per element node."""
     from exudyn_ancf_tri.material import _voigt_strain
+    if element == "SNQ" and "kt" in remedy:
+        pytest.skip("kirchhoff_bending is refused on SNQ")
     kern = remedy_kernels(_curved(element), MAT, remedy)
     q = kern.mesh.q0 + 1e-3 * np.random.default_rng(5).standard_normal(kern.n)
     Es, pts, e = kern.assumed_strain(q), kern.rule.points, kern.nE - 1
@@ -282,13 +284,14 @@ def test_tied_shear_candidate_as_measured():
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
-@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st", "ansz-am1-sst", "ansz-ams1-kb", "ansz-am1-mitc1"])
+@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st", "ansz-am1-sst", "ansz-ams1-kb", "ansz-am1-mitc1",
+                                    "ansz-ams1-ktt", "ansz-rm-s1"])
 def test_compiled_force_and_energy_equal_the_numpy_path(element, remedy):
     """compiled_assumed (numba) against the numpy path to 1e-12 on a curved mesh at a finite,
     random state: force (also into out=, no new array), strain energy, and both with the cross terms
     of kb / mitc1; the energy of the last force pass is reused only at that same state."""
     pytest.importorskip("numba")
-    if element == "SNQ" and "kb" in remedy:
+    if element == "SNQ" and ("kb" in remedy or "kt" in remedy):
         pytest.skip("kirchhoff_bending is refused on SNQ")
     mesh = _curved(element)
     fast = AssumedStrainKernels(mesh, MAT, remedy=remedy)
@@ -350,12 +353,12 @@ def test_compiled_force_names_an_inverted_element_as_numpy_does():
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
-@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st5", "ansz-ams1-kb", "ansz-am1-mitc1"])
+@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st5", "ansz-ams1-kb", "ansz-am1-mitc1", "ansz-ams1-ktt"])
 def test_compiled_tangent_equals_the_numpy_path(element, remedy):
     """The compiled force + tangent of the assumed-strain kernels against numpy to 1e-12 (same csr
-    pattern, exactly symmetric), cross terms (kb, mitc1) included, at a finite random state."""
+    pattern, exactly symmetric), cross terms (kb, mitc1, kt) included, at a finite random state."""
     pytest.importorskip("numba")
-    if element == "SNQ" and "kb" in remedy:
+    if element == "SNQ" and ("kb" in remedy or "kt" in remedy):
         pytest.skip("kirchhoff_bending is refused on SNQ")
     mesh = _curved(element, nm=2)
     fast = AssumedStrainKernels(mesh, MAT, remedy=remedy)
