@@ -235,7 +235,7 @@ class AssumedStrainKernels(MeshKernels):
             self._tie_shear(mesh, pts, Qp, chi, 0.0 if shear_tying is True else float(shear_tying))
         self.membrane_tying = membrane_tying
         if membrane_tying:
-            self._tie_membrane(mesh, pts, Qp, chi)
+            self._tie_membrane(mesh, pts, Qp, chi, 1 if membrane_tying is True else int(membrane_tying))
 
     def _tie_shear(self, mesh, pts, Qp, chi, compatible: float) -> None:
         """MITC3-like transverse shear (a rejected candidate): per thickness layer, the rotated
@@ -408,24 +408,28 @@ class AssumedStrainKernels(MeshKernels):
                 cross.append((v_, s_, np.ascontiguousarray(-z[:, :, None] * X)))
         self._cross = self._cross + cross
 
-    def _tie_membrane(self, mesh, pts, Qp, chi) -> None:
+    def _tie_membrane(self, mesh, pts, Qp, chi, degree: int = 1) -> None:
         """Regge-interpolated membrane strain (Neunteufel and Schoeberl 2021's remedy of membrane
         locking, in ANCF's Green-Lagrange setting): the thickness mean E_m of the membrane strain,
         as covariant components on the straight triangle, E_cov = T^T E_loc T (T = R^T J0 E2^T: the
-        local shell frame's components of the straight plane's axes), is replaced by the P1 Regge
-        field with the same tangential strains t.E_cov.t at the two Gauss points of each edge and
-        the same element means of E_cov; bending part (E(+c) - E(-c)) / 2 compatible. The
-        tangential strain along an edge depends only on that edge's coordinates, so neighbours
-        share the 6 edge constraints: 1.5 + 3 per element against the element-wise P1's 9."""
-        nE, nQ = self.nE, len(pts)
-        g = np.array([0.5 - np.sqrt(3) / 6, 0.5 + np.sqrt(3) / 6])
+        local shell frame's components of the straight plane's axes), is replaced by the Regge
+        field of ``degree`` k (P_k per element) with the same tangential strains t.E_cov.t at the
+        k + 1 Gauss points of each edge and the same moments of E_cov against P_(k-1) (k = 1: the
+        element means); bending part (E(+c) - E(-c)) / 2 compatible. The tangential strain along an
+        edge depends only on that edge's coordinates, so neighbours share the edge constraints
+        (k = 1: 1.5 x 2 + 3 per element against the element-wise P1's 9)."""
+        nE, nQ, k = self.nE, len(pts), int(degree)
+        if k not in (1, 2):
+            raise ValueError(f"membrane_tying: Regge degree 1 or 2, got {degree!r}")
+        g = (np.polynomial.legendre.leggauss(k + 1)[0] + 1) / 2
         edges = [(1, 2), (2, 0), (0, 1)]
-        bary = np.array([(1 - s) * np.eye(3)[a] + s * np.eye(3)[b] for a, b in edges for s in g])   # (6, 3)
-        tie = np.array([[*p, c] for c in chi for p in bary])                 # (12, 4), layer-major
+        bary = np.array([(1 - s) * np.eye(3)[a] + s * np.eye(3)[b] for a, b in edges for s in g])   # (3(k+1), 3)
+        nT = len(bary)
+        tie = np.array([[*p, c] for c in chi for p in bary])                 # (2 nT, 4), layer-major
         K0 = self._append_points(mesh, tie)[0]
         E2, w, _ = self._straight_frame(mesh)
         Tq = np.tile(self._mid_surface_T(mesh, pts[:Qp, :3], E2), (1, 2, 1, 1))   # (E, Q, 2, 2)
-        Tt = np.tile(self._mid_surface_T(mesh, bary, E2), (1, 2, 1, 1))      # (E, 12, 2, 2)
+        Tt = np.tile(self._mid_surface_T(mesh, bary, E2), (1, 2, 1, 1))      # (E, 2 nT, 2, 2)
         # Voigt (xx, yy, 2xy) of E_loc -> covariant components (i, j) through T: c[.., i, j, s]
         def cov(T):
             return np.stack([T[..., 0, :, None] * T[..., 0, None, :], T[..., 1, :, None] * T[..., 1, None, :],
@@ -437,34 +441,38 @@ class AssumedStrainKernels(MeshKernels):
         S = np.zeros((3, 2, 2))
         S[0, 0, 0] = S[1, 1, 1] = 1.0
         S[2, 0, 1] = S[2, 1, 0] = 1.0
-        Lq = pts[:Qp, :3]                                                     # (Qp, 3) barycentric
         W = self.dV[:, :Qp] + self.dV[:, Qp:]
         W = W / W.sum(axis=1, keepdims=True)                                  # (E, Qp)
         pick = [(0, 0), (1, 1), (0, 1)]
-        # A[i, j] = dof_i(psi_j), psi_{3a+b} = L_a S_b (straight-plane components)
-        A = np.zeros((nE, 9, 9))
-        tSt = np.einsum("eki,bij,ekj->ekb", tk, S, tk)                        # (E, 3, 3 basis)
-        for k in range(3):
-            for gi in range(2):
-                A[:, 2 * k + gi] = (bary[2 * k + gi][:, None] * tSt[:, k][:, None, :]).reshape(nE, 9)
-        for m, (i, j) in enumerate(pick):
-            A[:, 6 + m] = np.einsum("ep,pa,b->eab", W, Lq, S[:, i, j]).reshape(nE, 9)
-        # dofs from the compatible strains: D_[e, dof, source comp, point in K]
+        Pk_t, Pk_q = _monomials(bary, k), _monomials(pts[:Qp], k)             # P_k at tying / rule points
+        Pm_q = _monomials(pts[:Qp], k - 1)                                    # P_(k-1): the interior moments
+        m, mi = Pk_q.shape[1], Pm_q.shape[1]
+        n = 3 * m                                                             # psi_(m b) = phi_m S_b
+        # A[i, j] = dof_i(psi_j) (straight-plane components)
+        A = np.zeros((nE, n, n))
+        tSt = np.einsum("eki,bij,ekj->ekb", tk, S, tk)                        # (E, 3 edges, 3 basis)
+        for t in range(nT):
+            A[:, t] = (Pk_t[t][:, None] * tSt[:, t // (k + 1)][:, None, :]).reshape(nE, n)
+        for c, (i, j) in enumerate(pick):
+            for r in range(mi):
+                A[:, nT + mi * c + r] = np.einsum("ep,pm,b->emb", W * Pm_q[:, r], Pk_q, S[:, i, j]).reshape(nE, n)
+        # dofs from the compatible strains: Dm[e, dof, source comp, point in K]
         nK = self.M.shape[-1]
-        Dm = np.zeros((nE, 9, 3, nK))
-        ttC = np.einsum("eki,etijs,ekj->etks", tk, Ct, tk)                    # (E, 12, 3 edges, 3)
-        for k in range(3):
-            for gi in range(2):
-                for lay in range(2):
-                    t = 6 * lay + 2 * k + gi
-                    Dm[:, 2 * k + gi, :, K0 + t] = ttC[:, t, k] / 2           # thickness mean
-        for m, (i, j) in enumerate(pick):
-            Dm[:, 6 + m, :, :Qp] = (W[:, :, None] * Cq[:, :Qp, i, j]).swapaxes(1, 2) / 2
-            Dm[:, 6 + m, :, Qp:nQ] = (W[:, :, None] * Cq[:, Qp:, i, j]).swapaxes(1, 2) / 2
-        coef = np.linalg.solve(A, Dm.reshape(nE, 9, -1)).reshape(nE, 3, 3, 3, nK)   # (E, a, b, s, K)
+        Dm = np.zeros((nE, n, 3, nK))
+        ttC = np.einsum("eki,etijs,ekj->etks", tk, Ct, tk)                    # (E, 2 nT, 3 edges, 3)
+        for t in range(nT):
+            for lay in range(2):
+                Dm[:, t, :, K0 + nT * lay + t] = ttC[:, nT * lay + t, t // (k + 1)] / 2   # thickness mean
+        for c, (i, j) in enumerate(pick):
+            for r in range(mi):
+                wr = (W * Pm_q[:, r])[:, :, None]
+                Dm[:, nT + mi * c + r, :, :Qp] = (wr * Cq[:, :Qp, i, j]).swapaxes(1, 2) / 2
+                Dm[:, nT + mi * c + r, :, Qp:nQ] = (wr * Cq[:, Qp:, i, j]).swapaxes(1, 2) / 2
+        coef = np.linalg.solve(A, Dm.reshape(nE, n, -1)).reshape(nE, m, 3, 3, nK)   # (E, m, b, s, K)
+        self._regge = (k, coef, E2)                                           # for strain_at
         # field at the rule points, straight-plane tensor (E, Q, 2, 2, s, K), back to local Voigt
-        Lall = np.concatenate([Lq, Lq])                                       # (Q, 3)
-        Ecov = np.einsum("qa,bij,eabsk->eqijsk", Lall, S, coef)
+        Pall = np.concatenate([Pk_q, Pk_q])                                   # (Q, m)
+        Ecov = np.einsum("qa,bij,eabsk->eqijsk", Pall, S, coef)
         Ti = np.linalg.inv(Tq)                                                # E_loc = T^-T E_cov T^-1
         Eloc = np.einsum("eqia,eqijsk,eqjb->eqabsk", Ti, Ecov, Ti)
         R = np.stack([Eloc[:, :, 0, 0], Eloc[:, :, 1, 1], 2 * Eloc[:, :, 0, 1]], axis=2)   # (E, Q, 3 out, 3 s, K)
@@ -600,6 +608,18 @@ class AssumedStrainKernels(MeshKernels):
         if self.kirchhoff_bending == "dkt":
             self._dkt_strain(Ev, Eall, els, inv, mp, fitted={v: Ev[:, v] - chi / c * (Ep[:, v] - Em[:, v]) / 2
                                                                 for v in SHEAR})
+        if self.membrane_tying:
+            k, coef, E2 = self._regge
+            S = np.zeros((3, 2, 2))
+            S[0, 0, 0] = S[1, 1, 1] = 1.0
+            S[2, 0, 1] = S[2, 1, 0] = 1.0
+            Ecov = np.einsum("pm,bij,pmbsk,pks->pij", _monomials(mp.points, k), S, coef[els][inv],
+                             Eall[inv][..., list(MEMBRANE)])
+            Ti = np.linalg.inv(self._point_T(mp, E2))
+            Eloc = np.einsum("pia,pij,pjb->pab", Ti, Ecov, Ti)
+            for o, v in enumerate(MEMBRANE):
+                a, b = ((0, 0), (1, 1), (0, 1))[o]
+                Ev[:, v] = (2 if o == 2 else 1) * Eloc[:, a, b] + chi / c * (Ep[:, v] - Em[:, v]) / 2
         if self.thickness_tying:
             L = mp.points[:, :3]
             zp = np.einsum("pa,pa->p", L, Eall[inv, nQ:nQ + 3, THICKNESS])
@@ -614,6 +634,14 @@ class AssumedStrainKernels(MeshKernels):
             raise ValueError(f"dkt_shear must lie in [0, 1), got {self.dkt_shear!r}")
         return np.full(self.nE, f)
 
+    def _point_T(self, mp, E2) -> np.ndarray:
+        """:meth:`_mid_surface_T` (P, 2, 2) at material points (each of its own element)."""
+        el = mp.elements
+        _, ders = self.element.tabulate(np.c_[mp.points[:, :-1], np.zeros(len(el))])   # the mid-surface's
+        Gx = np.einsum("pbj,pba->paj", np.einsum("vpb,pvj->pbj", ders, self.D[el]), self.T[el])
+        J0, _, _, R = _reference_metric(self._element_vectors(self.mesh.q0)[el], Gx[:, None], self.director[el])
+        return np.einsum("pji,pjk,plk->pil", R[:, 0, :, :2], J0[:, 0], E2[el])
+
     def _dkt_strain(self, Ev, Eall, els, inv, mp, fitted) -> None:
         """Add the "dkt" bending correction (and the tied shear, with ``dkt_shear``) to the strain
         Ev (P, 6) at material points, in place; as :meth:`_bending_dkt` at the rule's points."""
@@ -627,11 +655,7 @@ class AssumedStrainKernels(MeshKernels):
                              np.stack([4 * (L[:, a, None] * dLp[:, b] + L[:, b, None] * dLp[:, a])
                                        for a, b in edges], axis=1)], axis=1)  # (P, 6, 2)
         Nv = np.concatenate([L * (2 * L - 1), np.stack([4 * L[:, a] * L[:, b] for a, b in edges], axis=1)], axis=1)
-        vals, ders = self.element.tabulate(np.c_[mp.points[:, :-1], np.zeros(len(el))])   # mid-surface T
-        Gx = np.einsum("pbj,pba->paj", np.einsum("vpb,pvj->pbj", ders, self.D[el]), self.T[el])
-        J0, _, _, R = _reference_metric(self._element_vectors(self.mesh.q0)[el], Gx[:, None], self.director[el])
-        Tp = np.einsum("pji,pjk,plk->pil", R[:, 0, :, :2], J0[:, 0], E2[el])  # (P, 2, 2)
-        Ti = np.linalg.inv(Tp)
+        Ti = np.linalg.inv(self._point_T(mp, E2))
         Kl = np.einsum("pia,pij,pjb->pab", Ti, np.einsum("pni,pnj->pij", g, dN), Ti)
         z = mp.points[:, -1] / np.linalg.norm(self.D[el, 3], axis=-1)
         Ev[:, 0] -= z * Kl[:, 0, 0]
@@ -795,10 +819,14 @@ REMEDIES = {
     # (25 free / 19 supported on the patch mesh); with 0.1 of the compatible shear stable, but soft
     "ansz-am1-mitc": dict(thickness_tying=True, membrane_degree=1, shear_tying=True),
     "ansz-am1-mitc1": dict(thickness_tying=True, membrane_degree=1, shear_tying=0.1),
-    # rejected candidate: Regge-interpolated membrane strain (the tangential strains at two Gauss points
-    # per edge and the element means tied; Neunteufel-Schoeberl 2021), P1 shear: spurious modes (FNMC 32
-    # free / 26 supported on the patch mesh: its centre-node bubbles; TN1Q 12 / 6), cylinder 8x8 no gain
+    # Regge-interpolated membrane strain (the tangential strains at the edges' Gauss points and the
+    # element means tied; Neunteufel-Schoeberl 2021), P1 shear: SNQ-RM's remedy (SNQ 8x8 cylinder 0.953,
+    # hemisphere 0.969, roof 0.997); on FNMC / TN1Q spurious modes (FNMC 32 free / 26 supported on the
+    # patch mesh: its centre-node bubbles; TN1Q 12 / 6) and no gain
     "ansz-rm-s1": dict(thickness_tying=True, shear_degree=1, membrane_tying=True),
+    # the same with the degree-2 Regge field (Neunteufel-Schoeberl's order for cubic displacements):
+    # stable on FNMC / TN1Q, but the -AS variants' numbers (cylinder 8x8 0.847 / 0.839)
+    "ansz-rm2-s1": dict(thickness_tying=True, shear_degree=1, membrane_tying=2),
     # candidate: DKT-like curvature (the gradient of a tied P2 interpolant of the shear corrects the
     # director's bending strain: in a flat plate DKT's curvature of the cubic mid-surface); conforming,
     # pure bending exact, no spurious modes; cylinder 8x8 FNMC 0.848 -> 0.857, TN1Q 0.843 -> 0.850

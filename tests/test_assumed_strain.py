@@ -166,7 +166,8 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
-@pytest.mark.parametrize("remedy", ["ansz", "am1", "ansz-ams1", "ansz-am1-sst", "ansz-ams1-kt", "ansz-ams1-ktt"])
+@pytest.mark.parametrize("remedy", ["ansz", "am1", "ansz-ams1", "ansz-am1-sst", "ansz-ams1-kt", "ansz-ams1-ktt",
+                                    "ansz-rm-s1", "ansz-rm2-s1"])
 def test_strain_output_is_the_assumed_strain(element, remedy):
     """strain_at (and so the Exudyn strain / stress sensors) at the rule's points = the strain the
     energy integrates, not the compatible one; nodal_strain has one value per element node."""

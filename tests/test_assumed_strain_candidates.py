@@ -178,7 +178,8 @@ def _regge(mesh):
 def test_regge_membrane_reproduces_linear_strains_and_no_quadratic_one():
     """The Regge interpolant (tangential strains at two Gauss points per edge, element means) is
     exact for every linear membrane strain: a quadratic in-plane displacement of the flat patch
-    gives the compatible strain back; a cubic one's quadratic strain does not come back."""
+    gives the compatible strain back; a cubic one's quadratic strain does not come back, but
+    does with the degree-2 field (three Gauss points per edge, moments against P1)."""
     mesh = _patch("FNMC")
     kern = _regge(mesh)
     eps = 1e-7
@@ -199,17 +200,20 @@ def test_regge_membrane_reproduces_linear_strains_and_no_quadratic_one():
             return J
         return transform_coordinates(mesh, mesh.q0, phi, dphi)
     nQ = len(kern.rule.points)
-    for c, exact in ((0.0, True), (5.0, False)):
+    regge2 = remedy_kernels(mesh, MAT, "ansz-rm2-s1")                        # degree 2: quadratic strains too
+    for k, c, exact in ((kern, 0.0, True), (kern, 5.0, False), (regge2, 5.0, True)):
         q = field(c)
-        comp = kern._state_all(q, None)[1][:, :nQ][..., [XX, YY, XY]]
-        diff = np.abs(kern.assumed_strain(q)[..., [XX, YY, XY]] - comp).max() / np.abs(comp).max()
+        comp = k._state_all(q, None)[1][:, :nQ][..., [XX, YY, XY]]
+        diff = np.abs(k.assumed_strain(q)[..., [XX, YY, XY]] - comp).max() / np.abs(comp).max()
         assert (diff < 1e-6) if exact else (diff > 1e-3), (c, diff)
 
 
 def test_regge_membrane_on_a_curved_panel_and_its_spurious_modes():
     """On the quarter cylinder a membrane strain constant in the local frame comes back (covariant
-    components: to the cubic geometry's 1 %). Rejected: P1 Regge does not see FNMC's centre-node
-    bubbles, nor enough of TN1Q's in-plane field: spurious zero modes on the patch mesh."""
+    components: to the cubic geometry's 1 %). Rejected for FNMC / TN1Q: P1 Regge does not see FNMC's
+    centre-node bubbles, nor enough of TN1Q's in-plane field: spurious zero modes on the patch mesh
+    (SNQ-RM, quadratic, has none: tests/test_obstacle_course.py); degree 2 has none; a degree 3 is
+    refused."""
     kern = _regge(_panel("FNMC"))
     nQ = len(kern.rule.points)
     Ev = np.zeros((kern.nE, kern.M.shape[-1], 6))
@@ -218,8 +222,12 @@ def test_regge_membrane_on_a_curved_panel_and_its_spurious_modes():
     for element in ("FNMC", "TN1Q"):
         mesh = _patch(element)
         assert count_zero_modes(generalized_eigenvalues(_regge(mesh), _supports(mesh))) > 0
+    mesh = _patch("FNMC")
+    assert count_zero_modes(generalized_eigenvalues(remedy_kernels(mesh, MAT, "ansz-rm2-s1"), _supports(mesh))) == 0
     with pytest.raises(ValueError, match="membrane_tying replaces the membrane strain"):
-        AssumedStrainKernels(_patch("FNMC"), MAT, membrane_tying=True, membrane_degree=1)
+        AssumedStrainKernels(mesh, MAT, membrane_tying=True, membrane_degree=1)
+    with pytest.raises(ValueError, match="Regge degree 1 or 2"):
+        AssumedStrainKernels(mesh, MAT, membrane_tying=3, shear_degree=1)
 
 
 # ---------------------------------------------------------------- mitc: its frame on a curved panel

@@ -113,3 +113,22 @@ def test_snq_st_passes_the_course_at_8x8():
     kern = oc.make_kernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860.0))
     assert count_zero_modes(generalized_eigenvalues(kern)) == 6
     assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
+
+
+def test_snq_rm_passes_the_course_at_8x8():
+    """SNQ-RM (ansz-rm-s1: the membrane strain's Regge interpolant, parameter-free) meets issue 12's
+    course at 8 x 8 (measured 0.953 / 0.969 / 0.997) and is clearly better than SNQ-AS at 4 x 4 on the
+    pinched shells (0.806 / 0.841 against 0.771 / 0.401), with no spurious zero-energy mode."""
+    cases = (("cylinder", "corrected"), ("hemisphere", "corrected"), ("roof", "svk"))
+    got = {b: oc.run_case(dict(benchmark=b, law=law, element="SNQ-RM", n=8))["ratio"] for b, law in cases}
+    assert got["cylinder"] >= 0.95 and got["hemisphere"] >= 0.95 and abs(got["roof"] - 1) <= 0.01
+    assert got == pytest.approx({"cylinder": 0.953, "hemisphere": 0.969, "roof": 0.997}, abs=0.002)
+    coarse = {b: oc.run_case(dict(benchmark=b, law=law, element="SNQ-RM", n=4))["ratio"] for b, law in cases[:2]}
+    assert coarse == pytest.approx({"cylinder": 0.806, "hemisphere": 0.841}, abs=0.002)
+    from exudyn_ancf_tri import SaintVenantKirchhoff
+    from exudyn_ancf_tri.mesh import patch_mesh
+    from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues
+    mesh = patch_mesh("SNQ-RM", 0.1, 0.1, 0.01)
+    kern = oc.make_kernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860.0))
+    assert count_zero_modes(generalized_eigenvalues(kern)) == 6
+    assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0

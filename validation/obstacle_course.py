@@ -37,9 +37,13 @@ one shows as a huge or non-finite displacement).
 
     python validation/obstacle_course.py [--quick] [--sizes 4 8 16] [--remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb]
 
-Remedies: exudyn_ancf_tri.assumed_strain (E_zz tied at the corners, P1 membrane strain; kb: the
-rejected Kirchhoff-bending candidate, not run on SNQ). The committed results:
---sizes 4 8 16 --remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb ansz-ams1-kbd ansz-am1-s0 ansz-am1-sst.
+Remedies: exudyn_ancf_tri.assumed_strain (E_zz tied at the corners, P1 membrane strain; kb, kt: the
+Kirchhoff-bending candidates, not run on SNQ). Also (full runs): the pinched cylinder's displacement
+profile at 8x8 against FNMC-AS 32x32 (:func:`cylinder_profile`), and the 1-s pendulum of the
+:data:`PENDULUM_CANDIDATES`. The committed results:
+--sizes 4 8 16 --remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb ansz-ams1-kbd ansz-am1-s0 ansz-am1-sst
+ansz-ams1-st ansz-ams1-st5 ansz-am1-mitc ansz-am1-mitc1 ansz-rm-s1 ansz-rm2-s1 ansz-ams1-kt ansz-ams1-ktt
+ansz-am1-sst3-kt ansz-ams1-st05-kt ansz-am0-s0-kt
 """
 from __future__ import annotations
 
@@ -68,7 +72,7 @@ BENCHMARKS = {"roof": ROOF, "cylinder": CYLINDER, "hemisphere": HEMISPHERE,
               "twisted-in": dict(TWISTED, load="in", reference=TWISTED["reference"]["in"]),
               "twisted-out": dict(TWISTED, load="out", reference=TWISTED["reference"]["out"])}
 #: remedies run on the twisted beam (it does not lock: plain and the "-AS" variants' remedy)
-TWISTED_REMEDIES = (None, "ansz-ams1", "ansz-ams1-st", "ansz-ams1-st5", "ansz-am1-mitc1")
+TWISTED_REMEDIES = (None, "ansz-ams1", "ansz-ams1-st", "ansz-ams1-st5", "ansz-am1-mitc1", "ansz-rm-s1")
 #: laws per benchmark (the roof has nu = 0, where SVK and the corrected law coincide)
 BENCH_LAWS = {"roof": ["svk"], "twisted-in": ["corrected"], "twisted-out": ["corrected"]}
 ELEMENTS = ["FNMC", "TN1Q", "SNQ"]
@@ -211,6 +215,8 @@ def make_kernels(mesh, law, remedy: str | None = None):
 
 #: checks that must not get worse with the remedy, run side by side for element and its "-AS" variant
 CHECKS = ("bending", "pendulum", "sze31", "ring", "pendulum1")
+#: candidate remedies (FNMC, TN1Q) whose whole 1-s pendulum is run too (:func:`candidate_table`)
+PENDULUM_CANDIDATES = ("ansz-ams1-kt", "ansz-am1-sst3-kt", "ansz-ams1-st05-kt")
 #: the committed Sec. 9.3 reference history of the 1-s pendulum check (validation/convergence.py, FNMC N_m = 14)
 PENDULUM_REFERENCE = Path(__file__).resolve().parent / "results" / "convergence" / "cases" / "FNMC-nm14-h1.0e-03.json"
 #: the converged history (REPORT Sec. 3: every plain element's sequence approaches it; plain FNMC
@@ -275,11 +281,12 @@ def check_table(checks) -> str:
             "sze31": "Sze 3.1 nx 10, w / 6.698", "ring": "pinched ring 16, / theory",
             "pendulum1": "Sec. 9.3 pendulum nm 4, 1 s, RMS of B_z / eps_xx / eps_zz at C vs FNMC nm 14 "
                          "[B_z vs the converged FNMC-AS nm 12]"}
-    lines = ["| check | element | plain | + ansz-ams1 (-AS) | + ansz-ams1-st (FNMC, TN1Q) / SNQ-ST (st5) |",
-             "|---|---|---|---|---|"]
+    lines = ["| check | element | plain | + ansz-ams1 (-AS) | + ansz-ams1-st (FNMC, TN1Q) / SNQ-ST (st5) | SNQ-RM (rm-s1) |",
+             "|---|---|---|---|---|---|"]
 
-    def name(r):                                  # a remedy on a plain element counts as its "-ST"
-        return r["params"]["element"] + ("-ST" if r["params"].get("strain") else "")
+    def name(r):                                  # ansz-ams1-st on a plain element counts as its "-ST"
+        strain = r["params"].get("strain")
+        return r["params"]["element"] + ("-ST" if strain == "ansz-ams1-st" else f" + {strain}" if strain else "")
 
     def fmt(c, r):
         if r is None:
@@ -294,9 +301,32 @@ def check_table(checks) -> str:
         return f"{r['ratio']:.4f}"
     for c in CHECKS:
         rows = {name(r): r for r in checks if r["params"]["check"] == c}
-        for e in dict.fromkeys(n.removesuffix("-AS").removesuffix("-ST") for n in rows):
+        for e in dict.fromkeys(n.removesuffix("-AS").removesuffix("-ST").removesuffix("-RM") for n in rows
+                               if " + " not in n):
             lines.append(f"| {what[c]} | {e} | {fmt(c, rows.get(e))} | {fmt(c, rows.get(e + '-AS'))} | "
-                         f"{fmt(c, rows.get(e + '-ST'))} |")
+                         f"{fmt(c, rows.get(e + '-ST'))} | {fmt(c, rows.get(e + '-RM'))} |")
+    return "\n".join(lines)
+
+
+def candidate_pendulum_table(checks) -> str:
+    """Markdown: the whole 1-s pendulum (nm 4) of the :data:`PENDULUM_CANDIDATES` beside the -AS
+    variant's: RMS of B_z against FNMC N_m = 14 and [against the converged FNMC-AS N_m = 12]."""
+    lines = ["| element | " + " | ".join(("-AS (ansz-ams1)",) + PENDULUM_CANDIDATES) + " |",
+             "|---|" + "---|" * (1 + len(PENDULUM_CANDIDATES))]
+    rows = {(r["params"]["element"], r["params"].get("strain")): r for r in checks if r["params"]["check"] == "pendulum1"}
+
+    def fmt(r):
+        if r is None:
+            return "-"
+        if r.get("failure"):
+            at = r["failure"].split(":")[1].strip() if r["failure"].count(":") > 1 else ""
+            return f"inverted ({at})" if "inverted" in r["failure"] else "failed"
+        conv = f" [{r['converged_errors']['B_z']:.1e}]" if r.get("converged_errors") else ""
+        return f"{r['strain_errors']['B_z']:.1e}{conv}"
+    for e in ("FNMC", "TN1Q"):
+        if (e, PENDULUM_CANDIDATES[0]) in rows:
+            lines.append(f"| {e} | {fmt(rows.get((e + '-AS', None)))} | "
+                         + " | ".join(fmt(rows.get((e, rem))) for rem in PENDULUM_CANDIDATES) + " |")
     return "\n".join(lines)
 
 
@@ -339,9 +369,69 @@ def kernel_costs(remedies, n: int = 8, repeat: int = 3) -> dict:
     return out
 
 
+#: stations of the pinched cylinder's profile (nodes of every n x n mesh with n a multiple of 8):
+#: along the crown line from the load (y) and along the midspan circumference (arc length)
+PROFILE_CROWN = (0.0, 18.75, 37.5, 75.0, 150.0)
+PROFILE_CIRCUMFERENCE = (29.45243, 58.90486, 117.80972, 235.61945)
+#: (element, remedy) of the profile diagnostic at 8x8 and the reference profile (FNMC-AS, 32x32)
+PROFILE_CASES = (("FNMC", "ansz-ams1"), ("TN1Q", "ansz-ams1"), ("SNQ", "ansz-ams1"), ("SNQ", "ansz-rm-s1"),
+                 ("FNMC", "ansz-ams1-kt"),
+                 ("FNMC", "ansz-ams1-st"), ("FNMC", "ansz-ams1-st05-kt"), ("TN1Q", "ansz-ams1-st05-kt"),
+                 ("TN1Q", "ansz-am0-s0-kt"))
+PROFILE_REFERENCE = ("FNMC", "ansz-ams1", 32)
+
+
+def cylinder_profile(element: str, remedy: str | None, n: int) -> dict:
+    """Radial displacement of the pinched cylinder (inward positive, over the reference 1.8248e-5)
+    at :data:`PROFILE_CROWN` (crown line, distance from the load) and :data:`PROFILE_CIRCUMFERENCE`
+    (midspan, arc length from the load): where a mesh misses the displacement, under the load or
+    everywhere. The stations must be nodes of the mesh (n a multiple of 8)."""
+    from exudyn_ancf_tri.statics import solve_linear
+    from exudyn_ancf_tri.supports import nodes_on_segment
+    b = BENCHMARKS["cylinder"]
+    mesh, fixed, f, probe, ref = build("cylinder", element, n)
+    u = solve_linear(make_kernels(mesh, law_of("cylinder", "corrected"), remedy), fixed, f)
+    R, s = b["R"], b["R"] * np.pi / 2
+    out = {}
+    for name, end, stations, axis in (("crown", (0, b["half_length"], 0), PROFILE_CROWN, 1),
+                                      ("circumference", (s, 0, 0), PROFILE_CIRCUMFERENCE, 0)):
+        nodes = nodes_on_segment(mesh, (0, 0, 0), end)
+        at = mesh.straight[nodes, axis]
+        vals = []
+        for x in stations:
+            k = int(np.argmin(np.abs(at - x)))
+            if abs(at[k] - x) > 1e-6 * s:
+                raise ValueError(f"station {x} of the {name} is no node of the {n}x{n} mesh (n a multiple of 8)")
+            node = nodes[k]
+            radial = mesh.q0[mesh.position_indices[node]] - [0.0, 0.0, -R]
+            radial[1] = 0.0
+            vals.append(float(-u[mesh.position_indices[node]] @ radial / np.linalg.norm(radial) / ref))
+        out[name] = vals
+    return dict(element=element, remedy=remedy, n=n, **out)
+
+
+def profile_table(profiles) -> str:
+    """Markdown: the 8x8 profiles beside the reference profile (``profiles["reference"]``), and the
+    RMS of their deviation from it at the stations away from the load (8 of the 9)."""
+    ref = profiles["reference"]
+    head = ("| element + remedy (8x8) | crown: y = " + " / ".join(f"{y:g}" for y in PROFILE_CROWN)
+            + " | circumference: s = " + " / ".join(f"{x:.1f}" for x in PROFILE_CIRCUMFERENCE)
+            + " | RMS deviation away from the load |")
+    lines = [head, "|---|---|---|---|"]
+    for p in profiles["cases"] + [ref]:
+        dev = np.r_[np.subtract(p["crown"][1:], ref["crown"][1:]), np.subtract(p["circumference"], ref["circumference"])]
+        name = f"{p['element']} + {p['remedy']}" + (f" ({p['n']}x{p['n']}: the reference)" if p is ref else "")
+        lines.append(f"| {name} | " + " / ".join(f"{v:.3f}" for v in p["crown"]) + " | "
+                     + " / ".join(f"{v:.3f}" for v in p["circumference"]) + f" | {np.sqrt(np.mean(dev ** 2)):.3f} |")
+    return "\n".join(lines)
+
+
 def run_case(p: dict) -> dict:
     if "check" in p:
         return run_check(p)
+    if p.get("profile"):
+        t0 = time.perf_counter()
+        return dict(cylinder_profile(p["element"], p["remedy"], p["n"]), params=p, wall_s=time.perf_counter() - t0)
     from exudyn_ancf_tri.statics import solve_linear
     mesh, fixed, f, probe, ref = build(p["benchmark"], p["element"], p["n"])
     law = law_of(p["benchmark"], p["law"])
@@ -372,7 +462,7 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
             for e in elements:
                 for n in sizes:
                     for rem in remedies:
-                        if rem and "kb" in rem and e == "SNQ":
+                        if rem and ("kb" in rem or "kt" in rem) and e == "SNQ":
                             continue                 # kirchhoff_bending needs a linear director (refused)
                         if bench.startswith("twisted") and rem not in TWISTED_REMEDIES:
                             continue                 # nothing locks there: plain and the variants' remedy
@@ -383,10 +473,15 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
         if quick and c == "pendulum1":
             continue                                 # 1 s of simulated time per element: full runs only
         for e in elements:
-            for name in (e, e + "-AS") + ((e + "-ST",) if e + "-ST" in VARIANTS else ()):
+            for name in (e, e + "-AS") + tuple(e + x for x in ("-ST", "-RM") if e + x in VARIANTS):
                 cases[f"check-{c}-{name}"] = dict(check=c, element=name)
             if c == "pendulum1" and e + "-ST" not in VARIANTS:           # the remedy without a variant
                 cases[f"check-{c}-{e}-ansz-ams1-st"] = dict(check=c, element=e, strain="ansz-ams1-st")
+                for rem in PENDULUM_CANDIDATES:
+                    cases[f"check-{c}-{e}-{rem}"] = dict(check=c, element=e, strain=rem)
+    if not quick:                                    # where the pinched cylinder's gap is (REPORT Sec. 13)
+        for e, rem, n in [(e, rem, 8) for e, rem in PROFILE_CASES] + [PROFILE_REFERENCE]:
+            cases[f"profile-cylinder-{e}-{rem}-n{n}"] = dict(profile=True, element=e, remedy=rem, n=n)
     return cases
 
 
@@ -436,13 +531,18 @@ def main(argv=None):
     cost = {k: p["n"] ** 2 if "n" in p else 100 for k, p in cases.items()}
     res = run_cases(args, cases, run_case, CaseStore(out), cost)
     checks = [c for c in res.values() if "check" in c["params"]]
-    res = {k: c for k, c in res.items() if "check" not in c["params"]}
+    profiles = [c for c in res.values() if c["params"].get("profile")]
+    res = {k: c for k, c in res.items() if "check" not in c["params"] and not c["params"].get("profile")}
+    ref = [p for p in profiles if (p["element"], p["remedy"], p["n"]) == PROFILE_REFERENCE]
+    profiles = dict(cases=[p for p in profiles if p["n"] == 8], reference=ref[0]) if ref else None
     rows = [dict(benchmark=c["params"]["benchmark"], law=c["params"]["law"], element=c["params"]["element"],
                  remedy=c["params"].get("remedy"), n=c["params"]["n"], elements=c["elements"], ratio=c["ratio"],
                  value=c["value"], reference=c["reference"], residual=c["residual"],
                  tangent_us_per_element=c["tangent_us_per_element"], solve_s=c["solve_s"]) for c in res.values()]
     summary = dict(study="obstacle_course", quick=args.quick, rows=rows, table=table(rows),
                    checks=checks, check_table=check_table(checks),
+                   candidate_pendulum_table=candidate_pendulum_table(checks),
+                   cylinder_profiles=profiles, profile_table=profile_table(profiles) if profiles else "",
                    bending_fnmc={rem or "plain": pure_bending("FNMC", rem)["energy_ratio"] for rem in [None] + list(args.remedies)},
                    cost_us_per_element=kernel_costs(args.remedies, 4 if args.quick else 8),
                    zero_modes_fnmc=zero_modes("FNMC", args.remedies),

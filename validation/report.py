@@ -607,7 +607,8 @@ def obstacle_course(s, folder):
     cand = ["| FNMC + candidate | hemisphere 8x8 | cylinder 8x8 | roof 4x4 / 8x8 / 16x16 | twisted in / out 8 | pure bending | "
             "zero modes free / supported | force + tangent [us / element] |", "|---|---|---|---|---|---|---|---|"]
     for rem in [None, "am1", "ansz", "ansz-am1", "ansz-ams1", "ansz-ams1-st", "ansz-am1-sst", "ansz-ams1-kb", "ansz-ams1-kbd",
-                "ansz-am1-s0", "ansz-am1-mitc", "ansz-am1-mitc1"]:
+                "ansz-am1-s0", "ansz-am1-mitc", "ansz-am1-mitc1", "ansz-rm-s1", "ansz-ams1-kt", "ansz-ams1-ktt",
+                "ansz-am1-sst3-kt", "ansz-ams1-st05-kt", "ansz-am0-s0-kt"]:
         pb = bending.get(rem or "plain")
         z = zm.get(rem or "plain")
         cand.append(f"| {rem or 'plain'} | {v('hemisphere', 'corrected', 'FNMC', rem, 8)} | {v('cylinder', 'corrected', 'FNMC', rem, 8)} | "
@@ -763,8 +764,73 @@ compatible shear (`mitc1`) it is stable but does not converge to the reference (
 {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-mitc1', 16)}, twisted-out {v('twisted-out', 'corrected', 'FNMC', 'ansz-am1-mitc1', 4)} /
 {v('twisted-out', 'corrected', 'FNMC', 'ansz-am1-mitc1', 8)} / {v('twisted-out', 'corrected', 'FNMC', 'ansz-am1-mitc1', 16)} at 4 / 8 / 16):
 most likely because FNMC's transverse shear r_x . r_z (a cubic mid-surface with a linear director) is
-not the Reissner-Mindlin shear that MITC3's tying is consistent for (not shown). Not tried: EAS, strain smoothing, a richer director
-(MITC3+-like bubble: a change of the element).
+not the Reissner-Mindlin shear that MITC3's tying is consistent for (not shown). (These `mitc` numbers
+are with the tying's frame corrected on 2026-12-15: it took covariant components from the curved frame
+projected onto the straight plane, singular where a cylinder has turned by 90 deg; now
+T = R^T J0 E2^T; tests/test_assumed_strain_candidates.py.) Not tried: EAS, strain smoothing, a richer
+director (MITC3+-like bubble: a change of the element).
+
+**Candidates of 2026-12-15, and where the cylinder's gap is.** Measured on FNMC / TN1Q at 8x8 (corrected law):
+
+- *Regge membrane* (`rm`, `ansz-rm-s1`; the MITC idea for the membrane, after Neunteufel and Schoeberl
+  2021): the thickness mean of the membrane strain replaced by its P1 Regge interpolant (tangential
+  strains at the two Gauss points of each edge, shared with the neighbour, and the element means: 6 + 3
+  per element against P1's 9). It is exact for every linear strain, but P1 Regge does not see FNMC's
+  centre-node bubbles nor enough of TN1Q's in-plane field: {zm.get('ansz-rm-s1', ['-', '-'])[0]} free /
+  {zm.get('ansz-rm-s1', ['-', '-'])[1]} supported zero modes (FNMC; TN1Q 12 / 6), and no gain: cylinder
+  {v('cylinder', 'corrected', 'FNMC', 'ansz-rm-s1', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-rm-s1', 8)}. Rejected.
+- *DKT-like curvature* (`kt`, `ansz-ams1-kt`): the bending strain corrected by the gradient of a P2
+  interpolant of the shear tied at the corners and (tangentially) at the edge midpoints, as covariant
+  components on the straight triangle; it is continuous between elements, so the corrected rotation is
+  conforming: pure bending exact ({bending.get('ansz-ams1-kt', float('nan')):.4f}), 6 free / 0 supported modes, and in a flat plate
+  the curvature is DKT's of the cubic mid-surface (linear per element; the director's linear part does
+  not enter it). Cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kt', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1-kt', 8)}
+  (-AS: {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1', 8)}):
+  a linear curvature instead of the director's constant one is not what is missing. In the thick
+  pendulum it is worse than -AS (below): the mid-surface's curvature counts the shear deformation's
+  curvature as bending.
+- *The shear tied to the same interpolant* (`ktt`, with 0.1 of the P1 shear; alone FNMC's bubbles are a
+  mechanism): cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-ktt', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1-ktt', 8)}:
+  DKT's tying (corner shear, tangential shear at the midpoints) constrains as much as the P1 shear.
+- *kt with the stabilized fields*: `sst3-kt` (the P1 shear's deviation at t^2 / (t^2 + 0.3 h^2)) cylinder
+  {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-sst3-kt', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-am1-sst3-kt', 8)},
+  4x4 {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-sst3-kt', 4)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-am1-sst3-kt', 4)};
+  `st05-kt` (membrane and shear at the fraction 0.05) {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-st05-kt', 8)} /
+  {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1-st05-kt', 8)}, but it inverts an element in the 1-s pendulum, as `st`
+  does. With kt the scan of the fraction (outside the committed runs, FNMC cylinder 8x8) goes 0.910 /
+  0.924 / 0.936 / 0.980 / 1.099 at 0.2 / 0.1 / 0.05 / 0.02 / 0.01 (4x4 at 0.02 / 0.01: 0.943 / 1.335): it
+  is the stabilization that decides, not the formulation; TN1Q levels off at 0.929.
+- *A bound* (`am0-s0-kt`, not a remedy): the fewest constraints a projected field can have, P0 membrane
+  and P0 shear, with the DKT curvature. TN1Q: cylinder {v('cylinder', 'corrected', 'TN1Q', 'ansz-am0-s0-kt', 8)} at 8x8
+  ({v('cylinder', 'corrected', 'TN1Q', 'ansz-am0-s0-kt', 16)} at 16x16) with spurious modes (27 free / 21 supported on the patch
+  mesh, outside the committed runs) that make it softer still; FNMC: a mechanism
+  ({v('cylinder', 'corrected', 'FNMC', 'ansz-am0-s0-kt', 8)}). An L2 projection onto a richer space that contains the
+  constants keeps at least the P0 projection's energy of the projected parts (exactly so but for their
+  coupling to the tied E_zz), so no remedy of this family brings TN1Q to 0.95 on this mesh.
+
+Where the 8x8 solutions miss the displacement: the radial displacement (inward, over 1.8248e-5) along the
+crown line (y from the load) and the midspan circumference (arc length s from the load), at nodes of the
+8x8 mesh, against FNMC-AS on 32x32 ({v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 16)} at 16x16, 0.995 at 32x32):
+
+{s.get('profile_table', '')}
+
+FNMC-AS's 8x8 error sits at the load: 15 % there, 8 % one node spacing along the crown (18.75), 4.5 % two
+spacings away, within 2.6 % from four spacings on, and exact at the first circumferential node; the dimple under the point load
+is about sqrt(R h) = 30 wide, one or two node spacings of this mesh (18.75 along the axis, 29.5 around).
+SNQ-AS resolves it better with its mid-side nodes (twice the node density). The relaxed fields lift the
+dimple (st05-kt crown 18.75: 0.861) but overshoot its circumferential flank (s = 29.5: 0.672 against
+0.634) and the far field (1-2 %): their RMS deviation is smaller, but they reach 0.93 at the load by being
+softer everywhere, with spurious or near-spurious modes and an inverting pendulum.
+
+The whole 1-s pendulum (nm 4) of the kt candidates, RMS of B_z against FNMC N_m = 14 [against the
+converged FNMC-AS N_m = 12]:
+
+{s.get('candidate_pendulum_table', '')}
+
+**So the pinched-cylinder goal (0.95 at 8x8) is not met for FNMC and TN1Q** (FNMC-AS {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 8)},
+TN1Q-AS {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1', 8)}), and for TN1Q no projected-strain remedy can meet it on
+this mesh (the bound above); what is left is the point load's dimple, narrower than two node spacings.
+The recommended variants stay FNMC-AS / TN1Q-AS / SNQ-AS.
 
 The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix

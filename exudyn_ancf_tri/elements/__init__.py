@@ -8,7 +8,7 @@ from .tn1q import TN1Q
 from .tnl import TNL
 from .snq import SNQ
 from .rectangle import ANCFRectangle
-from .assumed import FNMC_AS, SNQ_AS, SNQ_ST, TN1Q_AS
+from .assumed import FNMC_AS, SNQ_AS, SNQ_RM, SNQ_ST, TN1Q_AS
 
 #: the paper's ANCF triangles
 ANCF_TRIANGLES = ("FNMC", "TN1", "TN2")
@@ -30,4 +30,4 @@ def element(name: str | type[ElementType]) -> type[ElementType]:
 
 __all__ = ["ELEMENTS", "VARIANTS", "ElementType", "element", "ANCF_TRIANGLES",
            "FNMC", "TN1", "TN2", "TN1Q", "TNL", "SNQ", "ANCFRectangle", "FNMC_AS", "TN1Q_AS", "SNQ_AS",
-           "SNQ_ST"]
+           "SNQ_ST", "SNQ_RM"]
