@@ -607,7 +607,7 @@ def obstacle_course(s, folder):
     cand = ["| FNMC + candidate | hemisphere 8x8 | cylinder 8x8 | roof 4x4 / 8x8 / 16x16 | twisted in / out 8 | pure bending | "
             "zero modes free / supported | force + tangent [us / element] |", "|---|---|---|---|---|---|---|---|"]
     for rem in [None, "am1", "ansz", "ansz-am1", "ansz-ams1", "ansz-ams1-st", "ansz-am1-sst", "ansz-ams1-kb", "ansz-ams1-kbd",
-                "ansz-am1-s0", "ansz-am1-mitc", "ansz-am1-mitc1", "ansz-rm-s1", "ansz-ams1-kt", "ansz-ams1-ktt",
+                "ansz-am1-s0", "ansz-am1-mitc", "ansz-am1-mitc1", "ansz-rm-s1", "ansz-rm2-s1", "ansz-ams1-kt", "ansz-ams1-ktt",
                 "ansz-am1-sst3-kt", "ansz-ams1-st05-kt", "ansz-am0-s0-kt"]:
         pb = bending.get(rem or "plain")
         z = zm.get(rem or "plain")
@@ -637,8 +637,8 @@ Raviart-Thomas field of the tangential shear at the three edge midpoints, per th
 stiffness plus beta (P1 - mean), beta = t^2 / (t^2 + 0.1 h^2), h^2 = 2 x the triangle's area:
 Lyly-Stenberg-like, beta -> 1 as h -> 0); `st` stabilized P0 membrane and transverse shear (`ansz-ams1`
 with the P1 fields' deviation from their element mean at the fixed fraction 0.1; `st5`: at 0.5). **Selectable:**
-the registered variants `FNMC-AS`, `TN1Q-AS`, `SNQ-AS` (`ansz-ams1`, the recommended ones) and `SNQ-ST`
-(`ansz-ams1-st5`) (`elements.VARIANTS`; `MeshKernels` of their meshes is `AssumedStrainKernels` with
+the registered variants `FNMC-AS`, `TN1Q-AS`, `SNQ-AS` (`ansz-ams1`, the recommended ones), `SNQ-ST`
+(`ansz-ams1-st5`) and `SNQ-RM` (`ansz-rm-s1`, the Regge membrane below) (`elements.VARIANTS`; `MeshKernels` of their meshes is `AssumedStrainKernels` with
 that remedy, so the registry-wide invariant tests, the patch test and the modal checks run on them)
 or `add_plate(..., strain="ansz-ams1")`; the paper's elements are unchanged. Strain and stress
 output of the remedied kernels is the assumed strain.
@@ -775,10 +775,26 @@ director (MITC3+-like bubble: a change of the element).
 - *Regge membrane* (`rm`, `ansz-rm-s1`; the MITC idea for the membrane, after Neunteufel and Schoeberl
   2021): the thickness mean of the membrane strain replaced by its P1 Regge interpolant (tangential
   strains at the two Gauss points of each edge, shared with the neighbour, and the element means: 6 + 3
-  per element against P1's 9). It is exact for every linear strain, but P1 Regge does not see FNMC's
-  centre-node bubbles nor enough of TN1Q's in-plane field: {zm.get('ansz-rm-s1', ['-', '-'])[0]} free /
-  {zm.get('ansz-rm-s1', ['-', '-'])[1]} supported zero modes (FNMC; TN1Q 12 / 6), and no gain: cylinder
-  {v('cylinder', 'corrected', 'FNMC', 'ansz-rm-s1', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-rm-s1', 8)}. Rejected.
+  per element against P1's 9), P1 shear. It is exact for every linear strain. **On SNQ** (quadratic
+  displacements: Neunteufel and Schoeberl's own pairing) it has no spurious mode and passes the course at
+  8x8, parameter-free: cylinder {v('cylinder', 'corrected', 'SNQ', 'ansz-rm-s1', 8)}, hemisphere
+  {v('hemisphere', 'corrected', 'SNQ', 'ansz-rm-s1', 8)}, roof {v('roof', 'svk', 'SNQ', 'ansz-rm-s1', 8)} (4x4:
+  {v('cylinder', 'corrected', 'SNQ', 'ansz-rm-s1', 4)} / {v('hemisphere', 'corrected', 'SNQ', 'ansz-rm-s1', 4)} /
+  {v('roof', 'svk', 'SNQ', 'ansz-rm-s1', 4)} against SNQ-AS's {v('cylinder', 'corrected', 'SNQ', 'ansz-ams1', 4)} /
+  {v('hemisphere', 'corrected', 'SNQ', 'ansz-ams1', 4)} / {v('roof', 'svk', 'SNQ', 'ansz-ams1', 4)}; 16x16
+  {v('cylinder', 'corrected', 'SNQ', 'ansz-rm-s1', 16)} / {v('hemisphere', 'corrected', 'SNQ', 'ansz-rm-s1', 16)} /
+  {v('roof', 'svk', 'SNQ', 'ansz-rm-s1', 16)}; twisted-in / out 8x8 {v('twisted-in', 'corrected', 'SNQ', 'ansz-rm-s1', 8)} /
+  {v('twisted-out', 'corrected', 'SNQ', 'ansz-rm-s1', 8)}): registered as **SNQ-RM**. Its 1-s pendulum error
+  is 1.1x plain SNQ's (checks above; SNQ-ST: 1.4x against the converged history), so SNQ-AS stays the SNQ
+  for thick plates in large rotation, SNQ-RM is the SNQ for curved shells. On FNMC / TN1Q P1 Regge does not
+  see FNMC's centre-node bubbles nor enough of TN1Q's in-plane field: {zm.get('ansz-rm-s1', ['-', '-'])[0]} free /
+  {zm.get('ansz-rm-s1', ['-', '-'])[1]} supported zero modes (FNMC; TN1Q 12 / 6), cylinder
+  {v('cylinder', 'corrected', 'FNMC', 'ansz-rm-s1', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-rm-s1', 8)}; the degree-2 field
+  (`rm2`, their pairing for cubic displacements: three Gauss points per edge, moments against P1) is
+  stable ({zm.get('ansz-rm2-s1', ['-', '-'])[0]} / {zm.get('ansz-rm2-s1', ['-', '-'])[1]}) and gives the -AS numbers: cylinder
+  {v('cylinder', 'corrected', 'FNMC', 'ansz-rm2-s1', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-rm2-s1', 8)}, hemisphere
+  {v('hemisphere', 'corrected', 'FNMC', 'ansz-rm2-s1', 8)} / {v('hemisphere', 'corrected', 'TN1Q', 'ansz-rm2-s1', 8)}: FNMC's
+  membrane does not lock on the cylinder.
 - *DKT-like curvature* (`kt`, `ansz-ams1-kt`): the bending strain corrected by the gradient of a P2
   interpolant of the shear tied at the corners and (tangentially) at the edge midpoints, as covariant
   components on the straight triangle; it is continuous between elements, so the corrected rotation is
@@ -787,8 +803,8 @@ director (MITC3+-like bubble: a change of the element).
   not enter it). Cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kt', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1-kt', 8)}
   (-AS: {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1', 8)}):
   a linear curvature instead of the director's constant one is not what is missing. In the thick
-  pendulum it is worse than -AS (below): the mid-surface's curvature counts the shear deformation's
-  curvature as bending.
+  pendulum FNMC + kt is worse than FNMC-AS (below; TN1Q the same): most likely because the mid-surface's
+  curvature counts the shear deformation's curvature as bending (not shown).
 - *The shear tied to the same interpolant* (`ktt`, with 0.1 of the P1 shear; alone FNMC's bubbles are a
   mechanism): cylinder {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-ktt', 8)} / {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1-ktt', 8)}:
   DKT's tying (corner shear, tangential shear at the midpoints) constrains as much as the P1 shear.
@@ -798,8 +814,9 @@ director (MITC3+-like bubble: a change of the element).
   `st05-kt` (membrane and shear at the fraction 0.05) {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-st05-kt', 8)} /
   {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1-st05-kt', 8)}, but it inverts an element in the 1-s pendulum, as `st`
   does. With kt the scan of the fraction (outside the committed runs, FNMC cylinder 8x8) goes 0.910 /
-  0.924 / 0.936 / 0.980 / 1.099 at 0.2 / 0.1 / 0.05 / 0.02 / 0.01 (4x4 at 0.02 / 0.01: 0.943 / 1.335): it
-  is the stabilization that decides, not the formulation; TN1Q levels off at 0.929.
+  0.924 / 0.936 / 0.980 / 1.099 at 0.2 / 0.1 / 0.05 / 0.02 / 0.01 (4x4: 0.683 / 0.727 / 0.775 / 0.943 /
+  1.335): it is the stabilization that decides, not the formulation; TN1Q levels off at 0.928 / 0.929
+  (0.02 / 0.01).
 - *A bound* (`am0-s0-kt`, not a remedy): the fewest constraints a projected field can have, P0 membrane
   and P0 shear, with the DKT curvature. TN1Q: cylinder {v('cylinder', 'corrected', 'TN1Q', 'ansz-am0-s0-kt', 8)} at 8x8
   ({v('cylinder', 'corrected', 'TN1Q', 'ansz-am0-s0-kt', 16)} at 16x16) with spurious modes (27 free / 21 supported on the patch
@@ -830,7 +847,8 @@ converged FNMC-AS N_m = 12]:
 **So the pinched-cylinder goal (0.95 at 8x8) is not met for FNMC and TN1Q** (FNMC-AS {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 8)},
 TN1Q-AS {v('cylinder', 'corrected', 'TN1Q', 'ansz-ams1', 8)}), and for TN1Q no projected-strain remedy can meet it on
 this mesh (the bound above); what is left is the point load's dimple, narrower than two node spacings.
-The recommended variants stay FNMC-AS / TN1Q-AS / SNQ-AS.
+SNQ meets the whole course with SNQ-RM (parameter-free) and SNQ-ST. The recommended variants stay
+FNMC-AS / TN1Q-AS / SNQ-AS, with SNQ-RM for curved shells under concentrated loads.
 
 The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
