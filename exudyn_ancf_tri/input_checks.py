@@ -53,7 +53,14 @@ CURVED_MEASURED = {
                 (0.0870, 0.986, "pinched hemisphere 16x16"), (0.0952, 0.985, "roof 4x4"),
                 (0.1204, 0.843, "pinched cylinder 8x8"), (0.3482, 0.891, "pinched hemisphere 8x8"),
                 (0.4814, 0.560, "pinched cylinder 4x4"), (1.3930, 0.401, "pinched hemisphere 4x4")),
+    # SNQ-RM (SNQ with the Regge membrane, "ansz-rm-s1"), the same cases
+    "regge": ((0.0238, 0.997, "roof 8x8"), (0.0301, 1.002, "pinched cylinder 16x16"),
+              (0.0870, 0.992, "pinched hemisphere 16x16"), (0.0952, 0.992, "roof 4x4"),
+              (0.1204, 0.953, "pinched cylinder 8x8"), (0.3482, 0.969, "pinched hemisphere 8x8"),
+              (0.4814, 0.806, "pinched cylinder 4x4"), (1.3930, 0.841, "pinched hemisphere 4x4")),
 }
+#: remedies with their own row of CURVED_MEASURED (on SNQ): remedy name -> key
+CURVED_MEASURED_REMEDY = {"ansz-rm-s1": "regge"}
 
 
 def sagitta_ratio(kernels) -> float:
@@ -83,7 +90,11 @@ def curved_locking_warning(kernels, remedy: bool) -> str | None:
     (:data:`CURVED_MEASURED`) at a sagitta ratio no larger than this mesh's was more than 5 %
     too stiff."""
     x = sagitta_ratio(kernels)
-    table = CURVED_MEASURED["assumed" if remedy else "plain"]
+    key = "assumed" if remedy else "plain"
+    own = CURVED_MEASURED_REMEDY.get(getattr(kernels, "remedy", None))
+    if remedy and own and kernels.element.name.startswith("SNQ"):
+        key = own                                     # measured on SNQ only (on FNMC / TN1Q: spurious modes)
+    table = CURVED_MEASURED[key]
     below = [row for row in table if row[0] <= x]
     if not below:
         return None

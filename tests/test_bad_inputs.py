@@ -162,6 +162,27 @@ def test_coarse_curved_shell_warns_with_the_obstacle_course_measurement():
         add_plate(mbs, coarse, STEEL, locking_warning=False)
 
 
+def test_snq_rm_warns_with_its_own_obstacle_course_measurements():
+    """SNQ-RM (and strain="ansz-rm-s1" on SNQ) quotes its own course: at the sagitta of the 8x8 pinched
+    cylinder's mesh it measured 0.953 (no warning) where the -AS variants measured 0.84; coarser
+    than 4x4, its 0.81 there. On FNMC the remedy has spurious modes, so FNMC keeps the -AS rows."""
+    from exudyn_ancf_tri import cylindrical_panel
+    from exudyn_ancf_tri.input_checks import sagitta_ratio
+    mid = lambda el: plate(el, 0.4, 0.3, 0.005, nm=4, reference=cylindrical_panel(0.5))
+    assert 0.1204 < sagitta_ratio(MeshKernels(mid("SNQ"), STEEL, backend="numpy")) < 0.3482
+    mbs = exu.SystemContainer().AddSystem()
+    with pytest.warns(LockingWarning, match=r"SNQ-AS with its assumed strains .*measured 0\.84"):
+        add_plate(mbs, mid("SNQ-AS"), STEEL)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        add_plate(mbs, mid("SNQ-RM"), STEEL)
+        add_plate(mbs, mid("SNQ"), STEEL, strain="ansz-rm-s1")
+    with pytest.warns(LockingWarning, match=r"FNMC with its assumed strains .*measured 0\.84"):
+        add_plate(mbs, mid("FNMC"), STEEL, strain="ansz-rm-s1")
+    with pytest.warns(LockingWarning, match=r"SNQ-RM with its assumed strains .*measured 0\.81 .*pinched cylinder 4x4"):
+        add_plate(mbs, plate("SNQ-RM", 0.4, 0.3, 0.002, nm=2, reference=cylindrical_panel(0.5)), STEEL)
+
+
 def test_plain_svk_with_poisson_warns_and_the_corrected_law_does_not():
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 1.0, 1.0, 0.05, nm=1)
