@@ -1,7 +1,7 @@
 """Force of the assumed-strain variants (issue 12): numpy path against the compiled pass.
 
 Plate 1 x 1 x 0.1 m on N_m x N_m symmetric macro-elements, the bent state of benchmarks/kernels.py,
-PlaneStressCorrectedSVK; FNMC-AS, TN1Q-AS, SNQ-AS (ansz-ams1) and SNQ-ST (ansz-ams1-st5). Numpy:
+PlaneStressCorrectedSVK; FNMC-AS, TN1Q-AS, SNQ-AS (ansz-ams1), SNQ-ST (ansz-ams1-st5) and SNQ-RM (ansz-rm-s1). Numpy:
 ``AssumedStrainKernels(..., backend="numpy").elastic_force`` / ``force_and_tangent``; compiled: the default kernels
 (exudyn_ancf_tri.compiled_assumed), equal to numpy to 1e-12 (tests/test_assumed_strain.py); the
 plain FNMC compiled force beside them for scale; force + tangent numpy against compiled.
@@ -30,7 +30,7 @@ except ImportError:
     from benchmarks._results import write_section
     from benchmarks.kernels import bent_state, best_of, machine_details
 
-VARIANTS = ("FNMC-AS", "TN1Q-AS", "SNQ-AS", "SNQ-ST")
+VARIANTS = ("FNMC-AS", "TN1Q-AS", "SNQ-AS", "SNQ-ST", "SNQ-RM")
 MATERIAL = PlaneStressCorrectedSVK(2.1e6, 0.27, 7860.0)
 
 
