@@ -767,8 +767,8 @@ most likely because FNMC's transverse shear r_x . r_z (a cubic mid-surface with 
 not the Reissner-Mindlin shear that MITC3's tying is consistent for (not shown). (These `mitc` numbers
 are with the tying's frame corrected on 2026-12-15: it took covariant components from the curved frame
 projected onto the straight plane, singular where a cylinder has turned by 90 deg; now
-T = R^T J0 E2^T; tests/test_assumed_strain_candidates.py.) Not tried: EAS, strain smoothing, a richer
-director (MITC3+-like bubble: a change of the element).
+T = R^T J0 E2^T; tests/test_assumed_strain_candidates.py.) Not tried: strain smoothing, a richer
+director (MITC3+-like bubble: a change of the element); EAS below.
 
 **Candidates of 2026-12-15, and where the cylinder's gap is.** Measured on FNMC / TN1Q at 8x8 (corrected law):
 
@@ -817,6 +817,15 @@ director (MITC3+-like bubble: a change of the element).
   0.924 / 0.936 / 0.980 / 1.099 at 0.2 / 0.1 / 0.05 / 0.02 / 0.01 (4x4: 0.683 / 0.727 / 0.775 / 0.943 /
   1.335): it is the stabilization that decides, not the formulation; TN1Q levels off at 0.928 / 0.929
   (0.02 / 0.01).
+- *Enhanced assumed strains* (EAS): with a constant-tangent law (SVK, the corrected law), condensing
+  enhanced modes that are the same for every component is the same as projecting the strain onto the
+  complement of those modes, so EAS of the membrane and shear is the projection family above (`am1` =
+  enhancing by everything beyond P1). For the bending part, enhancing by the modes orthogonal to the
+  element constants, i.e. projecting the thickness difference onto P0 (outside the committed runs, a
+  temporary map; P1 alike), leaves FNMC / TN1Q at 0.8475 / 0.8426 on the 8x8 cylinder, 0.971 / 0.955 on
+  the hemisphere: unchanged, the linear director's bending strain is nearly constant per element already.
+  Not done: strain smoothing (edge- or node-based smoothing domains couple neighbouring elements' strains,
+  which the per-element kernels do not).
 - *A bound* (`am0-s0-kt`, not a remedy): the fewest constraints a projected field can have, P0 membrane
   and P0 shear, with the DKT curvature. TN1Q: cylinder {v('cylinder', 'corrected', 'TN1Q', 'ansz-am0-s0-kt', 8)} at 8x8
   ({v('cylinder', 'corrected', 'TN1Q', 'ansz-am0-s0-kt', 16)} at 16x16) with spurious modes (27 free / 21 supported on the patch
@@ -850,11 +859,11 @@ this mesh (the bound above); what is left is the point load's dimple, narrower t
 SNQ meets the whole course with SNQ-RM (parameter-free) and SNQ-ST. The recommended variants stay
 FNMC-AS / TN1Q-AS / SNQ-AS, with SNQ-RM for curved shells under concentrated loads.
 
-The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
+The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`; SNQ-RM's `ansz-rm-s1` through the registry-wide tests) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
 is the plain element's; `st` too (tests/test_assumed_strain.py). The remedies' force and strain energy are
-compiled, and their tangent (equal to numpy to 1e-12, kb / mitc cross terms included); not done: EAS,
-strain smoothing.
+compiled, and their tangent (equal to numpy to 1e-12, kb / mitc / kt / Regge cross terms included); not
+done: strain smoothing.
 """
 
 
