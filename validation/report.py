@@ -767,8 +767,8 @@ most likely because FNMC's transverse shear r_x . r_z (a cubic mid-surface with 
 not the Reissner-Mindlin shear that MITC3's tying is consistent for (not shown). (These `mitc` numbers
 are with the tying's frame corrected on 2026-12-15: it took covariant components from the curved frame
 projected onto the straight plane, singular where a cylinder has turned by 90 deg; now
-T = R^T J0 E2^T; tests/test_assumed_strain_candidates.py.) Not tried: strain smoothing, a richer
-director (MITC3+-like bubble: a change of the element); EAS below.
+T = R^T J0 E2^T; tests/test_assumed_strain_candidates.py.) Not tried: strain smoothing; EAS and a
+richer director below.
 
 **Candidates of 2026-12-15, and where the cylinder's gap is.** Measured on FNMC / TN1Q at 8x8 (corrected law):
 
@@ -826,6 +826,11 @@ director (MITC3+-like bubble: a change of the element); EAS below.
   the hemisphere: unchanged, the linear director's bending strain is nearly constant per element already.
   Not done: strain smoothing (edge- or node-based smoothing domains couple neighbouring elements' strains,
   which the per-element kernels do not).
+- *A richer director* (MITC3+'s idea, a change of the element, outside the committed runs: a temporary
+  FNMC with a director at its centre node, the cubic bubble 27 xi eta zeta chi, corner slopes
+  chi (xi - 9 xi eta zeta) so that the centre value is nodal; 3 more coordinates per element): no
+  spurious mode, cylinder 8x8 0.842 compatible / 0.859 with `ams1` (FNMC: 0.818 / 0.848 with
+  `ansz-ams1`), hemisphere 0.70 without E_zz tying: a bubble in the director is not what is missing either.
 - *A bound* (`am0-s0-kt`, not a remedy): the fewest constraints a projected field can have, P0 membrane
   and P0 shear, with the DKT curvature. TN1Q: cylinder {v('cylinder', 'corrected', 'TN1Q', 'ansz-am0-s0-kt', 8)} at 8x8
   ({v('cylinder', 'corrected', 'TN1Q', 'ansz-am0-s0-kt', 16)} at 16x16) with spurious modes (27 free / 21 supported on the patch
