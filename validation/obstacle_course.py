@@ -410,6 +410,91 @@ def cylinder_profile(element: str, remedy: str | None, n: int) -> dict:
     return dict(element=element, remedy=remedy, n=n, **out)
 
 
+#: (element, remedy, n) of the interpolant diagnostic (:func:`interpolant_energy`)
+INTERPOLANT_CASES = (("FNMC", "ansz-ams1", 8), ("FNMC", "ansz-ams1", 16), ("TN1Q", "ansz-ams1", 8),
+                     ("SNQ", "ansz-ams1", 8), ("FNMC", "ansz-ams1-st05-kt", 8), ("TN1Q", "ansz-am0-s0-kt", 8))
+
+
+def energy_split(kern, u) -> dict:
+    """Strain energy [N mm-like units of the benchmark] of a state u (n,) split into the membrane part
+    (thickness mean of xx, yy, xy), the bending part (their thickness difference) and the transverse
+    shears (both parts), from the strain the energy integrates (assumed or compatible)."""
+    from exudyn_ancf_tri.material import _voigt_strain
+    dV, C = kern.dV, np.asarray(kern._law.tangent_voigt(np.zeros((3, 3))), float)
+    if hasattr(kern, "assumed_strain"):
+        Ev = kern.assumed_strain(u=u)
+    else:
+        F = kern.deformation_gradient(kern.mesh.q0 + u)
+        Ev = _voigt_strain(0.5 * (np.swapaxes(F, -1, -2) @ F - np.eye(3))).reshape(dV.shape + (6,))
+    Qp = dV.shape[1] // 2
+    W = dV[:, :Qp] + dV[:, Qp:]
+    parts = {"membrane": ((Ev[:, :Qp] + Ev[:, Qp:]) / 2, [0, 1, 5]), "bending": ((Ev[:, :Qp] - Ev[:, Qp:]) / 2, [0, 1, 5])}
+
+    def part(E, comps):
+        Z = np.zeros_like(E)
+        Z[..., comps] = E[..., comps]
+        return float(0.5 * np.einsum("ep,epi,ij,epj->", W, Z, C, Z))
+    out = {k: part(E, c) for k, (E, c) in parts.items()}
+    out["shear"] = part((Ev[:, :Qp] + Ev[:, Qp:]) / 2, [3, 4]) + part((Ev[:, :Qp] - Ev[:, Qp:]) / 2, [3, 4])
+    out["total"] = float(0.5 * np.einsum("eq,eqi,ij,eqj->", dV, Ev, C, Ev))
+    return out
+
+
+def interpolant_energy(element: str, remedy: str | None, n: int, fine: int = 32) -> dict:
+    """Is there a good approximant of the converged pinched cylinder in the n x n space? The FNMC-AS
+    solution on ``fine`` x ``fine`` interpolated at the n x n mesh's nodes (each nodal vector the fine
+    node's at the same point: the meshes are nested; a centre node takes the fine position field),
+    its energy split under the n x n kernels, beside the n x n solution's and the fine one's.
+    Energies over the fine solution's total strain energy."""
+    from exudyn_ancf_tri.elements.base import NODE_VECTORS
+    from exudyn_ancf_tri.statics import solve_linear
+    law = law_of("cylinder", "corrected")
+    fmesh, ffixed, ff, _, ref = build("cylinder", "FNMC", fine)
+    fk = make_kernels(fmesh, law, "ansz-ams1")
+    uf = solve_linear(fk, ffixed, ff)
+    mesh, fixed, f, probe, _ = build("cylinder", element, n)
+    kern = make_kernels(mesh, law, remedy)
+    uI = np.zeros(mesh.n_coordinates)
+    for node in range(mesh.n_nodes):
+        sl, X = mesh.node_coordinates(node), mesh.straight[node]
+        names = NODE_VECTORS[mesh.node_kinds[node]]
+        d = np.linalg.norm(fmesh.straight - X, axis=1)
+        j = int(np.argmin(d))
+        if d[j] < 1e-9 * np.ptp(fmesh.straight, axis=0).max():
+            fnames = NODE_VECTORS[fmesh.node_kinds[j]]
+            fs = fmesh.node_coordinates(j)
+            for k, name in enumerate(names):
+                i = fnames.index(name)
+                uI[sl.start + 3 * k: sl.start + 3 * k + 3] = uf[fs.start + 3 * i: fs.start + 3 * i + 3]
+        elif names == ("r",):
+            e, p = fk.locate(X)[0]
+            uI[sl] = fk.position_at(fmesh.q0 + uf, [e], [p])[0] - fk.position_at(fmesh.q0, [e], [p])[0]
+        else:
+            raise ValueError(f"node {node} of the {n}x{n} {element} mesh is no node of the fine mesh")
+    uI[fixed] = 0.0
+    uh = solve_linear(kern, fixed, f)
+    total = energy_split(fk, uf)["total"]
+    scale = lambda d: {k: v / total for k, v in d.items()}
+    return dict(element=element, remedy=remedy, n=n, fine=fine, fine_split=scale(energy_split(fk, uf)),
+                interpolant_split=scale(energy_split(kern, uI)), interpolant_load=float(probe(uI) / ref),
+                solution_split=scale(energy_split(kern, uh)), solution_load=float(probe(uh) / ref))
+
+
+def interpolant_table(rows) -> str:
+    """Markdown: the interpolant's and the solution's energy split (over the fine solution's energy)."""
+    lines = ["| element + remedy | mesh | load: interpolant / solution | membrane | bending | transverse shear | total |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        a, b = r["interpolant_split"], r["solution_split"]
+        lines.append(f"| {r['element']} + {r['remedy']} | {r['n']}x{r['n']} | {r['interpolant_load']:.3f} / {r['solution_load']:.3f} | "
+                     + " | ".join(f"{a[k]:.3f} / {b[k]:.3f}" for k in ("membrane", "bending", "shear", "total")) + " |")
+    if rows:
+        fs = rows[0]["fine_split"]
+        lines.append(f"| FNMC + ansz-ams1 (the fine solution) | {rows[0]['fine']}x{rows[0]['fine']} | 0.995 | "
+                     + " | ".join(f"{fs[k]:.3f}" for k in ("membrane", "bending", "shear", "total")) + " |")
+    return "\n".join(lines)
+
+
 def profile_table(profiles) -> str:
     """Markdown: the 8x8 profiles beside the reference profile (``profiles["reference"]``), and the
     RMS of their deviation from it at the stations away from the load (8 of the 9)."""
@@ -432,6 +517,9 @@ def run_case(p: dict) -> dict:
     if p.get("profile"):
         t0 = time.perf_counter()
         return dict(cylinder_profile(p["element"], p["remedy"], p["n"]), params=p, wall_s=time.perf_counter() - t0)
+    if p.get("interpolant"):
+        t0 = time.perf_counter()
+        return dict(interpolant_energy(p["element"], p["remedy"], p["n"]), params=p, wall_s=time.perf_counter() - t0)
     from exudyn_ancf_tri.statics import solve_linear
     mesh, fixed, f, probe, ref = build(p["benchmark"], p["element"], p["n"])
     law = law_of(p["benchmark"], p["law"])
@@ -482,6 +570,8 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
     if not quick:                                    # where the pinched cylinder's gap is (REPORT Sec. 13)
         for e, rem, n in [(e, rem, 8) for e, rem in PROFILE_CASES] + [PROFILE_REFERENCE]:
             cases[f"profile-cylinder-{e}-{rem}-n{n}"] = dict(profile=True, element=e, remedy=rem, n=n)
+        for e, rem, n in INTERPOLANT_CASES:
+            cases[f"interpolant-cylinder-{e}-{rem}-n{n}"] = dict(interpolant=True, element=e, remedy=rem, n=n)
     return cases
 
 
@@ -532,7 +622,9 @@ def main(argv=None):
     res = run_cases(args, cases, run_case, CaseStore(out), cost)
     checks = [c for c in res.values() if "check" in c["params"]]
     profiles = [c for c in res.values() if c["params"].get("profile")]
-    res = {k: c for k, c in res.items() if "check" not in c["params"] and not c["params"].get("profile")}
+    interpolants = [c for c in res.values() if c["params"].get("interpolant")]
+    res = {k: c for k, c in res.items()
+           if "check" not in c["params"] and not c["params"].get("profile") and not c["params"].get("interpolant")}
     ref = [p for p in profiles if (p["element"], p["remedy"], p["n"]) == PROFILE_REFERENCE]
     profiles = dict(cases=[p for p in profiles if p["n"] == 8], reference=ref[0]) if ref else None
     rows = [dict(benchmark=c["params"]["benchmark"], law=c["params"]["law"], element=c["params"]["element"],
@@ -543,6 +635,7 @@ def main(argv=None):
                    checks=checks, check_table=check_table(checks),
                    candidate_pendulum_table=candidate_pendulum_table(checks),
                    cylinder_profiles=profiles, profile_table=profile_table(profiles) if profiles else "",
+                   interpolants=interpolants, interpolant_table=interpolant_table(interpolants),
                    bending_fnmc={rem or "plain": pure_bending("FNMC", rem)["energy_ratio"] for rem in [None] + list(args.remedies)},
                    cost_us_per_element=kernel_costs(args.remedies, 4 if args.quick else 8),
                    zero_modes_fnmc=zero_modes("FNMC", args.remedies),

@@ -744,10 +744,11 @@ The stabilized P0 membrane + shear (`st`) lifts it to {v('cylinder', 'corrected'
 no spurious mode, and still short of 0.95. Its energy split at 8x8 (strain energy of the thickness
 mean of xx, yy, xy / of their thickness difference / of the shears, measured outside the committed runs)
 against plain FNMC 32x32 (0.995): membrane 0.83e-6 against 0.86e-6, bending 1.18e-6 against 1.39e-6,
-shear 0.04e-6 against 0.02e-6: what is missing is bending energy, 15 % of it, not a stiff membrane;
-FNMC's bending strain comes from its linearly interpolated director (a constant curvature per element)
-and, near the point load, 8x8 does not resolve it; SNQ's quadratic director does (SNQ-AS 8x8
-{v('cylinder', 'corrected', 'SNQ', 'ansz-ams1', 8)}).
+shear 0.04e-6 against 0.02e-6: what is missing is bending energy, 15 % of it, not a stiff membrane.
+(That the director's constant curvature per element is the cause, as this paragraph said before
+2026-12-15, is refuted below: a linear curvature (`kt`) changes 1 %; the cause is the transverse-shear
+mismatch of the cubic mid-surface and the linear director, which keeps the solution from bending; SNQ's
+quadratic director has it 13x smaller (SNQ-AS 8x8 {v('cylinder', 'corrected', 'SNQ', 'ansz-ams1', 8)}).)
 Per coordinate the gap is smaller than per macro-element: SNQ's 8x8 mesh has 6534 coordinates, FNMC's
 5004 (16x16: 19212, where FNMC-AS gives {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1', 16)}). Putting the mid-surface's curvature
 into the bending strain (`kb`: E_ab - z (d_b g_a + d_a g_b) / 2, the identity
@@ -852,6 +853,27 @@ SNQ-AS resolves it better with its mid-side nodes (twice the node density). The 
 dimple (st05-kt crown 18.75: 0.861) but overshoot its circumferential flank (s = 29.5: 0.672 against
 0.634) and the far field (1-2 %): their RMS deviation is smaller, but they reach 0.93 at the load by being
 softer everywhere, with spurious or near-spurious modes and an inverting pendulum.
+
+Why the 8x8 space cannot follow the dimple: the converged solution (FNMC-AS 32x32) interpolated at the
+8x8 mesh's nodes (the meshes are nested: each nodal vector the fine node's; a centre node the fine
+position field) has the converged load displacement and the converged membrane energy, but under the
+8x8 kernels hundreds of times the converged transverse-shear energy (energies over the fine solution's
+strain energy; interpolant / solution):
+
+{s.get('interpolant_table', '')}
+
+So the membrane does not lock on this mesh; the transverse shear does: the cubic mid-surface,
+interpolated from the nodal gradients, and the director, interpolated linearly from the nodal directors,
+disagree inside each element by O(a^2) of the rotation's second derivative (a: the node spacing), and
+in a dimple about one element wide that is O(1) of the rotation; with the shear stiffness G h against
+the bending stiffness D / l^2 (l ~ sqrt(R h) = 30, h = 3 the thickness) the mismatch costs about
+(l / h)^2 ~ 100 times the bending energy. The solution avoids it by staying stiff. The mismatch survives
+the element mean (P0 shear, `am0-s0-kt`: still 3.2 of the fine energy in the interpolant's shear), so no
+projection of the shear removes it; SNQ's quadratic director follows the mid-surface (0.28) and SNQ-AS
+reaches 0.95. What would remove it is a director field of the mid-surface's order (a change of the
+element: quadratic, with mid-side directors) or bending and shear tied DKMT-like (Katili 1993: the
+rotation's mid-side values from the edge's cubic and its shear), not a strain remedy on FNMC's / TN1Q's
+coordinates.
 
 The whole 1-s pendulum (nm 4) of the kt candidates, RMS of B_z against FNMC N_m = 14 [against the
 converged FNMC-AS N_m = 12]:
