@@ -132,3 +132,22 @@ def test_snq_rm_passes_the_course_at_8x8():
     kern = oc.make_kernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860.0))
     assert count_zero_modes(generalized_eigenvalues(kern)) == 6
     assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
+
+
+def test_cylinder_diagnostics_profile_and_interpolant():
+    """The profile's load station is the course's number; the interpolant of a finer solution at the
+    8x8 nodes (nested meshes) carries that solution's load displacement exactly and nearly its membrane
+    energy, while FNMC's 8x8 kernels see far more transverse-shear energy in it than SNQ's (REPORT
+    Sec. 13: the cubic mid-surface against the linear director)."""
+    prof = oc.cylinder_profile("FNMC", "ansz-ams1", 8)
+    assert prof["crown"][0] == pytest.approx(oc.run_case(dict(benchmark="cylinder", law="corrected",
+                                                              element="FNMC", n=8, remedy="ansz-ams1"))["ratio"], rel=1e-12)
+    with pytest.raises(ValueError, match="no node of the 4x4 mesh"):
+        oc.cylinder_profile("FNMC", "ansz-ams1", 4)
+    fn = oc.interpolant_energy("FNMC", "ansz-ams1", 8, fine=16)
+    sn = oc.interpolant_energy("SNQ", "ansz-ams1", 8, fine=16)
+    fine_load = oc.run_case(dict(benchmark="cylinder", law="corrected", element="FNMC", n=16, remedy="ansz-ams1"))["ratio"]
+    assert fn["interpolant_load"] == pytest.approx(fine_load, rel=1e-10) == sn["interpolant_load"]
+    assert fn["interpolant_split"]["membrane"] == pytest.approx(fn["fine_split"]["membrane"], rel=0.05)
+    assert fn["fine_split"]["total"] == pytest.approx(1.0, rel=1e-12)
+    assert fn["interpolant_split"]["shear"] > 3 * sn["interpolant_split"]["shear"] > 30 * fn["fine_split"]["shear"]   # 1.98, 0.39, 0.012
