@@ -477,21 +477,50 @@ def interpolant_energy(element: str, remedy: str | None, n: int, fine: int = 32)
     scale = lambda d: {k: v / total for k, v in d.items()}
     return dict(element=element, remedy=remedy, n=n, fine=fine, fine_split=scale(energy_split(fk, uf)),
                 interpolant_split=scale(energy_split(kern, uI)), interpolant_load=float(probe(uI) / ref),
-                solution_split=scale(energy_split(kern, uh)), solution_load=float(probe(uh) / ref))
+                solution_split=scale(energy_split(kern, uh)), solution_load=float(probe(uh) / ref),
+                smoothed_shear=scale(smoothed_shear_energy(mesh, law, uI)))
+
+
+def smoothed_shear_energy(mesh, law, u) -> dict:
+    """Transverse-shear energy of u (n,) with the shear's element means (P0, the thickness mean) and
+    with those means smoothed over edge-based (a third of each triangle beside an edge) and node-based
+    (a third of each triangle at a corner) domains, as ES-FEM / NS-FEM would; local frames taken as one."""
+    k = make_kernels(mesh, law, "ansz-am1-s0")
+    Ev = k.assumed_strain(u=u)
+    Qp = k.dV.shape[1] // 2
+    g = ((Ev[:, :Qp] + Ev[:, Qp:]) / 2)[:, 0, 3:5]                          # (E, 2): constant per element
+    A, G = k.dV.sum(axis=1), k.C[3, 3]
+    out = {"P0": float(0.5 * G * np.sum(A * (g ** 2).sum(1)))}
+    conn = mesh.connectivity[:, :3]
+    domains = {"edge": {}, "node": {}}
+    for e, tri in enumerate(conn):
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            domains["edge"].setdefault(tuple(sorted((int(tri[a]), int(tri[b])))), []).append(e)
+            domains["node"].setdefault(int(tri[a]), []).append(e)
+    for name, dom in domains.items():
+        energy = 0.0
+        for els in dom.values():
+            w = A[els] / 3
+            gs = (w[:, None] * g[els]).sum(0) / w.sum()
+            energy += 0.5 * G * w.sum() * (gs ** 2).sum()
+        out[name] = float(energy)
+    return out
 
 
 def interpolant_table(rows) -> str:
     """Markdown: the interpolant's and the solution's energy split (over the fine solution's energy)."""
-    lines = ["| element + remedy | mesh | load: interpolant / solution | membrane | bending | transverse shear | total |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| element + remedy | mesh | load: interpolant / solution | membrane | bending | transverse shear | total "
+             "| interpolant's shear: P0 / edge- / node-smoothed |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         a, b = r["interpolant_split"], r["solution_split"]
+        sm = r.get("smoothed_shear", {})
         lines.append(f"| {r['element']} + {r['remedy']} | {r['n']}x{r['n']} | {r['interpolant_load']:.3f} / {r['solution_load']:.3f} | "
-                     + " | ".join(f"{a[k]:.3f} / {b[k]:.3f}" for k in ("membrane", "bending", "shear", "total")) + " |")
+                     + " | ".join(f"{a[k]:.3f} / {b[k]:.3f}" for k in ("membrane", "bending", "shear", "total"))
+                     + " | " + " / ".join(f"{sm[k]:.3f}" for k in ("P0", "edge", "node") if k in sm) + " |")
     if rows:
         fs = rows[0]["fine_split"]
         lines.append(f"| FNMC + ansz-ams1 (the fine solution) | {rows[0]['fine']}x{rows[0]['fine']} | 0.995 | "
-                     + " | ".join(f"{fs[k]:.3f}" for k in ("membrane", "bending", "shear", "total")) + " |")
+                     + " | ".join(f"{fs[k]:.3f}" for k in ("membrane", "bending", "shear", "total")) + " | |")
     return "\n".join(lines)
 
 

@@ -768,8 +768,8 @@ most likely because FNMC's transverse shear r_x . r_z (a cubic mid-surface with 
 not the Reissner-Mindlin shear that MITC3's tying is consistent for (not shown). (These `mitc` numbers
 are with the tying's frame corrected on 2026-12-15: it took covariant components from the curved frame
 projected onto the straight plane, singular where a cylinder has turned by 90 deg; now
-T = R^T J0 E2^T; tests/test_assumed_strain_candidates.py.) Not tried: strain smoothing; EAS and a
-richer director below.
+T = R^T J0 E2^T; tests/test_assumed_strain_candidates.py.) EAS, strain smoothing and a richer director:
+below.
 
 **Candidates of 2026-12-15, and where the cylinder's gap is.** Measured on FNMC / TN1Q at 8x8 (corrected law):
 
@@ -825,8 +825,9 @@ richer director below.
   element constants, i.e. projecting the thickness difference onto P0 (outside the committed runs, a
   temporary map; P1 alike), leaves FNMC / TN1Q at 0.8475 / 0.8426 on the 8x8 cylinder, 0.971 / 0.955 on
   the hemisphere: unchanged, the linear director's bending strain is nearly constant per element already.
-  Not done: strain smoothing (edge- or node-based smoothing domains couple neighbouring elements' strains,
-  which the per-element kernels do not).
+  Strain smoothing (ES-FEM / NS-FEM: the strain averaged over edge- or node-based domains, which couples
+  neighbouring elements and so is no per-element kernel) is measured below on the interpolant only: it
+  keeps most of the spurious shear.
 - *A richer director* (MITC3+'s idea, a change of the element, outside the committed runs: a temporary
   FNMC with a director at its centre node, the cubic bubble 27 xi eta zeta chi, corner slopes
   chi (xi - 9 xi eta zeta) so that the centre value is nodal; 3 more coordinates per element): no
@@ -869,8 +870,9 @@ in a dimple about one element wide that is O(1) of the rotation; with the shear 
 the bending stiffness D / l^2 (l ~ sqrt(R h) = 30, h = 3 the thickness) the mismatch costs about
 (l / h)^2 ~ 100 times the bending energy. The solution avoids it by staying stiff. The mismatch survives
 the element mean (P0 shear, `am0-s0-kt`: still 3.2 of the fine energy in the interpolant's shear), so no
-projection of the shear removes it; SNQ's quadratic director follows the mid-surface (0.28) and SNQ-AS
-reaches 0.95. What would remove it is a director field of the mid-surface's order (a change of the
+projection of the shear removes it, nor does smoothing the element means over edge- or node-based
+domains (2.9 / 2.3, last column); SNQ's quadratic director follows the mid-surface (P1 shear 0.28, P0
+0.025) and SNQ-AS reaches 0.95. What would remove it is a director field of the mid-surface's order (a change of the
 element: quadratic, with mid-side directors) or bending and shear tied DKMT-like (Katili 1993: the
 rotation's mid-side values from the edge's cubic and its shear), not a strain remedy on FNMC's / TN1Q's
 coordinates.
@@ -889,8 +891,8 @@ FNMC-AS / TN1Q-AS / SNQ-AS, with SNQ-RM for curved shells under concentrated loa
 The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`; SNQ-RM's `ansz-rm-s1` through the registry-wide tests) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
 is the plain element's; `st` too (tests/test_assumed_strain.py). The remedies' force and strain energy are
-compiled, and their tangent (equal to numpy to 1e-12, kb / mitc / kt / Regge cross terms included); not
-done: strain smoothing.
+compiled, and their tangent (equal to numpy to 1e-12, kb / mitc / kt / Regge cross terms included);
+strain smoothing only as the interpolant's measure above.
 """
 
 
