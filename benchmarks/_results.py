@@ -29,5 +29,5 @@ def write_section(name: str, body: str, path: Path = RESULTS) -> None:
         text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: block, text, flags=re.S)
     else:
         text = text.rstrip() + "\n\n" + block + "\n"
-    from exudyn_ancf_tri.results import write_text
+    from exudyn_ancf_tri.results.files import write_text
     write_text(path, text)

@@ -3,7 +3,7 @@
 Plate 1 x 1 x 0.1 m on N_m x N_m symmetric macro-elements, the bent state of benchmarks/kernels.py,
 PlaneStressCorrectedSVK; FNMC-AS, TN1Q-AS, SNQ-AS (ansz-ams1), SNQ-ST (ansz-ams1-st5) and SNQ-RM (ansz-rm-s1). Numpy:
 ``AssumedStrainKernels(..., backend="numpy").elastic_force`` / ``force_and_tangent``; compiled: the default kernels
-(exudyn_ancf_tri.compiled_assumed), equal to numpy to 1e-12 (tests/test_assumed_strain.py); the
+(exudyn_ancf_tri.kernels.compiled_assumed), equal to numpy to 1e-12 (tests/test_assumed_strain.py); the
 plain FNMC compiled force beside them for scale; force + tangent numpy against compiled.
 Best wall times, in this process; writes the "assumed_kernels" section of benchmarks/RESULTS.md.
 
@@ -21,7 +21,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np
 
-from exudyn_ancf_tri import MeshKernels, PlaneStressCorrectedSVK, compiled, plate
+from exudyn_ancf_tri import MeshKernels, PlaneStressCorrectedSVK, plate
+from exudyn_ancf_tri.kernels import compiled
 
 try:
     from _results import write_section

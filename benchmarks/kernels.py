@@ -1,5 +1,5 @@
 """Time the elastic force and the tangent per element for every element type: the numpy path
-(MeshKernels) against the compiled kernels (exudyn_ancf_tri.compiled), in the same run on the
+(MeshKernels) against the compiled kernels (exudyn_ancf_tri.kernels.compiled), in the same run on the
 same mesh and state.
 
 Mesh: the 1 x 1 x 0.1 m plate of Sec. 9.3 as 8 * 12^2 = 1152 triangles (symmetric
@@ -25,7 +25,8 @@ import tracemalloc
 
 import numpy as np
 
-from exudyn_ancf_tri import ELEMENTS, MeshKernels, SaintVenantKirchhoff, compiled, plate, transform_coordinates
+from exudyn_ancf_tri import ELEMENTS, MeshKernels, SaintVenantKirchhoff, plate, transform_coordinates
+from exudyn_ancf_tri.kernels import compiled
 
 try:
     from _results import write_section
@@ -108,7 +109,8 @@ FIRST_CALL = r"""
 import json, time, sys
 t0 = time.perf_counter()
 import numpy as np
-from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, compiled, plate
+from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
+from exudyn_ancf_tri.kernels import compiled
 t1 = time.perf_counter()
 kern = MeshKernels(plate("FNMC", 1.0, 1.0, 0.1, nm=2), SaintVenantKirchhoff(2.1e6, 0.27, 7860))
 u = np.full(kern.n, 1e-3)
@@ -228,7 +230,7 @@ def main(argv=None):
              "force + tangent) wall times. Numpy: MeshKernels(..., backend='numpy').elastic_force / force_and_tangent(u=...), in this "
              "process (BLAS threads as installed) and in a child process with one BLAS thread "
              "(OPENBLAS_NUM_THREADS=1); the ratio is against the faster of the two. Compiled: "
-             f"exudyn_ancf_tri.compiled (numba; default scatters {compiled.DEFAULT_SCATTER}), equal to numpy to "
+             f"exudyn_ancf_tri.kernels.compiled (numba; default scatters {compiled.DEFAULT_SCATTER}), equal to numpy to "
              "1e-12 (tests/test_compiled.py).",
              "Peak: Python-side allocations during one force-and-tangent call (tracemalloc; the compiled "
              "call allocates only its outputs). Plan: the compiled path's one-time setup per mesh.", "",

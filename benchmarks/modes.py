@@ -1,4 +1,4 @@
-"""Eigen-analysis of a clamped plate: exudyn_ancf_tri.modes.plate_modes (Exudyn's sparse
+"""Eigen-analysis of a clamped plate: exudyn_ancf_tri.multibody.modes.plate_modes (Exudyn's sparse
 solver with the clamp as constrainedCoordinates) against Exudyn's dense route with the clamp
 as constraints (``ComputeODE2Eigenvalues()`` default: dense eigh after a nullspace projection
 by a dense SVD of the constraint jacobian; no mode shapes).
@@ -32,9 +32,9 @@ def build(element: str, thickness: float = 0.01):
     import exudyn as exu
 
     from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.exudyn_bridge import add_plate
-    from exudyn_ancf_tri.fileio import read_mesh
-    from exudyn_ancf_tri.supports import clamped_coordinates, nodes_where
+    from exudyn_ancf_tri.multibody.bridge import add_plate
+    from exudyn_ancf_tri.meshes.reading import read_mesh
+    from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_where
     mesh = read_mesh(MESH, element, thickness)
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e11, 0.3, 7850.0), locking_warning=False)
@@ -50,8 +50,8 @@ def main(argv=None):
     ap.add_argument("--modes", type=int, default=6)
     ap.add_argument("--skip-dense", action="store_true", help="skip Exudyn's dense route (tens of seconds)")
     args = ap.parse_args(argv)
-    from exudyn_ancf_tri.exudyn_bridge import default_settings
-    from exudyn_ancf_tri.modes import plate_modes
+    from exudyn_ancf_tri.multibody.bridge import default_settings
+    from exudyn_ancf_tri.multibody.modes import plate_modes
     mbs, body, mesh, clamp = build(args.element)
     t0 = time.perf_counter()
     modes = plate_modes(mbs, args.modes)          # first call: includes compiling the kernels (numba)
@@ -77,7 +77,7 @@ def main(argv=None):
         w2e = np.sort(np.abs(np.asarray(w2e)))[:args.modes]      # (the projection removes the constrained ones)
         out["exudyn_dense_hz"] = (np.sqrt(w2e) / (2 * np.pi)).tolist()
     here = Path(__file__).with_name("modes.json")
-    from exudyn_ancf_tri.results import write_json
+    from exudyn_ancf_tri.results.files import write_json
     write_json(here, out, indent=1)
     rows = [f"| sparse (plate_modes, constrainedCoordinates; first call {t_first:.2f} s with the kernels' compilation) | {t_sparse:.2f} | "
             f"{', '.join(f'{f:.3f}' for f in out['sparse_hz'])} |",

@@ -10,7 +10,7 @@ NodePointSlope12 nodes (9 coordinates per node), n x n elements, built with
 plate's fastest setting: the same z_B to 4 digits and about 4x faster, see
 benchmarks/RESULTS.md "time_to_accuracy"). Gravity: LoadMassProportional on a MarkerBodyMass
 of every element. GeneralizedAlpha (rho_inf = 0.9, modified Newton), h = 1e-3 s,
-EigenSparse, sensors every 1e-3 s: ``exudyn_ancf_tri.exudyn_bridge.default_settings`` with
+EigenSparse, sensors every 1e-3 s: ``exudyn_ancf_tri.multibody.bridge.default_settings`` with
 Exudyn's own Newton residual test pinned (:func:`exudyn_newton`: relative 1e-8, absolute
 1e-10), the same settings our elements get (``configure`` may change them for both codes).
 
@@ -34,8 +34,8 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 from exudyn.shells import ShellMesh
 
-from exudyn_ancf_tri.exudyn_bridge import default_settings, solve_dynamic
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.multibody.bridge import default_settings, solve_dynamic
+from exudyn_ancf_tri.results.files import write_json
 
 SEC93 = dict(length=1.0, width=1.0, thickness=0.1, youngs_modulus=2.1e6, poisson=0.27, density=7860.0)
 GRAVITY = [0.0, 0.0, -9.81]

@@ -21,7 +21,7 @@ import exudyn as exu
 import numpy as np
 
 from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
+from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
 
 try:
     from _results import machine, write_section

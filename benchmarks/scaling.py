@@ -61,7 +61,7 @@ def one_case(nm: int, end_time: float, config: str, reltol: float) -> dict:
     """Run in a child process (the backend is read from the environment at import)."""
     import exudyn as exu
     from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-    from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
+    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 1.0, 1.0, 0.1, nm=nm, pattern="symmetric")
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e6, 0.27, 7860), gravity=[0, 0, -9.81])
@@ -142,7 +142,7 @@ def main(argv=None):
         return None
     if a.quick:
         a.nm, a.end_time, a.no_write, a.repeat = [4, 8], 0.02, True, 1
-    from exudyn_ancf_tri.results import read_json, write_json
+    from exudyn_ancf_tri.results.files import read_json, write_json
     if a.report_only:
         return report(read_json(ROOT / "benchmarks" / "scaling.json"), write=True)
     from kernels import machine_details        # benchmarks/kernels.py: CPU model, clock, vector extensions

@@ -1,7 +1,7 @@
 """The small-mesh thread rule of the compiled kernels (compiled.SERIAL_BELOW), measured in situ.
 
 Between two of Exudyn's force callbacks numba's idle OpenMP threads sleep (OMP_WAIT_POLICY=PASSIVE,
-exudyn_ancf_tri/compiled.py), so a pass on two threads pays for waking one. This runs the Sec. 9.3
+exudyn_ancf_tri/kernels/compiled.py), so a pass on two threads pays for waking one. This runs the Sec. 9.3
 pendulum (FNMC, symmetric N_m x N_m, default_settings, h = 1e-3 s) in a fresh process per case with
 the rule off (every pass on numba's threads) and forced on (every pass on one thread), alternating,
 and reports the force callback's time per call. Writes the "small_mesh_threads" section of
@@ -30,7 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CHILD = """
 import json, sys, time
 sys.path.insert(0, {root!r})
-from exudyn_ancf_tri import compiled
+from exudyn_ancf_tri.kernels import compiled
 compiled.SERIAL_BELOW = {serial_below}
 from models import common
 from models.flexible_pendulum import build
@@ -58,7 +58,7 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--no-write", action="store_true")
     a = ap.parse_args(argv)
-    from exudyn_ancf_tri import compiled
+    from exudyn_ancf_tri.kernels import compiled
     load0 = os.getloadavg()
     best = {}
     for nm in a.nm:

@@ -37,9 +37,9 @@ import scipy.sparse.linalg as spla
 
 from _results import write_section
 from exudyn_ancf_tri import plate
-from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
-from exudyn_ancf_tri.material import PlaneStressCorrectedSVK
-from exudyn_ancf_tri.supports import clamped_coordinates, nodes_on_segment
+from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
+from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_on_segment
 
 #: Newton settings compared (on top of exudyn_bridge.default_settings); name -> {setting: value}
 POLICIES = {

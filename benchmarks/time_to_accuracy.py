@@ -81,7 +81,7 @@ def run_case(case: dict) -> dict:
                    jacobians=r["jacobians"], timers=r["timers"], settings=r["settings"])
     else:
         from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-        from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
+        from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
         t_build = time.perf_counter()
         mbs = exu.SystemContainer().AddSystem()
         mesh = plate(case["element"], 1.0, 1.0, 0.1, nm=case["n"], pattern="symmetric")
@@ -156,7 +156,7 @@ def wall_at(error_target, rows):
 def make_reference_as(path=REFERENCE_AS) -> dict:
     """Run FNMC-AS on REFERENCE_AS_MESHES (one child each) and write their z_B histories (finest
     last) with the code state; written whole at the end (never half)."""
-    from exudyn_ancf_tri.results import write_json
+    from exudyn_ancf_tri.results.files import write_json
     runs = {}
     for n in REFERENCE_AS_MESHES:
         r = run_child(dict(code="ours", element="FNMC-AS", n=n, T=1.0, reltol=None, correction=False))
@@ -250,7 +250,7 @@ def main(argv=None):
                     help=f"(re)make {REFERENCE_AS.name}, the FNMC-AS N_m = 12 history (about 3 min), and stop")
     ap.add_argument("--case", default=None, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
-    from exudyn_ancf_tri.results import read_json, write_json
+    from exudyn_ancf_tri.results.files import read_json, write_json
     if a.case is not None:
         print("RESULT " + json.dumps(run_case(json.loads(a.case)), default=lambda x: np.asarray(x).tolist()))
         return None

@@ -2,7 +2,7 @@
 
 Pure-numpy core (no exudyn import here): element declarations, quadrature,
 materials, meshes and vectorized mesh kernels. The Exudyn bridge lives in
-:mod:`exudyn_ancf_tri.exudyn_bridge`, the only module that imports exudyn.
+:mod:`exudyn_ancf_tri.multibody.bridge`, the only module that imports exudyn.
 
 Quick start::
 
@@ -11,13 +11,14 @@ Quick start::
     kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e6, 0.27, 7860))
     M = kern.mass_matrix(); fg = kern.body_force([0, 0, -9.81])
 """
-from .elements import ELEMENTS, ANCF_TRIANGLES, element
-from .kernels import ElementInversionError, MeshKernels
-from .material import PlaneStressCorrectedSVK, SaintVenantKirchhoff
-from .mesh import (Mesh, cylindrical_panel, patch_triangulation, plate, quad_grid, rectangle_triangulation, tube,
-                   tensor_quad_grid, transform_coordinates,
-                   spherical_cap, twisted_plate)
-from .quadrature import table2
+from exudyn_ancf_tri.core.elements.base import ELEMENTS
+from exudyn_ancf_tri.core.elements import ANCF_TRIANGLES, element
+from exudyn_ancf_tri.kernels.mesh_kernels import ElementInversionError, MeshKernels
+from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+from exudyn_ancf_tri.meshes.mesh import (Mesh, cylindrical_panel, patch_triangulation, plate, quad_grid,
+                                         rectangle_triangulation, tube, tensor_quad_grid,
+                                         transform_coordinates, spherical_cap, twisted_plate)
+from exudyn_ancf_tri.core.quadrature import table2
 
 __version__ = "0.1.0"
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 GRAVITY = (0.0, 0.0, -9.81)
 # Sec. 9.3 flexible pendulum
@@ -54,7 +54,7 @@ def parser(description: str, **defaults) -> argparse.ArgumentParser:
     ap.add_argument("--element", default=d["element"],
                     help="FNMC, TN1, TN2, TNL, SNQ or RECT, or an assumed-strain variant (FNMC-AS, SNQ-ST, ...)")
     ap.add_argument("--strain", default=None,
-                    help="assumed-strain remedy of exudyn_ancf_tri.assumed_strain.REMEDIES for a plain triangle "
+                    help="assumed-strain remedy of exudyn_ancf_tri.kernels.assumed_strain.REMEDIES for a plain triangle "
                          "(add_plate's strain=), e.g. ansz-ams1")
     ap.add_argument("--pattern", default=d["pattern"], choices=["symmetric", "asymmetric"])
     ap.add_argument("--nm", type=int, default=d["nm"], help="macro-elements per side (RECT: elements per side)")
@@ -99,7 +99,7 @@ class Run:
 
 def settings(args):
     import exudyn as exu
-    from exudyn_ancf_tri.exudyn_bridge import default_settings
+    from exudyn_ancf_tri.multibody.bridge import default_settings
     s = default_settings(args.end_time, args.step, spectral_radius=args.spectral_radius,
                          solver=getattr(exu.DynamicSolverType, args.solver), write_period=args.write_period,
                          newton_tolerance=getattr(args, "newton_tolerance", None),
@@ -113,7 +113,7 @@ def simulate(run: Run, args) -> dict:
 
     On failure the data recorded so far are still written (meta.status says why)
     before the error propagates."""
-    from exudyn_ancf_tri.exudyn_bridge import solve_dynamic
+    from exudyn_ancf_tri.multibody.bridge import solve_dynamic
     t0 = time.perf_counter()
     status, error = "completed", None
     try:
@@ -174,7 +174,7 @@ def plot(results: dict, path: str) -> None:
     fig.suptitle(f"{m.get('model')}: {m.get('element')} {m.get('mesh')}, {m.get('coordinates')} coordinates; "
                  f"{m.get('solver')} h = {m.get('step')} s, wall {m.get('wall_time_s', 0):.1f} s", fontsize=9)
     fig.tight_layout()
-    from exudyn_ancf_tri.results import atomic_path
+    from exudyn_ancf_tri.results.files import atomic_path
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)

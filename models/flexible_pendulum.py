@@ -16,7 +16,7 @@ if __package__ in (None, ""):
 
 import exudyn as exu
 
-from exudyn_ancf_tri.exudyn_bridge import EXPLICIT_SOLVERS, add_plate
+from exudyn_ancf_tri.multibody.bridge import EXPLICIT_SOLVERS, add_plate
 from models import common
 
 

@@ -5,7 +5,7 @@ the y axis under gravity: the rigid one (models/rigid_pendulum.py, an ObjectRigi
 revolute joint) and the flexible one (models/flexible_pendulum.py, FNMC plate on spherical
 joints at A1, A2). Each run writes Exudyn's solution file; the frames are read back from it
 (exudyn_bridge.solution_frames, as Exudyn's SolutionViewer replays them), the rigid pendulum
-drawn 2.2 m further along x, and written with exudyn_ancf_tri.pictures.animate.
+drawn 2.2 m further along x, and written with exudyn_ancf_tri.results.pictures.animate.
 
     python models/pendulum_animation.py [--out docs/rigid_vs_flexible_pendulum.gif] [--end-time 1.0]
 """
@@ -22,8 +22,8 @@ if __package__ in (None, ""):
 
 import numpy as np
 
-from exudyn_ancf_tri.exudyn_bridge import default_settings, solution_frames, solve_dynamic
-from exudyn_ancf_tri.pictures import animate
+from exudyn_ancf_tri.multibody.bridge import default_settings, solution_frames, solve_dynamic
+from exudyn_ancf_tri.results.pictures import animate
 from models import common, flexible_pendulum, rigid_pendulum
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -7,7 +7,7 @@ its position and its x, y rotations, and its z rotation is the hub angle, either
 Omega over ``--spin-up`` s) or free under a drive torque (``--torque``).
 Blade: a flat plate in the xy plane, spanning radially r <= x <= r + L, -c/2 <= y <= c/2,
 clamped to the hub along its root edge x = r (every coordinate of the root nodes follows the
-hub, :func:`exudyn_ancf_tri.connections.add_clamp`), under gravity. Default: steel blade
+hub, :func:`exudyn_ancf_tri.multibody.connections.add_clamp`), under gravity. Default: steel blade
 0.5 x 0.2 x 0.002 m, hub radius 0.1 m, FNMC, PlaneStressCorrectedSVK.
 
 Released horizontal, the blade falls to its gravity sag and oscillates about it in flap
@@ -42,10 +42,10 @@ import exudyn.itemInterface as ei
 from exudyn.utilities import InertiaCylinder
 
 from exudyn_ancf_tri import plate
-from exudyn_ancf_tri.connections import add_clamp
-from exudyn_ancf_tri.exudyn_bridge import add_plate
-from exudyn_ancf_tri.material import PlaneStressCorrectedSVK, SaintVenantKirchhoff
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.multibody.connections import add_clamp
+from exudyn_ancf_tri.multibody.bridge import add_plate
+from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+from exudyn_ancf_tri.results.files import write_json
 from models import common
 
 HUB_THICKNESS = 0.02          # m, steel disc
@@ -256,7 +256,7 @@ def _plot(results, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from exudyn_ancf_tri.results import atomic_path
+    from exudyn_ancf_tri.results.files import atomic_path
     m = results["meta"]
     t, tip = np.asarray(results["t"]), np.asarray(results["tip"])
     fig, ax = plt.subplots(1, 2, figsize=(11, 3.8))

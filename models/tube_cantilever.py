@@ -26,8 +26,8 @@ import numpy as np
 import exudyn as exu
 
 from exudyn_ancf_tri import SaintVenantKirchhoff, tube
-from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings
+from exudyn_ancf_tri.results.files import write_json
 from models import common
 
 
@@ -121,7 +121,7 @@ def main(argv=None) -> dict:
         ax.set(xlabel="t [s]", ylabel="vertical tip displacement [m]")
         ax.legend(fontsize=8)
         fig.text(0.01, 0.01, f"{run.meta['mesh']}; {args.solver}, h = {args.step} s", fontsize=7)
-        from exudyn_ancf_tri.results import atomic_path
+        from exudyn_ancf_tri.results.files import atomic_path
         with atomic_path(args.plot) as tmp:
             fig.savefig(tmp, dpi=110, format="png")
         plt.close(fig)

@@ -1,4 +1,4 @@
-"""Invariants of the assumed-strain kernels (exudyn_ancf_tri.assumed_strain) on the Sec. 9.2 patch
+"""Invariants of the assumed-strain kernels (exudyn_ancf_tri.kernels.assumed_strain) on the Sec. 9.2 patch
 mesh, and their gain on the obstacle course's quick hemisphere."""
 import sys
 from pathlib import Path
@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import ElementInversionError, MeshKernels, SaintVenantKirchhoff
-from exudyn_ancf_tri.assumed_strain import AssumedStrainKernels, remedy_kernels
-from exudyn_ancf_tri.mesh import patch_mesh, transform_coordinates
-from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues, patch_test, rotation_matrix
+from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels, remedy_kernels
+from exudyn_ancf_tri.meshes.mesh import patch_mesh, transform_coordinates
+from exudyn_ancf_tri.kernels.verification import (count_zero_modes, generalized_eigenvalues, patch_test,
+                                                  rotation_matrix)
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
 MAT = SaintVenantKirchhoff(2.1e9, 0.27, 7860)
@@ -66,7 +67,7 @@ def _curved(element, nm=1):
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
 def test_variant_mesh_gets_the_assumed_strain_kernels(element):
     """MeshKernels of an "-AS" mesh is the remedy "ansz-ams1" on the plain element's mesh, and not the plain one."""
-    from exudyn_ancf_tri.elements import VARIANTS
+    from exudyn_ancf_tri.core.elements.base import VARIANTS
     var, plain = _curved(element + "-AS"), _curved(element)
     assert VARIANTS[element + "-AS"].assumed_strain == "ansz-ams1"
     kern = MeshKernels(var, MAT)
@@ -79,7 +80,7 @@ def test_variant_mesh_gets_the_assumed_strain_kernels(element):
 
 
 def test_refusals_name_the_option():
-    from exudyn_ancf_tri.quadrature import triangle_prism_rule
+    from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
     mesh = _curved("FNMC")
     with pytest.raises(ValueError, match="unknown remedy 'ansz-xx'"):
         AssumedStrainKernels(mesh, MAT, remedy="ansz-xx")
@@ -118,7 +119,7 @@ def test_kelvin_voigt_on_the_assumed_strain_rate():
 def _exudyn_cantilever(mbs, strain, damping=None):
     """Curved panel (R = 2, 1 x 0.5, h = 0.02) clamped at x = 0, under gravity, FNMC 2 x 1 macro-elements."""
     from exudyn_ancf_tri import cylindrical_panel, plate
-    from exudyn_ancf_tri.exudyn_bridge import add_plate
+    from exudyn_ancf_tri.multibody.bridge import add_plate
     mesh = plate("FNMC", 1.0, 0.5, 0.02, nm=2, ny=1, pattern="symmetric", reference=cylindrical_panel(2.0))
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e8, 0.3, 7860), gravity=[0, 0, -9.81], strain=strain,
                      damping=damping)
@@ -133,9 +134,9 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
     """add_plate(strain="ansz-ams1"): Exudyn's static solve (force + jacobian callbacks) equals the
     kernels' Newton; undamped dynamics conserves energy; Kelvin-Voigt damping dissipates it."""
     import exudyn as exu
-    from exudyn_ancf_tri.damping import KelvinVoigtDamping
-    from exudyn_ancf_tri.exudyn_bridge import default_settings, solve_dynamic, solve_static
-    from exudyn_ancf_tri.statics import solve_static as newton_static
+    from exudyn_ancf_tri.multibody.damping import KelvinVoigtDamping
+    from exudyn_ancf_tri.multibody.bridge import default_settings, solve_dynamic, solve_static
+    from exudyn_ancf_tri.kernels.statics import solve_static as newton_static
     mbs = exu.SystemContainer().AddSystem()
     body, fixed = _exudyn_cantilever(mbs, "ansz-ams1")
     assert isinstance(body.kernels, AssumedStrainKernels) and body.kernels.remedy == "ansz-ams1"
@@ -171,7 +172,7 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
 def test_strain_output_is_the_assumed_strain(element, remedy):
     """strain_at (and so the Exudyn strain / stress sensors) at the rule's points = the strain the
     energy integrates, not the compatible one; nodal_strain has one value per element node."""
-    from exudyn_ancf_tri.material import _voigt_strain
+    from exudyn_ancf_tri.core.materials.svk import _voigt_strain
     if element == "SNQ" and "kt" in remedy:
         pytest.skip("kirchhoff_bending is refused on SNQ")
     kern = remedy_kernels(_curved(element), MAT, remedy)
@@ -318,7 +319,7 @@ def test_compiled_pass_keeps_the_maps_of_congruent_elements_once():
     tests above compare each with numpy). shared_maps groups rows equal to 13 digits only."""
     pytest.importorskip("numba")
     from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.compiled_assumed import plan, shared_maps
+    from exudyn_ancf_tri.kernels.compiled_assumed import plan, shared_maps
     rows = np.array([[1.0, 2.0], [1.0 + 1e-15, 2.0], [1.0, 2.0 + 1e-9], [1.0, 2.0], [-0.0, 1.0], [1e-16, 1.0]])
     index, first = shared_maps(rows)
     assert index[0] == index[1] == index[3] != index[2] and index[4] == index[5] and len(first) == 3

@@ -1,4 +1,4 @@
-"""The curved-shell candidates of 2026-12-15 (exudyn_ancf_tri.assumed_strain): the DKT-like
+"""The curved-shell candidates of 2026-12-15 (exudyn_ancf_tri.kernels.assumed_strain): the DKT-like
 curvature ("kt"), the shear tied to its interpolant ("ktt"), the Regge-interpolated membrane
 strain ("rm"), and the covariant frame of the MITC3-like tied shear on a curved panel. Each
 candidate's defining property is checked directly, on the flat patch mesh and on a cylindrical
@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import SaintVenantKirchhoff, cylindrical_panel, plate
-from exudyn_ancf_tri.assumed_strain import AssumedStrainKernels, remedy_kernels
-from exudyn_ancf_tri.mesh import patch_mesh, transform_coordinates
-from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues, patch_test, rotation_matrix
+from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels, remedy_kernels
+from exudyn_ancf_tri.meshes.mesh import patch_mesh, transform_coordinates
+from exudyn_ancf_tri.kernels.verification import (count_zero_modes, generalized_eigenvalues, patch_test,
+                                                  rotation_matrix)
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
 MAT = SaintVenantKirchhoff(2.1e9, 0.27, 7860)

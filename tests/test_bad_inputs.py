@@ -12,17 +12,17 @@ import pytest
 from exudyn.utilities import InertiaCuboid
 
 from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.input_checks import LockingWarning
-from exudyn_ancf_tri.connections import add_clamp, add_hinge, add_prescribed_motion, add_weld
-from exudyn_ancf_tri.exudyn_bridge import (add_plate, check_explicit_solver, default_settings, solve_dynamic,
-                                           solve_static)
-from exudyn_ancf_tri.fileio import read_mesh
-from exudyn_ancf_tri.kernels import ElementInversionError
-from exudyn_ancf_tri.loads import add_point_load
-from exudyn_ancf_tri.material import PlaneStressCorrectedSVK
-from exudyn_ancf_tri.mesh import Mesh, tube
-from exudyn_ancf_tri.statics import solve_linear
-from exudyn_ancf_tri.statics import solve_static as kernel_static
+from exudyn_ancf_tri.kernels.diagnostics import LockingWarning
+from exudyn_ancf_tri.multibody.connections import add_clamp, add_hinge, add_prescribed_motion, add_weld
+from exudyn_ancf_tri.multibody.bridge import (add_plate, check_explicit_solver, default_settings,
+                                              solve_dynamic, solve_static)
+from exudyn_ancf_tri.meshes.reading import read_mesh
+from exudyn_ancf_tri.kernels.mesh_kernels import ElementInversionError
+from exudyn_ancf_tri.multibody.loads import add_point_load
+from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+from exudyn_ancf_tri.meshes.mesh import Mesh, tube
+from exudyn_ancf_tri.kernels.statics import solve_linear
+from exudyn_ancf_tri.kernels.statics import solve_static as kernel_static
 
 STEEL = PlaneStressCorrectedSVK(2.1e11, 0.3, 7800)           # no locking warning with FNMC
 SQUARE = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
@@ -142,7 +142,7 @@ def test_coarse_curved_shell_warns_with_the_obstacle_course_measurement():
     quoting the measured case and the -AS variants (the remedy's own measurements for -AS); a finer or
     a flat mesh does not, nor locking_warning=False."""
     from exudyn_ancf_tri import cylindrical_panel
-    from exudyn_ancf_tri.input_checks import sagitta_ratio
+    from exudyn_ancf_tri.kernels.diagnostics import sagitta_ratio
     coarse = plate("FNMC", 0.4, 0.3, 0.002, nm=2, reference=cylindrical_panel(0.5))
     fine = plate("FNMC", 0.4, 0.3, 0.002, nm=8, reference=cylindrical_panel(0.5))
     flat = plate("FNMC", 0.4, 0.3, 0.002, nm=2)
@@ -167,7 +167,7 @@ def test_snq_rm_warns_with_its_own_obstacle_course_measurements():
     cylinder's mesh it measured 0.953 (no warning) where the -AS variants measured 0.84; coarser
     than 4x4, its 0.81 there. On FNMC the remedy has spurious modes, so FNMC keeps the -AS rows."""
     from exudyn_ancf_tri import cylindrical_panel
-    from exudyn_ancf_tri.input_checks import sagitta_ratio
+    from exudyn_ancf_tri.kernels.diagnostics import sagitta_ratio
     mid = lambda el: plate(el, 0.4, 0.3, 0.005, nm=4, reference=cylindrical_panel(0.5))
     assert 0.1204 < sagitta_ratio(MeshKernels(mid("SNQ"), STEEL, backend="numpy")) < 0.3482
     mbs = exu.SystemContainer().AddSystem()

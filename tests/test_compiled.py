@@ -1,4 +1,4 @@
-"""Compiled element kernels (exudyn_ancf_tri.compiled) against the numpy path, the reference:
+"""Compiled element kernels (exudyn_ancf_tri.kernels.compiled) against the numpy path, the reference:
 every registered element, flat and curved references, both SVK laws, with and without a
 reduced shear rule, to 1e-12 of the largest entry; the same inversion error; the fallback."""
 import subprocess
@@ -7,10 +7,11 @@ import sys
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import ELEMENTS, ElementInversionError, MeshKernels, cylindrical_panel, plate, transform_coordinates
-from exudyn_ancf_tri import compiled
-from exudyn_ancf_tri.material import PlaneStressCorrectedSVK, SaintVenantKirchhoff
-from exudyn_ancf_tri.quadrature import quad_rule, triangle_prism_rule
+from exudyn_ancf_tri import (ELEMENTS, ElementInversionError, MeshKernels, cylindrical_panel, plate,
+                             transform_coordinates)
+from exudyn_ancf_tri.kernels import compiled
+from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+from exudyn_ancf_tri.core.quadrature import quad_rule, triangle_prism_rule
 from tests.conftest import ALL_ELEMENTS, PLATE_91, STEEL_91, affine_map, large_deformation
 
 needs_numba = pytest.mark.skipif(not compiled.available(), reason="numba is not installed")
@@ -167,7 +168,7 @@ def test_without_numba_the_numpy_path_still_works(tmp_path):
     script = (
         "import sys; sys.modules['numba'] = None\n"
         "import numpy as np\n"
-        "from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate, compiled\n"
+        "from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate\nfrom exudyn_ancf_tri.kernels import compiled\n"
         "assert not compiled.available()\n"
         "k = MeshKernels(plate('TNL', 0.1, 0.1, 0.01, nm=1), SaintVenantKirchhoff(2.1e9, 0.27, 7860))\n"
         "Q, K = k.force_and_tangent(u=np.full(k.n, 1e-4))\n"

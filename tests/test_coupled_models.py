@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from exudyn.utilities import InertiaCuboid
 
-from exudyn_ancf_tri.exudyn_bridge import default_settings, solve_dynamic
+from exudyn_ancf_tri.multibody.bridge import default_settings, solve_dynamic
 from models import folded_plate, hinged_panels
 
 QUICK_PANELS = ["--nm", "1", "--end-time", "0.3"]
@@ -92,7 +92,7 @@ def test_folded_plate_sags_like_the_thin_walled_beam(load):
     the positions joined), the section's shape can; the tip force, which has no torque about
     the corner, cannot tell them apart at all."""
     if load == "tip":
-        pytest.importorskip("exudyn_ancf_tri.loads")
+        pytest.importorskip("exudyn_ancf_tri.multibody.loads")
     argv = ["--load", load]
     coarse, fine = _static_ratio(argv, 5), _static_ratio(argv, 10)
     extrapolated = 2 * fine["ratio_along_hand"] - coarse["ratio_along_hand"]

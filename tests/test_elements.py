@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import ELEMENTS, MeshKernels, Mesh
-from exudyn_ancf_tri.elements import element
+from exudyn_ancf_tri.core.elements import element
 
 rng = np.random.default_rng(1)
 

@@ -7,7 +7,7 @@ import pytest
 meshio = pytest.importorskip("meshio")
 
 from exudyn_ancf_tri import MeshKernels
-from exudyn_ancf_tri.fileio import nodal_fields, read_mesh, write_vtu
+from exudyn_ancf_tri.meshes.reading import nodal_fields, read_mesh, write_vtu
 from models import common, plate_with_hole
 
 
@@ -60,7 +60,7 @@ def test_plate_with_hole_runs_and_writes_paraview_files(tmp_path):
 
 def test_render_png_for_docs(tmp_path, steel):
     from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.fileio import render_png
+    from exudyn_ancf_tri.meshes.reading import render_png
     mesh = plate("RECT", 1, 1, 0.1, nm=2)
     q = mesh.q0.copy()
     q[mesh.position_indices[:, 2]] += 0.05 * mesh.straight[:, 0] ** 2
@@ -202,7 +202,7 @@ def test_seam_that_is_not_a_translation_is_rejected():
     """A ring whose u runs twice as fast on one half: at the seam the two sides' (u, v)
     scales differ, so no single set of nodal gradients fits; the reader says where."""
     from exudyn_ancf_tri import rectangle_triangulation
-    from exudyn_ancf_tri.fileio import surface_mesh
+    from exudyn_ancf_tri.meshes.reading import surface_mesh
     uv, tris = rectangle_triangulation(2 * np.pi, 0.2, 32, 1, "symmetric")
     pts = np.c_[np.sin(uv[:, 0]), uv[:, 1], np.cos(uv[:, 0])]
     u = np.where(uv[:, 0] > np.pi, np.pi + 2 * (uv[:, 0] - np.pi), uv[:, 0])

@@ -7,8 +7,8 @@ from exudyn.utilities import InertiaCuboid
 import exudyn.itemInterface as ei
 
 from exudyn_ancf_tri import SaintVenantKirchhoff, plate, transform_coordinates, tube
-from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic, start_from_static
-from exudyn_ancf_tri.supports import clamped_coordinates, nodes_on_segment
+from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic, start_from_static
+from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_on_segment
 from conftest import affine_map
 
 INITIAL = exu.ConfigurationType.Initial

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import SaintVenantKirchhoff, plate, rectangle_triangulation
-from exudyn_ancf_tri.exudyn_bridge import add_plate
+from exudyn_ancf_tri.multibody.bridge import add_plate
 
 
 @pytest.mark.parametrize("point", [[0.3, 0.12, 0.0], [0.71, 0.05, 0.0], [0.18, 0.33, 0.0]])
@@ -70,7 +70,7 @@ def test_hinge_line_lets_a_sheared_reference_turn_about_the_line():
     does not. The equations are evaluated through the connectors' own callbacks at the rotated
     nodal coordinates (positions on the line unchanged, gradient vectors g -> R g); both are
     exact, so the tolerance is round-off."""
-    from exudyn_ancf_tri.connections import add_hinge
+    from exudyn_ancf_tri.multibody.connections import add_hinge
     from tests.conftest import rotation
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 1.0, 0.5, 0.01, nm=1, reference=_sheared)
@@ -88,7 +88,7 @@ def test_prescribed_motion_turns_the_nodes_about_their_centroid():
     c + d - R c): with the default centre, the nodes' centroid c (here 0.41 m from the origin,
     where the existing test puts its centre), r = c + d(t) + R(t) (X - c) and g = R(t) g0 satisfy
     every connector exactly (round-off tolerance), and the frame about the origin does not."""
-    from exudyn_ancf_tri.connections import add_prescribed_motion
+    from exudyn_ancf_tri.multibody.connections import add_prescribed_motion
     from tests.conftest import rotation
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 0.4, 0.2, 0.01, nm=1, pattern="symmetric")
@@ -126,7 +126,7 @@ def test_midside_directors_of_a_fitted_surface_are_as_good_as_the_fits():
     and the fit's own gradients are used). A spherical cap (radius 1, 0.8 x 0.8, 4 x 4 squares)
     from points: measured max director error at the mid-side nodes 1.0x that at the corners
     (0.7-1.3x on 2 x 2 ... 8 x 8), the mutant 3.7x (4.5-5.2x); bound 2x."""
-    from exudyn_ancf_tri.fileio import curved_mesh
+    from exudyn_ancf_tri.meshes.reading import curved_mesh
     pts, tris = rectangle_triangulation(0.8, 0.8, 4, 4, "asymmetric")
     x, y = pts[:, 0] - 0.4, pts[:, 1] - 0.4
     P = np.c_[x, y, np.sqrt(1.0 - x**2 - y**2) - 1.0]                # sphere about (0, 0, -1)
@@ -173,7 +173,7 @@ def test_deformation_gradient_is_in_the_local_shell_frame_on_a_shallow_shell(nam
     is F_g R, R = shell_frame(J0); the snapped frame gives F_g, off by F_g (R - I) ~ 1e-3.
     Round-off tolerance."""
     from exudyn_ancf_tri import MeshKernels, spherical_cap, transform_coordinates
-    from exudyn_ancf_tri.kernels import shell_frame
+    from exudyn_ancf_tri.kernels.mesh_kernels import shell_frame
     from tests.conftest import affine_map
     mesh = plate(name, 0.2, 0.2, 0.005, nm=2, reference=spherical_cap(20.0, (0.1, 0.1)))
     kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
@@ -205,7 +205,7 @@ def _weld_residual(mbs, welds, A, B, R):
 def _welded_pair(gap=0.0):
     """Two FNMC plates on the sheared reference, B's straight mesh moved by (0.5 + gap, 0, 0),
     welded along their common edge x = 0.5."""
-    from exudyn_ancf_tri.connections import add_weld
+    from exudyn_ancf_tri.multibody.connections import add_weld
     mbs = exu.SystemContainer().AddSystem()
     law = SaintVenantKirchhoff(2.1e9, 0.0, 7800.0)
     A = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared), law)

@@ -6,10 +6,14 @@ not taken from the element code."""
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri.elements import FNMC, TN1, TN1Q, TN2
-from exudyn_ancf_tri.geometry import (full_transformation, node_transformation, triangle_corner_directions,
-                                      triangle_director, vertex_cofactors, vertex_matrix, volume_coordinates)
-from exudyn_ancf_tri.polynomial import Polynomial
+from exudyn_ancf_tri.core.elements.fnmc import FNMC
+from exudyn_ancf_tri.core.elements.tn1 import TN1
+from exudyn_ancf_tri.core.elements.tn1q import TN1Q
+from exudyn_ancf_tri.core.elements.tn2 import TN2
+from exudyn_ancf_tri.core.geometry import (full_transformation, node_transformation,
+                                           triangle_corner_directions, triangle_director, vertex_cofactors,
+                                           vertex_matrix, volume_coordinates)
+from exudyn_ancf_tri.core.polynomial import Polynomial
 
 xi, eta, zeta, chi = Polynomial.variables(4)
 rng = np.random.default_rng(7)
@@ -135,7 +139,7 @@ def test_quadratic_completeness_of_the_printed_elements():
     off by 2/27 at the centroid. This is why TN1/TN2 are too stiff in bending on every mesh
     (validation/locking.py); it is the elements' definition, not a misprint we could mend."""
     from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, transform_coordinates
-    from exudyn_ancf_tri.mesh import patch_mesh
+    from exudyn_ancf_tri.meshes.mesh import patch_mesh
     centre = np.array([[1 / 3, 1 / 3, 1 / 3, 0.0]])
     e = np.zeros(12)
     e[:3] = [1.0, -2.0, -2.0]

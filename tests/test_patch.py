@@ -2,8 +2,8 @@
 import numpy as np
 
 from exudyn_ancf_tri import MeshKernels, patch_triangulation, transform_coordinates
-from exudyn_ancf_tri.mesh import patch_mesh as _patch_mesh
-from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues, patch_test
+from exudyn_ancf_tri.meshes.mesh import patch_mesh as _patch_mesh
+from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues, patch_test
 from tests.conftest import PLATE_91, affine_map
 
 L, H, W = PLATE_91["length"], PLATE_91["width"], PLATE_91["thickness"]

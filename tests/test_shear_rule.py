@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import MeshKernels, plate, transform_coordinates
-from exudyn_ancf_tri.material import PlaneStressCorrectedSVK, SaintVenantKirchhoff, VoigtPart
-from exudyn_ancf_tri.mesh import patch_mesh
-from exudyn_ancf_tri.quadrature import triangle_prism_rule
-from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues, patch_test
+from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff, VoigtPart
+from exudyn_ancf_tri.meshes.mesh import patch_mesh
+from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
+from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues, patch_test
 from tests.conftest import PLATE_91, affine_map, large_deformation, rotation
 
 ONE_POINT = triangle_prism_rule(1, 2)

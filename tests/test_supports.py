@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate, tube
-from exudyn_ancf_tri.elements.base import NODE_VECTORS
-from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_static
-from exudyn_ancf_tri.material import PlaneStressCorrectedSVK
-from exudyn_ancf_tri.statics import solve_static as newton_static
-from exudyn_ancf_tri.supports import (clamped_coordinates, nodes_on_segment, nodes_where,
-                                      rigid_diaphragm_coordinates, simply_supported_coordinates)
+from exudyn_ancf_tri.core.elements.base import NODE_VECTORS
+from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_static
+from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+from exudyn_ancf_tri.kernels.statics import solve_static as newton_static
+from exudyn_ancf_tri.multibody.supports import (clamped_coordinates, nodes_on_segment, nodes_where,
+                                                rigid_diaphragm_coordinates, simply_supported_coordinates)
 
 
 def names(mesh, coordinates):

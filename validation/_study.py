@@ -21,7 +21,7 @@ if str(ROOT) not in sys.path:
 
 import numpy as np
 
-from exudyn_ancf_tri.results import read_json, write_json
+from exudyn_ancf_tri.results.files import read_json, write_json
 
 RESULTS = ROOT / "validation" / "results"
 
@@ -203,7 +203,7 @@ def run_pendulum_case(params: dict, extra_sensors=None) -> dict:
 def shear_rule(params: dict):
     """The reduced transverse-shear rule (1 point in-plane x 2 through the thickness) if the case
     asks for it (``params["reduced_shear"]``; meant for TNL, see validation/locking.py), else None."""
-    from exudyn_ancf_tri.quadrature import triangle_prism_rule
+    from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
     return triangle_prism_rule(1, 2) if params.get("reduced_shear") else None
 
 
@@ -220,7 +220,7 @@ def solve_in_load_steps(mbs, steps: int) -> tuple[str, float]:
     """Exudyn SolveStatic of an assembled ``mbs`` in ``steps`` equal load steps, sensors
     stored twice per step. Returns (status, wall time [s]); a failure keeps the load steps
     that converged (in the sensors) and is reported in the status, not raised."""
-    from exudyn_ancf_tri.exudyn_bridge import default_settings, solve_static
+    from exudyn_ancf_tri.multibody.bridge import default_settings, solve_static
     s = default_settings(1.0, 1.0, write_period=1.0 / steps / 2)
     s.staticSolver.numberOfLoadSteps = steps
     t0 = time.perf_counter()
@@ -256,7 +256,7 @@ def captioned(fig, caption: str):
 def save_figures(figures: dict, folder: Path) -> dict:
     """Save a study's ``plot(summary, cases)`` figures ({file name: captioned Figure}) as PNGs
     in ``folder``, atomically, and close them. Returns {file name: path}."""
-    from exudyn_ancf_tri.results import atomic_path
+    from exudyn_ancf_tri.results.files import atomic_path
     import matplotlib.pyplot as plt
     paths = {}
     for name, fig in figures.items():

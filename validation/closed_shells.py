@@ -23,7 +23,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 RING = dict(R=1.0, b=0.2, h=0.02, E=1e7, P=0.05)
 
@@ -35,7 +35,7 @@ def pinched_ring_deflection(mesh, law, load: float, radius: float, shear_rule=No
     the top's mean downward displacement [m]."""
     import exudyn as exu
     import exudyn.itemInterface as ei
-    from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_static
+    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_static
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, law, shear_rule=shear_rule)
     X = mesh.positions(mesh.q0)

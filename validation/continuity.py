@@ -20,7 +20,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 ELEMENTS = ["FNMC", "TN1", "TN2", "TNL", "SNQ"]
 LABELS = ["eps_xx", "eps_yy", "eps_zz", "sigma_xx", "sigma_yy", "sigma_zz"]

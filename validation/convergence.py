@@ -25,7 +25,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, normalized_rms, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 from paper_data import REFERENCE_NM, TABLES
 
 TRIANGLES = ["TNL", "SNQ", "TN1", "TN2", "FNMC"]

@@ -9,7 +9,7 @@ strip lies between the narrow beam, ratio 1, and the wide plate, ratio 1 - nu^2 
 h = L/100, L/300, L/1000, nu = 0 and 0.3, with SVK and with PlaneStressCorrectedSVK, and
 for the shear-locking elements with SVK, nu = 0 and the transverse shear energy on a reduced
 rule ("svk-reduced-shear": TNL 1 point, TN1/TN2 3 points in-plane; 1 point gives TN1/TN2
-spurious modes). Solved by the kernels' Newton method (exudyn_ancf_tri.statics).
+spurious modes). Solved by the kernels' Newton method (exudyn_ancf_tri.kernels.statics).
 
     python validation/locking.py [--quick]
 """
@@ -25,7 +25,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 ELEMENTS = ["FNMC", "TN1", "TN2", "SNQ", "TNL", "TN1Q"]
 L, B, E = 10.0, 1.0, 1.2e6
@@ -35,9 +35,9 @@ REDUCED_SHEAR_DEGREE = {"TNL": 1, "TN1": 2, "TN2": 2}
 
 def run_case(p: dict) -> dict:
     from exudyn_ancf_tri import MeshKernels, plate
-    from exudyn_ancf_tri.material import PlaneStressCorrectedSVK, SaintVenantKirchhoff
-    from exudyn_ancf_tri.quadrature import triangle_prism_rule
-    from exudyn_ancf_tri.statics import solve_static
+    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+    from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
+    from exudyn_ancf_tri.kernels.statics import solve_static
     h, nu = p["h"], p["nu"]
     law = (PlaneStressCorrectedSVK if p["law"] == "corrected" else SaintVenantKirchhoff)(E, nu, 1.0)
     mesh = plate(p["element"], L, B, h, nm=p["nx"], ny=1, pattern="symmetric")

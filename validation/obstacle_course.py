@@ -37,7 +37,7 @@ one shows as a huge or non-finite displacement).
 
     python validation/obstacle_course.py [--quick] [--sizes 4 8 16] [--remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb]
 
-Remedies: exudyn_ancf_tri.assumed_strain (E_zz tied at the corners, P1 membrane strain; kb, kt: the
+Remedies: exudyn_ancf_tri.kernels.assumed_strain (E_zz tied at the corners, P1 membrane strain; kb, kt: the
 Kirchhoff-bending candidates, not run on SNQ). Also (full runs): the pinched cylinder's displacement
 profile at 8x8 against FNMC-AS 32x32 (:func:`cylinder_profile`), and the 1-s pendulum of the
 :data:`PENDULUM_CANDIDATES`. The committed results:
@@ -58,7 +58,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 ROOF = dict(R=25.0, half_length=25.0, angle_deg=40.0, h=0.25, E=4.32e8, nu=0.0, weight=90.0, reference=0.3024,
             deep_reference=0.3006)
@@ -87,7 +87,7 @@ def hemisphere_map(radius: float, theta0: float):
     """Map the straight (x, y) -> sphere of ``radius`` about the origin: polar angle
     theta = theta0 + x / radius (from +z), azimuth phi = y / radius (from +x); x is the
     meridian arc length, y the arc length on the equator. Valid up to the equator and past it
-    (unlike :func:`~exudyn_ancf_tri.mesh.spherical_cap`, a graph over a plane); the normal
+    (unlike :func:`~exudyn_ancf_tri.meshes.mesh.spherical_cap`, a graph over a plane); the normal
     X_x x X_y points outwards."""
     def surface(xy):
         th, ph = theta0 + xy[:, 0] / radius, xy[:, 1] / radius
@@ -102,8 +102,8 @@ def hemisphere_map(radius: float, theta0: float):
 def build(benchmark: str, element: str, n: int):
     """(mesh, fixed coordinates, load (n,), law parameters, probe(u) -> displacement, reference)."""
     from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.mesh import cylindrical_panel
-    from exudyn_ancf_tri.supports import nodes_on_segment, rigid_diaphragm_coordinates
+    from exudyn_ancf_tri.meshes.mesh import cylindrical_panel
+    from exudyn_ancf_tri.multibody.supports import nodes_on_segment, rigid_diaphragm_coordinates
     b = BENCHMARKS[benchmark]
     if benchmark.startswith("twisted"):
         return build_twisted(element, n, b["load"])
@@ -142,14 +142,14 @@ def build(benchmark: str, element: str, n: int):
 
 def build_twisted(element: str, n: int, load: str):
     """MacNeal-Harder twisted beam on 3n x n/2 macro-elements (n = 4: their 12 x 2 mesh): the straight
-    strip [0, 12] x [-0.55, 0.55] mapped by :func:`~exudyn_ancf_tri.mesh.twisted_plate` (90 deg about x
+    strip [0, 12] x [-0.55, 0.55] mapped by :func:`~exudyn_ancf_tri.meshes.mesh.twisted_plate` (90 deg about x
     over the length: the root's width lies along y, the tip's along z). Clamped root x = 0 (every
     coordinate of its nodes); a unit tip force on the tip edge's nodes (trapezoid weights of a uniform
     edge load, on positions), along z ("in": in the tip's plane) or y ("out": normal to it); probe:
     the tip nodes' displacement along the load, same weights. Returns what :func:`build` returns."""
     from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.mesh import twisted_plate
-    from exudyn_ancf_tri.supports import nodes_on_segment
+    from exudyn_ancf_tri.meshes.mesh import twisted_plate
+    from exudyn_ancf_tri.multibody.supports import nodes_on_segment
     b, w = TWISTED, TWISTED["width"] / 2
     mesh = plate(element, b["L"], b["width"], b["h"], nm=3 * n, ny=max(1, n // 2), pattern="symmetric",
                  origin=(0.0, -w, 0.0), reference=twisted_plate(np.radians(b["twist_deg"]) / b["L"]))
@@ -173,8 +173,8 @@ def pure_bending(element: str, remedy: str | None = None, kappa: float = 0.7) ->
     K(q0) u = 0 solved for the interior. Returns the interior's largest error over the field's
     largest value and the energy (1/2) u K u over E kappa^2 (h^3 / 12) A / 2."""
     from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.mesh import patch_mesh, transform_coordinates
-    from exudyn_ancf_tri.verification import boundary_coordinates
+    from exudyn_ancf_tri.meshes.mesh import patch_mesh, transform_coordinates
+    from exudyn_ancf_tri.kernels.verification import boundary_coordinates
     L, h, E = 0.1, 0.01, 2.1e9
     mesh = patch_mesh(element, L, L, h)
     kern = make_kernels(mesh, SaintVenantKirchhoff(E, 0.0, 7860.0), remedy)
@@ -198,18 +198,18 @@ def pure_bending(element: str, remedy: str | None = None, kappa: float = 0.7) ->
 
 
 def law_of(benchmark: str, law: str):
-    from exudyn_ancf_tri.material import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
     b = BENCHMARKS[benchmark]
     density = b["weight"] / b["h"] if benchmark == "roof" else 1.0          # self weight = rho h g, g = 1
     return (PlaneStressCorrectedSVK if law == "corrected" else SaintVenantKirchhoff)(b["E"], b["nu"], density)
 
 
 def make_kernels(mesh, law, remedy: str | None = None):
-    """The plain kernels, or those of a remedy (see :mod:`exudyn_ancf_tri.assumed_strain`)."""
+    """The plain kernels, or those of a remedy (see :mod:`exudyn_ancf_tri.kernels.assumed_strain`)."""
     from exudyn_ancf_tri import MeshKernels
     if not remedy:
         return MeshKernels(mesh, law)
-    from exudyn_ancf_tri.assumed_strain import remedy_kernels
+    from exudyn_ancf_tri.kernels.assumed_strain import remedy_kernels
     return remedy_kernels(mesh, law, remedy)
 
 
@@ -334,8 +334,8 @@ def zero_modes(element: str, remedies) -> dict:
     """Zero-energy modes (below 1 Hz) on the Sec. 9.2 patch mesh, free and with the minimal supports,
     plain and per remedy: {name: [free, supported]}, [6, 0] without spurious modes."""
     from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.mesh import patch_mesh
-    from exudyn_ancf_tri.verification import count_zero_modes, generalized_eigenvalues
+    from exudyn_ancf_tri.meshes.mesh import patch_mesh
+    from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues
     mesh = patch_mesh(element, 0.1, 0.1, 0.01)
     out = {}
     for rem in [None] + list(remedies):
@@ -352,7 +352,7 @@ def kernel_costs(remedies, n: int = 8, repeat: int = 3) -> dict:
     mesh, *_ = build("cylinder", "FNMC", n)
     law = law_of("cylinder", "corrected")
     u = 1e-6 * np.random.default_rng(0).standard_normal(mesh.n_coordinates)
-    from exudyn_ancf_tri.assumed_strain import AssumedStrainKernels
+    from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels
     kerns = {"plain (compiled)": MeshKernels(mesh, law), "plain (numpy)": MeshKernels(mesh, law, backend="numpy")}
     kerns.update({rem: AssumedStrainKernels(mesh, law, remedy=rem, backend="numpy") for rem in remedies})
     if "ansz-ams1" in remedies:
@@ -386,8 +386,8 @@ def cylinder_profile(element: str, remedy: str | None, n: int) -> dict:
     at :data:`PROFILE_CROWN` (crown line, distance from the load) and :data:`PROFILE_CIRCUMFERENCE`
     (midspan, arc length from the load): where a mesh misses the displacement, under the load or
     everywhere. The stations must be nodes of the mesh (n a multiple of 8)."""
-    from exudyn_ancf_tri.statics import solve_linear
-    from exudyn_ancf_tri.supports import nodes_on_segment
+    from exudyn_ancf_tri.kernels.statics import solve_linear
+    from exudyn_ancf_tri.multibody.supports import nodes_on_segment
     b = BENCHMARKS["cylinder"]
     mesh, fixed, f, probe, ref = build("cylinder", element, n)
     u = solve_linear(make_kernels(mesh, law_of("cylinder", "corrected"), remedy), fixed, f)
@@ -419,7 +419,7 @@ def energy_split(kern, u) -> dict:
     """Strain energy [N mm-like units of the benchmark] of a state u (n,) split into the membrane part
     (thickness mean of xx, yy, xy), the bending part (their thickness difference) and the transverse
     shears (both parts), from the strain the energy integrates (assumed or compatible)."""
-    from exudyn_ancf_tri.material import _voigt_strain
+    from exudyn_ancf_tri.core.materials.svk import _voigt_strain
     dV, C = kern.dV, np.asarray(kern._law.tangent_voigt(np.zeros((3, 3))), float)
     if hasattr(kern, "assumed_strain"):
         Ev = kern.assumed_strain(u=u)
@@ -446,8 +446,8 @@ def interpolant_energy(element: str, remedy: str | None, n: int, fine: int = 32)
     node's at the same point: the meshes are nested; a centre node takes the fine position field),
     its energy split under the n x n kernels, beside the n x n solution's and the fine one's.
     Energies over the fine solution's total strain energy."""
-    from exudyn_ancf_tri.elements.base import NODE_VECTORS
-    from exudyn_ancf_tri.statics import solve_linear
+    from exudyn_ancf_tri.core.elements.base import NODE_VECTORS
+    from exudyn_ancf_tri.kernels.statics import solve_linear
     law = law_of("cylinder", "corrected")
     fmesh, ffixed, ff, _, ref = build("cylinder", "FNMC", fine)
     fk = make_kernels(fmesh, law, "ansz-ams1")
@@ -549,7 +549,7 @@ def run_case(p: dict) -> dict:
     if p.get("interpolant"):
         t0 = time.perf_counter()
         return dict(interpolant_energy(p["element"], p["remedy"], p["n"]), params=p, wall_s=time.perf_counter() - t0)
-    from exudyn_ancf_tri.statics import solve_linear
+    from exudyn_ancf_tri.kernels.statics import solve_linear
     mesh, fixed, f, probe, ref = build(p["benchmark"], p["element"], p["n"])
     law = law_of(p["benchmark"], p["law"])
     t0 = time.perf_counter()
@@ -585,7 +585,7 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
                             continue                 # nothing locks there: plain and the variants' remedy
                         key = f"{bench}-{law}-{e}-n{n}" + (f"-{rem}" if rem else "")
                         cases[key] = dict(benchmark=bench, law=law, element=e, n=n, remedy=rem)
-    from exudyn_ancf_tri.elements import VARIANTS
+    from exudyn_ancf_tri.core.elements.base import VARIANTS
     for c in CHECKS:
         if quick and c == "pendulum1":
             continue                                 # 1 s of simulated time per element: full runs only
@@ -643,7 +643,7 @@ def plot(summary: dict, cases: dict) -> dict:
 def main(argv=None):
     ap = _study.parser("obstacle_course", __doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[4, 8], help="macro-elements per side")
-    ap.add_argument("--remedies", nargs="*", default=[], help="remedy names of exudyn_ancf_tri.assumed_strain")
+    ap.add_argument("--remedies", nargs="*", default=[], help="remedy names of exudyn_ancf_tri.kernels.assumed_strain")
     args = ap.parse_args(argv)
     out = results_dir(args)
     cases = cases_for(args.quick, args.sizes, [None] + list(args.remedies))

@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from exudyn_ancf_tri.results import read_json, write_text
+from exudyn_ancf_tri.results.files import read_json, write_text
 
 HERE = Path(__file__).resolve().parent
 STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry",
@@ -627,7 +627,7 @@ symmetric macro-elements (8 n^2 triangles), and MacNeal-Harder's twisted beam (L
 90 deg twist, E 29e6, nu 0.22, root clamped, unit tip load on the tip nodes along the tip's width
 ("twisted-in", ref. 5.424e-3) or normal to it ("twisted-out", ref. 1.754e-3), 3n x n/2 macro-elements:
 n = 4 is their 12 x 2 mesh); exact curved reference, linear K(q0) u = f ({s['setup']['solver']}).
-Remedies (`exudyn_ancf_tri.assumed_strain`): `ansz` ties E_zz at the corner nodes per thickness layer
+Remedies (`exudyn_ancf_tri.kernels.assumed_strain`): `ansz` ties E_zz at the corner nodes per thickness layer
 (ANS); `am1` a P1 element-wise membrane strain (Hu-Washizu, L2 projection of the thickness mean,
 bending at full integration); `ams1` the same with the transverse shears; rejected candidates: `kb`
 takes the bending strain from the mid-surface curvature through the shear gradient, `kbd` only its
@@ -649,7 +649,7 @@ output of the remedied kernels is the assumed strain.
 
 **Candidates** (FNMC, corrected law except the roof; cost: force + tangent per element on the 8x8
 cylinder, best of 3, on the shared 2-core machine; the remedies on numpy here; compiled
-(`exudyn_ancf_tri.compiled_assumed`, the default) `ansz-ams1` takes {cost('ansz-ams1 (compiled)')} us, benchmarks/assumed_kernels.py):
+(`exudyn_ancf_tri.kernels.compiled_assumed`, the default) `ansz-ams1` takes {cost('ansz-ams1 (compiled)')} us, benchmarks/assumed_kernels.py):
 
 {cand}
 

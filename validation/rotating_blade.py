@@ -26,7 +26,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 
 def case_args(p: dict):

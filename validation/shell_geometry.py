@@ -27,7 +27,7 @@ import _study
 from _study import captioned, pyplot, results_dir, save_figures
 from exudyn_ancf_tri import (MeshKernels, SaintVenantKirchhoff, cylindrical_panel, plate, spherical_cap,
                              twisted_plate)
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 SHELLS = {"cylindrical panel (R = 1 m)": cylindrical_panel(1.0),
           "twisted plate (0.8 rad/m)": twisted_plate(0.8),
@@ -58,7 +58,7 @@ def sample_surface(kern, q, n=12):
 def reference_errors(mesh, surface) -> tuple[float, float]:
     """Max |r(q0) - X| [m] and max |dr/dx - X_x|, |dr/dy - X_y| [-] at the element rule's points
     moved to the mid-surface (chi = 0); X, X_x, X_y from the map at the straight point."""
-    from exudyn_ancf_tri.kernels import _shape_gradients
+    from exudyn_ancf_tri.kernels.mesh_kernels import _shape_gradients
     et = mesh.element
     rule = et.default_rule()
     pts = rule.points[rule.points[:, -1] == rule.points[0, -1]].copy()
@@ -75,7 +75,7 @@ def reference_errors(mesh, surface) -> tuple[float, float]:
 
 def dynamic_run(mesh, T, h=1e-3):
     import exudyn as exu
-    from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_dynamic
+    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, MAT, gravity=[0, 0, -9.81])
     body.add_revolute_support([0, 0, 0], [0, 1, 0])   # at the mapped positions of A1, A2

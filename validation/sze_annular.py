@@ -23,7 +23,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 #: Sze, Liu and Lo (2004), benchmark 3.3 reference (ABAQUS S4R, 10 x 80 mesh), as tabulated
 #: in MBDyn's tests/plates/sze2004/sze33/sze33_ref.dat: P/P_max, w_A, w_B
@@ -49,7 +49,7 @@ def run_case(p: dict) -> dict:
     import exudyn as exu
     import exudyn.itemInterface as ei
     from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.exudyn_bridge import add_plate
+    from exudyn_ancf_tri.multibody.bridge import add_plate
     mesh, r, th = annulus_mesh(p["element"], p["nr"], p["nt"])
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(21e6, 0.0, 1.0), shear_rule=_study.shear_rule(p))

@@ -24,7 +24,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 ELEMENTS = ["FNMC", "TN1", "TN2", "SNQ", "TNL", "TN1Q"]
 REFERENCE = {0.5: (1.604, 4.933), 1.0: (3.286, 6.698)}     # P/P_max: (-u, w) at the tip
@@ -34,8 +34,8 @@ def run_case(params: dict) -> dict:
     import exudyn as exu
     import exudyn.itemInterface as ei
     from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-    from exudyn_ancf_tri.exudyn_bridge import add_plate, default_settings, solve_static
-    from exudyn_ancf_tri.material import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_static
+    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate(params["element"], 10.0, 1.0, 0.1, nm=params["nx"], ny=1, pattern="symmetric")
     law = PlaneStressCorrectedSVK if params.get("law") == "corrected" else SaintVenantKirchhoff

@@ -26,7 +26,7 @@ import numpy as np
 
 import _study
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results import write_json
+from exudyn_ancf_tri.results.files import write_json
 
 RADIUS, LENGTH, THICKNESS = 4.953, 10.35, 0.094
 YOUNGS, POISSON, P_MAX = 10.5e6, 0.3125, 40000.0
@@ -57,8 +57,8 @@ def run_case(p: dict) -> dict:
     import exudyn as exu
     import exudyn.itemInterface as ei
     from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.exudyn_bridge import add_plate
-    from exudyn_ancf_tri.material import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri.multibody.bridge import add_plate
+    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
     law = (PlaneStressCorrectedSVK if p["law"] == "corrected" else SaintVenantKirchhoff)(YOUNGS, POISSON, 1.0)
     mesh = cylinder_octant(p["element"], p["n_arc"], p["n_axial"])
     mbs = exu.SystemContainer().AddSystem()
