@@ -13,7 +13,8 @@ Quick start::
 """
 from exudyn_ancf_tri.core.elements.base import ELEMENTS
 from exudyn_ancf_tri.core.elements import ANCF_TRIANGLES, element
-from exudyn_ancf_tri.kernels.mesh_kernels import ElementInversionError, MeshKernels
+from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
+from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
 from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
 from exudyn_ancf_tri.meshes.mesh import (Mesh, cylindrical_panel, patch_triangulation, plate, quad_grid,
                                          rectangle_triangulation, tube, tensor_quad_grid,

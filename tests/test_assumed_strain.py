@@ -172,17 +172,17 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
 def test_strain_output_is_the_assumed_strain(element, remedy):
     """strain_at (and so the Exudyn strain / stress sensors) at the rule's points = the strain the
     energy integrates, not the compatible one; nodal_strain has one value per element node."""
-    from exudyn_ancf_tri.core.materials.svk import _voigt_strain
+    from exudyn_ancf_tri.core.materials.voigt import voigt_strain
     if element == "SNQ" and "kt" in remedy:
         pytest.skip("kirchhoff_bending is refused on SNQ")
     kern = remedy_kernels(_curved(element), MAT, remedy)
     q = kern.mesh.q0 + 1e-3 * np.random.default_rng(5).standard_normal(kern.n)
     Es, pts, e = kern.assumed_strain(q), kern.rule.points, kern.nE - 1
-    got = _voigt_strain(kern.strain_at(q, np.full(len(pts), e), pts))
+    got = voigt_strain(kern.strain_at(q, np.full(len(pts), e), pts))
     np.testing.assert_allclose(got, Es[e], rtol=0, atol=1e-12 * np.abs(Es[e]).max())
-    both = _voigt_strain(kern.strain_at(q, np.r_[np.full(len(pts), e), np.zeros(len(pts), int)], np.r_[pts, pts]))
+    both = voigt_strain(kern.strain_at(q, np.r_[np.full(len(pts), e), np.zeros(len(pts), int)], np.r_[pts, pts]))
     np.testing.assert_allclose(both, np.r_[Es[e], Es[0]], rtol=0, atol=1e-12 * np.abs(Es).max())   # two elements at once
-    compatible = _voigt_strain(MeshKernels.strain_at(kern, q, np.full(len(pts), e), pts))
+    compatible = voigt_strain(MeshKernels.strain_at(kern, q, np.full(len(pts), e), pts))
     assert np.abs(compatible - Es[e]).max() > 1e-4 * np.abs(Es[e]).max()     # the check can tell them apart
     assert kern.nodal_strain(q).shape == (kern.nE, len(kern.element.node_points()), 3, 3)
 

@@ -17,7 +17,7 @@ from exudyn_ancf_tri.multibody.connections import add_clamp, add_hinge, add_pres
 from exudyn_ancf_tri.multibody.bridge import (add_plate, check_explicit_solver, default_settings,
                                               solve_dynamic, solve_static)
 from exudyn_ancf_tri.meshes.reading import read_mesh
-from exudyn_ancf_tri.kernels.mesh_kernels import ElementInversionError
+from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
 from exudyn_ancf_tri.multibody.loads import add_point_load
 from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
 from exudyn_ancf_tri.meshes.mesh import Mesh, tube

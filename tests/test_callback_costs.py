@@ -199,8 +199,8 @@ def test_energy_after_a_force_pass_comes_from_that_pass(monkeypatch, shear):
     assert abs(reference - kn.strain_energy(u=u1)) < 1e-12 * reference
     kc.elastic_force(u=u1)
     calls = []
-    real = compiled._energy_pass
-    monkeypatch.setattr(compiled, "_energy_pass", lambda *a: (calls.append(1), real(*a))[1])
+    real = compiled.energy_pass
+    monkeypatch.setattr(compiled, "energy_pass", lambda *a: (calls.append(1), real(*a))[1])
     U1 = kc.strain_energy(u=u1)
     assert calls == [] and abs(U1 - reference) < 1e-12 * reference
     U2 = kc.strain_energy(u=u2)                                  # another state: a pass of its own

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import plate, tube
-from exudyn_ancf_tri.kernels.mesh_kernels import _shape_gradients
+from exudyn_ancf_tri.kernels.kinematics import shape_gradients
 from exudyn_ancf_tri.meshes.mesh import cylindrical_panel, spherical_cap, twisted_plate
 
 #: (position, tangent) convergence orders of the reference interpolation, measured (see above)
@@ -52,7 +52,7 @@ def reference_errors(mesh, X):
     pts = rule.points[rule.points[:, -1] == rule.points[0, -1]].copy()
     pts[:, -1] = 0.0
     D, _, T, _ = et.element_geometry(mesh.corner_vertices(), mesh.thickness)
-    N, G = _shape_gradients(et, pts, D, T)                      # (E, P, A), (E, P, A, 3)
+    N, G = shape_gradients(et, pts, D, T)                      # (E, P, A), (E, P, A, 3)
     x0 = mesh.q0[mesh.element_dofs].reshape(mesh.n_elements, -1, 3)
     r = np.einsum("epa,eai->epi", N, x0).reshape(-1, 3)
     J = np.einsum("eai,epaj->epij", x0, G).reshape(-1, 3, 3)

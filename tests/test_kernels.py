@@ -94,8 +94,8 @@ def test_strain_at_material_point_matches_quadrature_values(kernels_91):
     F = kernels_91.deformation_gradient(q)
     E = 0.5 * (np.einsum("eqki,eqkj->eqij", F, F) - np.eye(3))
     if hasattr(kernels_91, "assumed_strain"):        # "-AS" variants: the strain the energy integrates
-        from exudyn_ancf_tri.core.materials.svk import _from_voigt_stress
-        E = _from_voigt_stress(kernels_91.assumed_strain(q) * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
+        from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress
+        E = from_voigt_stress(kernels_91.assumed_strain(q) * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
     pts = kernels_91.rule.points
     e = kernels_91.nE - 1
     got = kernels_91.strain_at(q, np.full(len(pts), e), pts)

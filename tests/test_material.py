@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import Mesh, MeshKernels, SaintVenantKirchhoff, transform_coordinates
-from exudyn_ancf_tri.core.materials.svk import to_voigt
+from exudyn_ancf_tri.core.materials.voigt import to_voigt
 from tests.conftest import affine_map
 
 

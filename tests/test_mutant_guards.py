@@ -189,7 +189,7 @@ def test_seam_nodal_fields_average_over_both_sides(name, steel):
     point: the node and its tied copy on the other side of the seam (SNQ: sides differ)."""
     from exudyn_ancf_tri import tube
     from exudyn_ancf_tri.meshes.reading import nodal_fields
-    from exudyn_ancf_tri.core.materials.svk import to_voigt
+    from exudyn_ancf_tri.core.materials.voigt import to_voigt
     from tests.conftest import large_deformation
     mesh = tube(name, 0.05, 0.2, 0.005, 4, 1)
     kern = MeshKernels(mesh, steel)

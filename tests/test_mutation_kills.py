@@ -173,7 +173,7 @@ def test_deformation_gradient_is_in_the_local_shell_frame_on_a_shallow_shell(nam
     is F_g R, R = shell_frame(J0); the snapped frame gives F_g, off by F_g (R - I) ~ 1e-3.
     Round-off tolerance."""
     from exudyn_ancf_tri import MeshKernels, spherical_cap, transform_coordinates
-    from exudyn_ancf_tri.kernels.mesh_kernels import shell_frame
+    from exudyn_ancf_tri.kernels.kinematics import shell_frame
     from tests.conftest import affine_map
     mesh = plate(name, 0.2, 0.2, 0.005, nm=2, reference=spherical_cap(20.0, (0.1, 0.1)))
     kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))

@@ -385,7 +385,8 @@ def test_exudyn_renderer_screenshot_of_a_bent_plate_under_xvfb(tmp_path):
 
 def test_surface_results_of_an_assumed_strain_variant_use_its_assumed_strain():
     from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, to_voigt
+    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri.core.materials.voigt import to_voigt
     mesh = plate("FNMC-AS", L, B, H, nm=2, ny=1)
     kern = AssumedStrainKernels(mesh, PlaneStressCorrectedSVK(E_MOD, 0.3, 7860.0))
     clamp = clamped_coordinates(mesh, nodes_where(mesh, lambda p: np.abs(p[:, 0]) < 1e-9))

@@ -23,7 +23,7 @@ that must fail against it. A run
    survivors with the mutant's equivalence note where it has one, stale mutants).
 
 Numba's on-disk cache goes to a directory per work slot next to the copy (NUMBA_CACHE_DIR),
-never the checkout's; mutants of compiled.py get a throwaway one. Threads are pinned to 1
+never the checkout's; mutants of the compiled modules (compiled*.py) get a throwaway one. Threads are pinned to 1
 (NUMBA_NUM_THREADS, OMP_NUM_THREADS, OPENBLAS_NUM_THREADS) for a shared machine.
 
 Usage::
@@ -252,7 +252,7 @@ class Slots:
             refresh(self.base, work)
             apply(m, work)
             own_cache = cache
-            if m.file.endswith("compiled.py"):           # a throwaway cache: keep the slot's clean
+            if Path(m.file).name.startswith("compiled"):   # numba code: a throwaway cache keeps the slot's clean
                 own_cache = Path(tempfile.mkdtemp(prefix="numba-", dir=cache.parent))
             try:
                 return run_pytest(tests, work, own_cache, timeout, getattr(m, "env", ()))

@@ -419,13 +419,13 @@ def energy_split(kern, u) -> dict:
     """Strain energy [N mm-like units of the benchmark] of a state u (n,) split into the membrane part
     (thickness mean of xx, yy, xy), the bending part (their thickness difference) and the transverse
     shears (both parts), from the strain the energy integrates (assumed or compatible)."""
-    from exudyn_ancf_tri.core.materials.svk import _voigt_strain
+    from exudyn_ancf_tri.core.materials.voigt import voigt_strain
     dV, C = kern.dV, np.asarray(kern._law.tangent_voigt(np.zeros((3, 3))), float)
     if hasattr(kern, "assumed_strain"):
         Ev = kern.assumed_strain(u=u)
     else:
         F = kern.deformation_gradient(kern.mesh.q0 + u)
-        Ev = _voigt_strain(0.5 * (np.swapaxes(F, -1, -2) @ F - np.eye(3))).reshape(dV.shape + (6,))
+        Ev = voigt_strain(0.5 * (np.swapaxes(F, -1, -2) @ F - np.eye(3))).reshape(dV.shape + (6,))
     Qp = dV.shape[1] // 2
     W = dV[:, :Qp] + dV[:, Qp:]
     parts = {"membrane": ((Ev[:, :Qp] + Ev[:, Qp:]) / 2, [0, 1, 5]), "bending": ((Ev[:, :Qp] - Ev[:, Qp:]) / 2, [0, 1, 5])}

@@ -58,13 +58,13 @@ def sample_surface(kern, q, n=12):
 def reference_errors(mesh, surface) -> tuple[float, float]:
     """Max |r(q0) - X| [m] and max |dr/dx - X_x|, |dr/dy - X_y| [-] at the element rule's points
     moved to the mid-surface (chi = 0); X, X_x, X_y from the map at the straight point."""
-    from exudyn_ancf_tri.kernels.mesh_kernels import _shape_gradients
+    from exudyn_ancf_tri.kernels.kinematics import shape_gradients
     et = mesh.element
     rule = et.default_rule()
     pts = rule.points[rule.points[:, -1] == rule.points[0, -1]].copy()
     pts[:, -1] = 0.0
     D, _, T, _ = et.element_geometry(mesh.corner_vertices(), mesh.thickness)
-    N, G = _shape_gradients(et, pts, D, T)                       # (E, P, A), (E, P, A, 3)
+    N, G = shape_gradients(et, pts, D, T)                       # (E, P, A), (E, P, A, 3)
     x0 = mesh.q0[mesh.element_dofs].reshape(mesh.n_elements, -1, 3)
     r = np.einsum("epa,eai->epi", N, x0).reshape(-1, 3)
     J = np.einsum("eai,epaj->epij", x0, G).reshape(-1, 3, 3)

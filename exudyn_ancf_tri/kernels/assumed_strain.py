@@ -66,9 +66,10 @@ import scipy.sparse as sp
 
 from dataclasses import dataclass
 
-from exudyn_ancf_tri.kernels.mesh_kernels import (MaterialPoints, MeshKernels, _VHALF, _VI, _VJ,
-                                                  _reference_metric, _shape_gradients)
-from exudyn_ancf_tri.core.materials.svk import _from_voigt_stress, _voigt_strain
+from exudyn_ancf_tri.kernels.kinematics import (MaterialPoints, VOIGT_HALF, VOIGT_I, VOIGT_J,
+                                                reference_metric, shape_gradients)
+from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
+from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress, voigt_strain
 
 #: degree of the per-element fit of the transverse shear whose gradient corrects the bending strain
 KB_DEGREE = 2
@@ -82,7 +83,7 @@ def _monomials(points: np.ndarray, degree: int) -> np.ndarray:
     return np.stack([xi**i * eta**j for i in range(degree + 1) for j in range(degree + 1 - i)], axis=1)
 
 
-class AssumedStrainKernels(MeshKernels):
+class AssumedStrainKernels(MeshKernels, variant_kernels=True):
     """:class:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels` with the assumed strains above.
 
     remedy:          a name of :data:`REMEDIES` ("ansz-ams1", ...) instead of the three options;
@@ -181,8 +182,8 @@ class AssumedStrainKernels(MeshKernels):
         nT = len(tie)
         G, F0 = self.G, self.F0
         if nT:
-            _, Gx = _shape_gradients(self.element, tie, self.D, self.T)
-            _, _, Gt, Rt = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+            _, Gx = shape_gradients(self.element, tie, self.D, self.T)
+            _, _, Gt, Rt = reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
             G, F0 = np.concatenate([G, Gt], axis=1), np.concatenate([F0, Rt], axis=1)
         self._Gall = np.ascontiguousarray(G)                                  # (E, K, A, 3), K = Q + T
         self._F0all = np.ascontiguousarray(F0)                                # (E, K, 3, 3)
@@ -251,8 +252,8 @@ class AssumedStrainKernels(MeshKernels):
         XZ, YZ = SHEAR[1], SHEAR[0]
         mids = np.array([[0, .5, .5], [.5, 0, .5], [.5, .5, 0]])         # edge k lies opposite corner k
         tie = np.array([[*mids[k], c] for c in chi for k in range(3)])    # (6, 4), layer-major
-        _, Gx = _shape_gradients(self.element, tie, self.D, self.T)
-        J0t, _, Gt, Rt = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+        _, Gx = shape_gradients(self.element, tie, self.D, self.T)
+        J0t, _, Gt, Rt = reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
         K0 = self._Gall.shape[1]
         self._Gall = np.ascontiguousarray(np.concatenate([self._Gall, Gt], axis=1))
         self._F0all = np.ascontiguousarray(np.concatenate([self._F0all, Rt], axis=1))
@@ -301,8 +302,8 @@ class AssumedStrainKernels(MeshKernels):
     def _append_points(self, mesh, tie):
         """Append tying points (T, 4) to the extended point set; pads M and the cross terms.
         Returns (K0, J0 (E, T, 3, 3), R (E, T, 3, 3)) at the new points."""
-        _, Gx = _shape_gradients(self.element, tie, self.D, self.T)
-        J0t, _, Gt, Rt = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+        _, Gx = shape_gradients(self.element, tie, self.D, self.T)
+        J0t, _, Gt, Rt = reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
         K0, nT = self._Gall.shape[1], len(tie)
         self._Gall = np.ascontiguousarray(np.concatenate([self._Gall, Gt], axis=1))
         self._F0all = np.ascontiguousarray(np.concatenate([self._F0all, Rt], axis=1))
@@ -331,8 +332,8 @@ class AssumedStrainKernels(MeshKernels):
         covariant components on the straight triangle are g_cov = T^T g_loc, E_cov = T^T E_loc T.
         Taken on the mid-surface for both thickness layers: the layers' own T differ by 1 +- z / R,
         which would turn the thickness mean into a spurious bending part."""
-        _, Gx = _shape_gradients(self.element, np.c_[bary, np.zeros(len(bary))], self.D, self.T)
-        J0, _, _, R = _reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
+        _, Gx = shape_gradients(self.element, np.c_[bary, np.zeros(len(bary))], self.D, self.T)
+        J0, _, _, R = reference_metric(self._element_vectors(mesh.q0), Gx, self.director)
         return np.einsum("epji,epjk,elk->epil", R[..., :2], J0, E2)
 
     def _bending_dkt(self, mesh, pts, Qp, chi) -> None:
@@ -588,7 +589,7 @@ class AssumedStrainKernels(MeshKernels):
 
         def compatible(m):
             F = np.einsum("pai,paj->pij", x[m.elements], m.G)
-            return _voigt_strain(0.5 * (F.swapaxes(-1, -2) @ F - np.eye(3)))
+            return voigt_strain(0.5 * (F.swapaxes(-1, -2) @ F - np.eye(3)))
         Ev = compatible(mp)
         n = len(mp.elements)
         lay = compatible(mp.layers)
@@ -598,7 +599,7 @@ class AssumedStrainKernels(MeshKernels):
         xu = self._element_vectors(self._displacement(q, None))[els]           # displacements: exact small strains
         H = np.einsum("eai,ekaJ->ekiJ", xu, self._Gall[els])
         RH = self._F0all[els].swapaxes(-1, -2) @ H
-        Eall = _voigt_strain(0.5 * (RH + RH.swapaxes(-1, -2) + H.swapaxes(-1, -2) @ H))   # (e, K, 6)
+        Eall = voigt_strain(0.5 * (RH + RH.swapaxes(-1, -2) + H.swapaxes(-1, -2) @ H))   # (e, K, 6)
         nQ = self.dV.shape[1]
         Qp = nQ // 2
         mean = (Eall[:, :Qp] + Eall[:, Qp:nQ]) / 2                             # (e, Qp, 6)
@@ -626,7 +627,7 @@ class AssumedStrainKernels(MeshKernels):
             zp = np.einsum("pa,pa->p", L, Eall[inv, nQ:nQ + 3, THICKNESS])
             zm = np.einsum("pa,pa->p", L, Eall[inv, nQ + 3:nQ + 6, THICKNESS])
             Ev[:, THICKNESS] = (zp + zm) / 2 + chi / c * (zp - zm) / 2
-        return _from_voigt_stress(Ev * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
+        return from_voigt_stress(Ev * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
 
     def _dkt_fraction(self) -> np.ndarray:
         """Per element (E,): the P1 shear's fraction ``dkt_shear`` beside the tied one."""
@@ -640,7 +641,7 @@ class AssumedStrainKernels(MeshKernels):
         el = mp.elements
         _, ders = self.element.tabulate(np.c_[mp.points[:, :-1], np.zeros(len(el))])   # the mid-surface's
         Gx = np.einsum("pbj,pba->paj", np.einsum("vpb,pvj->pbj", ders, self.D[el]), self.T[el])
-        J0, _, _, R = _reference_metric(self._element_vectors(self.mesh.q0)[el], Gx[:, None], self.director[el])
+        J0, _, _, R = reference_metric(self._element_vectors(self.mesh.q0)[el], Gx[:, None], self.director[el])
         return np.einsum("pji,pjk,plk->pil", R[:, 0, :, :2], J0[:, 0], E2[el])
 
     def _dkt_strain(self, Ev, Eall, els, inv, mp, fitted) -> None:
@@ -686,12 +687,12 @@ class AssumedStrainKernels(MeshKernels):
         self._check(F[:, :self.dV.shape[1]])                                   # names element and rule point
         RH = self._F0all.swapaxes(-1, -2) @ H
         E = 0.5 * (RH + RH.swapaxes(-1, -2) + H.swapaxes(-1, -2) @ H)
-        return F, _voigt_strain(E)
+        return F, voigt_strain(E)
 
     def _B_all(self, F):
         """dE_voigt/dx (E, 3A, K, 6) at all points."""
-        B = (np.einsum("ekiv,ekav->eaikv", F[..., _VI], self._Gall[..., _VJ])
-             + np.einsum("ekiv,ekav->eaikv", F[..., _VJ], self._Gall[..., _VI])) * _VHALF
+        B = (np.einsum("ekiv,ekav->eaikv", F[..., VOIGT_I], self._Gall[..., VOIGT_J])
+             + np.einsum("ekiv,ekav->eaikv", F[..., VOIGT_J], self._Gall[..., VOIGT_I])) * VOIGT_HALF
         return B.reshape(self.nE, 3 * self.nA, *B.shape[3:])
 
     def assumed_strain(self, q=None, *, u=None) -> np.ndarray:
@@ -742,7 +743,7 @@ class AssumedStrainKernels(MeshKernels):
         Bs = self._star_operator(B)                                            # B* (E, 3A, Q, 6)
         CB = (Bs @ self.C) * self.dV[:, None, :, None]
         Kmat = np.einsum("emqv,enqv->emn", Bs, CB)
-        S = _from_voigt_stress(St)                                             # (E, K, 3, 3), dV in
+        S = from_voigt_stress(St)                                             # (E, K, 3, 3), dV in
         Kgeo = np.einsum("ekaI,ekIJ,ekbJ->eab", self._Gall, S, self._Gall)
         Ke = Kmat + self._expand(Kgeo)
         if Bdot is None:
@@ -765,7 +766,7 @@ class AssumedStrainKernels(MeshKernels):
         """Fdot (E, K, 3, 3) and Edot = sym(F^T Fdot) in Voigt form (E, K, 6) from velocities v (n,)."""
         Fd = np.einsum("eai,ekaJ->ekiJ", self._element_vectors(v), self._Gall)
         FtFd = F.swapaxes(-1, -2) @ Fd
-        return Fd, _voigt_strain(0.5 * (FtFd + FtFd.swapaxes(-1, -2)))
+        return Fd, voigt_strain(0.5 * (FtFd + FtFd.swapaxes(-1, -2)))
 
     def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
         """Elastic plus Kelvin-Voigt force with the assumed strain rate Edot* = M Edot (the same

@@ -28,12 +28,12 @@ import weakref
 import numpy as np
 
 from exudyn_ancf_tri.kernels import compiled
-from exudyn_ancf_tri.kernels.compiled import _njit, _scatter_element, prange
+from exudyn_ancf_tri.kernels.compiled import CHUNKS_PER_THREAD
+from exudyn_ancf_tri.kernels.compiled_passes import njit, numba, prange, scatter_element
 
-numba = compiled.numba
 
 
-@_njit(fastmath={"reassoc", "contract"})
+@njit(fastmath={"reassoc", "contract"})
 def _element_assumed(e, u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, x, Fk, Ev, Es, St, fe):
     """Element e: force fe (3, A) (overwritten); returns (points of the rule with det F <= 0 or
     non-finite, the first such point, its det F, the element's strain energy [J]).
@@ -152,7 +152,7 @@ def _element_assumed(e, u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, x, Fk, Ev, Es,
     return nbad, first, det_first, energy
 
 
-@_njit(fastmath={"reassoc", "contract"})
+@njit(fastmath={"reassoc", "contract"})
 def _element_assumed_tangent(e, GT, mi, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, kg, Ke):
     """Element e's tangent after :func:`_element_assumed` filled Fk (K, 3, 3) and S~ St (6, K):
     the upper block triangle of Ke (3A, 3A) (rows 3a..3a+2, columns >= 3a; the scatter mirrors it),
@@ -238,7 +238,7 @@ def _element_assumed_tangent(e, GT, mi, M, cv, cs, X, dV, C, Fk, St, Bk, Bs, D, 
                 Ke[3 * a + i, 3 * b_ + i] += kg[a, b_]
 
 
-@_njit(parallel=True)
+@njit(parallel=True)
 def _pass_assumed_tangent(u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, nchunk, csr_map, force, data, nbad, first,
                           det_first, energy, x, Fk, Ev, Es, St, Bk, Bs, D, kg, fe_all, Ke_all):
     """Force and tangent of all elements (nchunk chunks) into fe_all (E, 3, A) and Ke_all (E, 3A, 3A),
@@ -255,13 +255,13 @@ def _pass_assumed_tangent(u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, nchunk, csr_
         data[i] = 0.0
     bad, total = 0, 0.0
     for e in range(nE):
-        _scatter_element(e, dofs, csr_map, fe_all[e], Ke_all[e], True, force, data)
+        scatter_element(e, dofs, csr_map, fe_all[e], Ke_all[e], True, force, data)
         bad += nbad[e]
         total += energy[e]
     return bad, total
 
 
-@_njit(parallel=True)
+@njit(parallel=True)
 def _pass_assumed(u, dofs, GT, F0, mi, M, cv, cs, X, dV, C, nchunk, force, nbad, first, det_first, energy,
                   x, Fk, Ev, Es, St, fe_all):
     """All elements in nchunk chunks into fe_all (E, 3, A), then one serial scatter into force (n,)
@@ -320,7 +320,7 @@ class _AssumedPlan:
         self.X = np.ascontiguousarray(X[first], dtype=float)                             # (U, nc, Q, K)
         self.dV = np.ascontiguousarray(kern.dV, dtype=float)
         self.n, self.nE, self.nA, self.nQ = kern.n, nE, kern.nA, nQ
-        T = self.slots = compiled._CHUNKS_PER_THREAD * numba.config.NUMBA_NUM_THREADS
+        T = self.slots = CHUNKS_PER_THREAD * numba.config.NUMBA_NUM_THREADS
         self.work = (np.empty((T, kern.nA, 3)), np.empty((T, nK, 3, 3)), np.empty((T, 6, nK)),
                      np.empty((T, nQ, 6)), np.empty((T, 6, nK)))
         self.fe_all = np.empty((nE, 3, kern.nA))
@@ -337,7 +337,7 @@ class _AssumedPlan:
         force = np.empty(self.n) if out is None else out
         threads = numba.get_num_threads()
         one = threads > 1 and self.nE * self.nQ < compiled.SERIAL_BELOW
-        nchunk = 1 if one else min(compiled._CHUNKS_PER_THREAD * threads, self.slots)
+        nchunk = 1 if one else min(CHUNKS_PER_THREAD * threads, self.slots)
         self.last_u[0] = np.nan
         previous = numba.set_parallel_chunksize(1)
         if one:
@@ -370,7 +370,7 @@ class _AssumedPlan:
             self.Ke_all = np.empty((self.nE, m, m))
         force, data = np.empty(self.n), np.empty(kern.nnz)
         threads = numba.get_num_threads()
-        nchunk = min(compiled._CHUNKS_PER_THREAD * threads, self.slots)
+        nchunk = min(CHUNKS_PER_THREAD * threads, self.slots)
         self.last_u[0] = np.nan
         previous = numba.set_parallel_chunksize(1)
         try:

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from exudyn_ancf_tri.core.materials.poisson import poisson_stiffening, poisson_strip_ratio
+
 
 class LockingWarning(UserWarning):
     """An element / thickness / law combination that locks in bending (add_plate's warning;
@@ -36,9 +38,6 @@ LOCKING_SHEAR_RULE = {
 LOCKING_TOLERANCE = 0.95
 #: what does not lock in these tests (the alternatives named in the warnings)
 NON_LOCKING = "TN1Q, FNMC or SNQ"
-#: Poisson thickness locking measured on the same strip (FNMC, L/h = 100): (nu, w/w_beam with plain
-#: SVK, with PlaneStressCorrectedSVK); locking.run_case with nu = 0.45, 0.499 added to the study's 0.3
-POISSON_MEASURED = ((0.0, 1.0, 1.0), (0.3, 0.884, 0.986), (0.45, 0.710, 0.969), (0.499, 0.603, 0.961))
 
 
 #: curved-shell locking measured on the obstacle course (validation/obstacle_course.py, REPORT section
@@ -112,24 +111,11 @@ def curved_locking_warning(kernels, remedy: bool) -> str | None:
             f"as a beam locks far less (models/tube_cantilever.py, FNMC at 0.85: f1 1.7 % high); {advice}")
 
 
-def poisson_strip_ratio(nu: float) -> tuple[float, float]:
-    """(w/w_beam with SVK, with PlaneStressCorrectedSVK) of the locking strip at ``nu`` (interpolated)."""
-    x = np.array(POISSON_MEASURED)
-    return float(np.interp(nu, x[:, 0], x[:, 1])), float(np.interp(nu, x[:, 0], x[:, 2]))
-
-
 def element_size(mesh) -> float:
     """Median corner-to-corner edge length [m] of the straight mesh (the a of :data:`LOCKING`)."""
     c = mesh.connectivity[:, :mesh.element.n_corners()]
     X = mesh.straight
     return float(np.median(np.linalg.norm(X[c] - X[np.roll(c, -1, axis=1)], axis=2)))
-
-
-def poisson_stiffening(nu: float) -> float:
-    """(1 - nu)^2 / (1 - 2 nu): the in-plane modulus of the 3D law with the thickness strain held
-    (E (1 - nu) / ((1 + nu)(1 - 2 nu))) over the plane-stress one (E / (1 - nu^2)); the bound of
-    the bending stiffening by Poisson thickness locking (1.23 at nu = 0.3, 125 at 0.499)."""
-    return (1.0 - nu) ** 2 / (1.0 - 2.0 * nu)
 
 
 def locking_warning(mesh, material, shear_rule=None, element_remedy: bool = False, kernels=None) -> str | None:

@@ -24,119 +24,22 @@ Sign conventions: ``elastic_force`` is Q_s = -dU/dq (Eq. 45); the tangent
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 
-from exudyn_ancf_tri.core.elements.base import ElementType
-from exudyn_ancf_tri.core.materials.svk import (TRANSVERSE_SHEAR, SaintVenantKirchhoff, VOIGT, VoigtPart,
-                                                _from_voigt_stress, _voigt_strain, to_voigt)
+from exudyn_ancf_tri.core.materials.svk import TRANSVERSE_SHEAR, SaintVenantKirchhoff, VoigtPart
+from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress, voigt_strain, to_voigt
 from exudyn_ancf_tri.meshes.mesh import Mesh
+from exudyn_ancf_tri.kernels.kinematics import (VOIGT_HALF, VOIGT_I, VOIGT_J, ElementInversionError, MaterialPoints, det3,
+                                                green_lagrange, reference_metric, shape_gradients)
 from exudyn_ancf_tri.core.quadrature import Rule
-
-
-# Voigt axes (xx, yy, zz, yz, xz, xy): first and second index, and the factor 1/2 on normals
-_VI = np.array([i for i, _ in VOIGT])
-_VJ = np.array([j for _, j in VOIGT])
-_VHALF = np.array([0.5, 0.5, 0.5, 1.0, 1.0, 1.0])
-
-
-def det3(A: np.ndarray) -> np.ndarray:
-    """Determinants of stacked 3 x 3 matrices (..., 3, 3), by the explicit formula
-    (several times faster than np.linalg.det's batched LU)."""
-    return (A[..., 0, 0] * (A[..., 1, 1] * A[..., 2, 2] - A[..., 1, 2] * A[..., 2, 1])
-            - A[..., 0, 1] * (A[..., 1, 0] * A[..., 2, 2] - A[..., 1, 2] * A[..., 2, 0])
-            + A[..., 0, 2] * (A[..., 1, 0] * A[..., 2, 1] - A[..., 1, 1] * A[..., 2, 0]))
-
-
-def green_lagrange(F: np.ndarray) -> np.ndarray:
-    """E = (F^T F - I) / 2 for stacked F (..., 3, 3)."""
-    return 0.5 * (F.swapaxes(-1, -2) @ F - np.eye(3))
-
-
-class ElementInversionError(FloatingPointError):
-    """det F <= 0 (or a non-finite state) at a quadrature point; names where."""
-
-    def __init__(self, message, element=None, point=None, det=None):
-        super().__init__(message)
-        self.element, self.point, self.det = element, point, det
-
-
-def _shape_gradients(etype: type[ElementType], points, D, T):
-    """N (E, P, A) and dN/dx (E, P, A, 3) at parametric ``points`` (P, nvars).
-
-    D (E, nvars, 3) = d(parametric)/dx; T (E, A, A) scalar e = T p.
-    """
-    vals, ders = etype.tabulate(points)                     # (P, A), (nvars, P, A)
-    dx = np.einsum("vpb,evj->epbj", ders, D)                # (E, P, A_e, 3) d s / dx, Eq. (10)
-    N = np.einsum("pb,eba->epa", vals, T)                   # (E, P, A)
-    G = np.einsum("epbj,eba->epaj", dx, T)                  # (E, P, A, 3)
-    return N, G
-
-
-def shell_frame(J0: np.ndarray, director: np.ndarray | None = None) -> np.ndarray:
-    """Local orthonormal shell frame R (..., 3, 3) of the reference, columns (t1, t2, n).
-
-    The straight element lies in the plane normal to its ``director`` w (E, 3) (default: z,
-    a plate in the xy plane); its in-plane axes are e1 = x projected into that plane (y where
-    the plane is nearly normal to x) and e2 = w x e1. On the reference: t1 along J0 e1, n normal
-    to the mid-surface tangents J0 e1 x J0 e2, t2 = n x t1. For the xy plane e1, e2 = x, y:
-    t1 along dr0/dx, n along dr0/dx x dr0/dy, and for J0 = I the identity exactly. A faceted
-    element in any other plane (a fold of a mesh given in 3D) gets its own normal as n."""
-    if director is None:
-        a1, a2 = J0[..., :, 0], J0[..., :, 1]
-    else:
-        w = np.asarray(director, float)
-        w = w / np.linalg.norm(w, axis=-1, keepdims=True)                    # (E, 3)
-        x, y = np.eye(3)[0], np.eye(3)[1]
-        e1 = x - w[:, :1] * w                                                # x minus its normal part
-        weak = np.linalg.norm(e1, axis=-1) < 0.5
-        e1[weak] = (y - w[:, 1:2] * w)[weak]
-        e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
-        e2 = np.cross(w, e1)
-        shape = (len(w),) + (1,) * (J0.ndim - 3) + (3,)
-        a1 = np.einsum("...ij,...j->...i", J0, e1.reshape(shape))
-        a2 = np.einsum("...ij,...j->...i", J0, e2.reshape(shape))
-    t1 = a1 / np.linalg.norm(a1, axis=-1, keepdims=True)
-    n = np.cross(a1, a2)
-    n /= np.linalg.norm(n, axis=-1, keepdims=True)
-    return np.stack([t1, np.cross(n, t1), n], axis=-1)
-
-
-def _reference_metric(x0, Gx, director=None):
-    """J0 = dr0/dx (E, P, 3, 3), its determinant, the shape-function gradients w.r.t.
-    the local shell frame of the reference, G = R^T J0^-T dN/dx (E, P, A, 3), and R.
-
-    With these G, F = sum_a x_a G_a^T = (dr/dX) R maps the local frame (t1, t2, n) of
-    :func:`shell_frame` (``director``: the straight elements' normals (E, 3)), so strains and
-    stresses come out in that frame: the third axis is the reference normal (what a
-    plane-stress-type law needs on a curved or folded shell), and for a plate in the xy
-    plane the frame is the global x, y, z.
-    """
-    J0 = np.einsum("eai,epaj->epij", x0, Gx)
-    det0 = np.linalg.det(J0)
-    G = np.einsum("epji,epaj->epai", np.linalg.inv(J0), Gx)   # J0^-T dN/dx = dN/dX
-    R = shell_frame(J0, director)
-    # a frame within round-off of the global axes is the global axes (flat plates in the xy
-    # plane then take the kernels' cheaper R = I path, and report in exactly x, y, z)
-    R[np.abs(R - np.eye(3)).max(axis=(-1, -2)) < 1e-12] = np.eye(3)
-    return J0, det0, G @ R, R                                  # dN/dX_local
 
 
 #: force / tangent implementations: "auto" (compiled where numba and the law allow, else numpy),
 #: "numpy" (the reference), "compiled" (numba, :mod:`exudyn_ancf_tri.kernels.compiled`)
 BACKENDS = ("auto", "numpy", "compiled")
-
-
-@dataclass(frozen=True)
-class MaterialPoints:
-    """Material points tabulated once (for sensors): element of each point (P,),
-    shape functions N (P, A) and reference gradients G (P, A, 3)."""
-    elements: np.ndarray
-    N: np.ndarray
-    G: np.ndarray
 
 
 class MeshKernels:
@@ -165,12 +68,21 @@ class MeshKernels:
         Qs = kern.elastic_force(mesh.q0 + dq)       # (n,) [N]
     """
 
+    #: the kernels of the assumed-strain variants (``mesh.element.assumed_strain``, e.g. "FNMC-AS"):
+    #: the subclass declared with ``variant_kernels=True`` (AssumedStrainKernels, which the kernels
+    #: package imports), so that this module need not import its own subclass
+    _variant_kernels = None
+
+    def __init_subclass__(cls, variant_kernels: bool = False, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if variant_kernels:
+            MeshKernels._variant_kernels = cls
+
     def __new__(cls, mesh=None, *args, **kwargs):
         """A mesh of an assumed-strain variant (``mesh.element.assumed_strain``, e.g. "FNMC-AS")
         gets :class:`~exudyn_ancf_tri.kernels.assumed_strain.AssumedStrainKernels` with that remedy."""
         if cls is MeshKernels and getattr(getattr(mesh, "element", None), "assumed_strain", None):
-            from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels
-            cls = AssumedStrainKernels
+            cls = MeshKernels._variant_kernels
         return super().__new__(cls)
 
     def __init__(self, mesh: Mesh, material: SaintVenantKirchhoff, rule: Rule | None = None,
@@ -197,10 +109,10 @@ class MeshKernels:
         self.dofs = mesh.element_dofs                               # (E, 3A)
         self.nE, self.nA = mesh.n_elements, etype.n_shape()
         self.n = mesh.n_coordinates
-        N, Gx = _shape_gradients(etype, self.rule.points, self.D, self.T)
+        N, Gx = shape_gradients(etype, self.rule.points, self.D, self.T)
         x0 = self._element_vectors(mesh.q0)
         # F0 = R: the reference deformation gradient in the local frame, exactly orthonormal
-        self.J0, det0, self.G, self.F0 = _reference_metric(x0, Gx, self.director)
+        self.J0, det0, self.G, self.F0 = reference_metric(x0, Gx, self.director)
         self._flat = bool(np.all(self.F0 == np.eye(3)))
         self._F0T = np.ascontiguousarray(self.F0.swapaxes(-1, -2))
         self._GT = np.ascontiguousarray(self.G.transpose(0, 1, 3, 2))            # (E, Q, 3, A)
@@ -213,8 +125,8 @@ class MeshKernels:
         self.dV = self.rule.weights[None] * self.volume[:, None] * det0     # (E, Q)
         # gradients in the layouts the tangent wants: (E, A, Q, 3) and picked Voigt axes (E, A, Q, 6)
         self._Gt = np.ascontiguousarray(self.G.transpose(0, 2, 1, 3))
-        self._GI = np.ascontiguousarray(self._Gt[..., _VI])
-        self._GJ = np.ascontiguousarray(self._Gt[..., _VJ])
+        self._GI = np.ascontiguousarray(self._Gt[..., VOIGT_I])
+        self._GJ = np.ascontiguousarray(self._Gt[..., VOIGT_J])
         self._pattern()
 
     # ------------------------------------------------------------ helpers
@@ -441,8 +353,8 @@ class MeshKernels:
         B = (F_iI G_aJ + F_iJ G_aI) * (1/2 on normals). With Fdot in place of F it is
         d(Edot_voigt)/dx = d^2 E_voigt/dx^2 . x_t (E is quadratic in x)."""
         nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
-        FI = np.ascontiguousarray((F[..., _VI] * _VHALF).transpose(0, 2, 1, 3))[:, None]   # (E, 1, 3, Q, 6)
-        FJ = np.ascontiguousarray((F[..., _VJ] * _VHALF).transpose(0, 2, 1, 3))[:, None]
+        FI = np.ascontiguousarray((F[..., VOIGT_I] * VOIGT_HALF).transpose(0, 2, 1, 3))[:, None]   # (E, 1, 3, Q, 6)
+        FJ = np.ascontiguousarray((F[..., VOIGT_J] * VOIGT_HALF).transpose(0, 2, 1, 3))[:, None]
         B = np.empty((nE, nA, 3, nQ, 6))
         np.multiply(FI, self._GJ[:, :, None], out=B)
         B += FJ * self._GI[:, :, None]                                      # (E, A, 3, Q, 6)
@@ -466,7 +378,7 @@ class MeshKernels:
         zero for any rigid velocity field (Fdot = W F, W skew) at any state F."""
         FtFd = F.swapaxes(-1, -2) @ Fdot
         Edot = 0.5 * (FtFd + FtFd.swapaxes(-1, -2))
-        return _from_voigt_stress(eta * (_voigt_strain(Edot) @ self.reference_tangent.T))
+        return from_voigt_stress(eta * (voigt_strain(Edot) @ self.reference_tangent.T))
 
     def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
         """Elastic plus Kelvin-Voigt viscous force -int B(q)^T (S(E) + eta C0 : Edot) dV, (n,) [N];
@@ -528,9 +440,9 @@ class MeshKernels:
         x0 = self._element_vectors(self.mesh.q0)
         N, G = [], []
         for e, p in zip(el, pts):           # setup only: one tabulation per point
-            Ne, Gx = _shape_gradients(self.element, p[None], self.D[e:e + 1], self.T[e:e + 1])
+            Ne, Gx = shape_gradients(self.element, p[None], self.D[e:e + 1], self.T[e:e + 1])
             N.append(Ne[0, 0])
-            G.append(_reference_metric(x0[e:e + 1], Gx, self.director[e:e + 1])[2][0, 0])   # (A, 3)
+            G.append(reference_metric(x0[e:e + 1], Gx, self.director[e:e + 1])[2][0, 0])   # (A, 3)
         return MaterialPoints(el, np.array(N), np.array(G))
 
     def position_at(self, q, elements, points=None) -> np.ndarray:
@@ -561,8 +473,8 @@ class MeshKernels:
         """
         pts = self.element.node_points().copy()
         pts[:, -1] = chi
-        _, Gx = _shape_gradients(self.element, pts, self.D, self.T)        # all elements at once
-        G = _reference_metric(self._element_vectors(self.mesh.q0), Gx, self.director)[2]
+        _, Gx = shape_gradients(self.element, pts, self.D, self.T)        # all elements at once
+        G = reference_metric(self._element_vectors(self.mesh.q0), Gx, self.director)[2]
         F = np.matmul(self._element_vectors(q).transpose(0, 2, 1)[:, None], G)
         return green_lagrange(F)
 

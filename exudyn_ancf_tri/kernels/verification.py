@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels, green_lagrange
+from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
+from exudyn_ancf_tri.kernels.kinematics import green_lagrange
 from exudyn_ancf_tri.meshes.mesh import Mesh, transform_coordinates
 
 

@@ -50,8 +50,9 @@ import scipy.sparse as sp
 from exudyn_ancf_tri.multibody import initial_conditions
 from exudyn_ancf_tri.multibody.damping import KelvinVoigtDamping, RayleighDamping, damping_laws
 from exudyn_ancf_tri.core.elements.base import NODE_VECTORS
-from exudyn_ancf_tri.kernels.mesh_kernels import ElementInversionError, MeshKernels
-from exudyn_ancf_tri.core.materials.svk import to_voigt
+from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
+from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
+from exudyn_ancf_tri.core.materials.voigt import to_voigt
 from exudyn_ancf_tri.meshes.mesh import Mesh
 
 EXPLICIT_SOLVERS = {getattr(exu.DynamicSolverType, name) for name in

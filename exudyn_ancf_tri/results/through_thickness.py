@@ -30,8 +30,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from exudyn_ancf_tri.kernels.mesh_kernels import _reference_metric, _shape_gradients, green_lagrange
-from exudyn_ancf_tri.core.materials.svk import to_voigt
+from exudyn_ancf_tri.kernels.kinematics import reference_metric, shape_gradients, green_lagrange
+from exudyn_ancf_tri.core.materials.voigt import to_voigt
 
 #: surface name -> chi
 SURFACES = {"top": 1.0, "mid": 0.0, "bottom": -1.0}
@@ -98,8 +98,8 @@ def strain_at_layers(kernels, q, points, chis) -> np.ndarray:
         nE = kernels.nE
         E = kernels.strain_at(q, np.repeat(np.arange(nE), C * P), np.tile(layered.reshape(C * P, -1), (nE, 1)))
         return np.asarray(E).reshape(nE, C, P, 3, 3)
-    _, Gx = _shape_gradients(kernels.element, layered.reshape(C * P, -1), kernels.D, kernels.T)
-    G = _reference_metric(kernels._element_vectors(kernels.mesh.q0), Gx, kernels.director)[2]   # (E, CP, A, 3)
+    _, Gx = shape_gradients(kernels.element, layered.reshape(C * P, -1), kernels.D, kernels.T)
+    G = reference_metric(kernels._element_vectors(kernels.mesh.q0), Gx, kernels.director)[2]   # (E, CP, A, 3)
     F = np.matmul(kernels._element_vectors(q).transpose(0, 2, 1)[:, None], G)                   # (E, CP, 3, 3)
     return green_lagrange(F).reshape(len(F), C, P, 3, 3)
 

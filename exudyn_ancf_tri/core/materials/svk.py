@@ -12,14 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Voigt order used throughout: (i, j) index pairs of xx, yy, zz, yz, xz, xy
-VOIGT = ((0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1))
-
-
-def to_voigt(T: np.ndarray) -> np.ndarray:
-    """Symmetric tensors (..., 3, 3) -> tensor components (..., 6) in VOIGT order."""
-    return np.stack([T[..., i, j] for i, j in VOIGT], axis=-1)
-
+from exudyn_ancf_tri.core.materials.voigt import VOIGT, from_voigt_stress, to_voigt, voigt_strain
 
 def check_positive(**values) -> None:
     for name, v in values.items():
@@ -51,7 +44,7 @@ class SaintVenantKirchhoff:
             raise ValueError(f"poisson_ratio must lie in (-1, 0.5), got {nu!r}")
         if type(self) is SaintVenantKirchhoff and nu >= NEARLY_INCOMPRESSIBLE:
             import warnings
-            from exudyn_ancf_tri.kernels.diagnostics import poisson_stiffening, poisson_strip_ratio
+            from exudyn_ancf_tri.core.materials.poisson import poisson_stiffening, poisson_strip_ratio
             w_svk, w_corr = poisson_strip_ratio(nu)
             warnings.warn(f"poisson_ratio {nu!r} is nearly incompressible for the 3D SaintVenantKirchhoff law "
                           f"(lambda/mu = {2 * nu / (1 - 2 * nu):.3g}): shells lock volumetrically through the "
@@ -89,28 +82,15 @@ class SaintVenantKirchhoff:
         return C
 
 
-def _voigt_strain(strain: np.ndarray) -> np.ndarray:
-    """Green-Lagrange strain (..., 3, 3) -> Voigt (..., 6) with engineering shears."""
-    return to_voigt(strain) * np.array([1, 1, 1, 2, 2, 2])
-
-
-def _from_voigt_stress(Sv: np.ndarray) -> np.ndarray:
-    """Voigt stress (..., 6) -> symmetric tensor (..., 3, 3)."""
-    S = np.empty(Sv.shape[:-1] + (3, 3))
-    for k, (i, j) in enumerate(VOIGT):
-        S[..., i, j] = S[..., j, i] = Sv[..., k]
-    return S
-
-
 class ConstantVoigtLaw:
     """Stress and energy of a law given by its constant Voigt tangent C:
     S_v = C E_v, psi = E_v . C E_v / 2 (E_v with engineering shears)."""
 
     def stress(self, strain: np.ndarray) -> np.ndarray:
-        return _from_voigt_stress(_voigt_strain(strain) @ self.tangent_voigt())
+        return from_voigt_stress(voigt_strain(strain) @ self.tangent_voigt())
 
     def energy_density(self, strain: np.ndarray) -> np.ndarray:
-        Ev = _voigt_strain(strain)
+        Ev = voigt_strain(strain)
         return 0.5 * np.einsum("...i,ij,...j->...", Ev, self.tangent_voigt(), Ev)
 
 

@@ -1,0 +1,377 @@
+"""The compiled element passes (numba): per element force + tangent, the threaded passes over
+elements and the colouring that makes their scatter race-free. Setup, plans and the public calls
+are in :mod:`exudyn_ancf_tri.kernels.compiled`; the formulas are in its docstring.
+
+Compile time: compiled on first use and cached on disk (numba cache=True, next to this file or in
+NUMBA_CACHE_DIR); later processes load them.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+# GNU OpenMP (numba's default threading layer here) lets idle threads spin; with more runnable
+# threads than cores (CI, a shared machine) a spinning worker takes the core from the thread it
+# waits for. Measured on the 2-core benchmark machine at load 4: the 2-thread coloured force
+# call took 76 us/element with the default, 1.9 with PASSIVE (1-thread: 1.9). A user's own
+# setting wins; it must be set before numba first starts its OpenMP layer (read once then).
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+try:                                   # optional at run time: the numpy path needs nothing of it
+    import numba
+    from numba import prange
+except ImportError:                    # pragma: no cover - exercised only without numba
+    numba = None
+    prange = range
+
+def available() -> bool:
+    """True when numba imported, i.e. the compiled kernels can run."""
+    return numba is not None
+
+
+def njit(**options):
+    """numba.njit with the project's settings; the plain function where numba is missing
+    (never called then: the public functions check :func:`available` first)."""
+    if numba is None:
+        return lambda f: f
+    options.setdefault("fastmath", False)
+    return numba.njit(cache=True, **options)
+
+
+# ------------------------------------------------------------------ per element (compiled)
+# reassociation and contraction (FMA) let LLVM vectorize the sums; no "nnan"/"ninf": the
+# inversion check ``not det > 0`` must still see a NaN
+@njit(fastmath={"reassoc", "contract"})
+def element_force_tangent(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
+             x, F, Bt, D, SG, kg, fe, Ke):
+    """Element e: force fe (3, A) (fe[i, a] belongs to coordinate 3a+i) and, with ``tangent``,
+    the upper block triangle of the element matrix Ke (3A, 3A) (rows 3a..3a+2, columns >= 3a),
+    both overwritten. G: the kernels' G transposed, (E, Q, 3, A).
+
+    x (A, 3), F (3, 3), Bt/D (6, 3A), SG (3, A), kg (A, A): work buffers.
+    C (6, 6) Voigt tangent; (Cw, Cv, Cc) its nonzeros (row, column, value).
+    Returns (points with det F <= 0 or non-finite, the first such point, its det F, the
+    element's strain energy sum_q dV E_v . C E_v / 2 [J]: free here, S = C E_v is at hand).
+    """
+    nQ, nA = G.shape[1], G.shape[3]
+    m = 3 * nA
+    for a in range(nA):
+        for i in range(3):
+            x[a, i] = u[dofs[e, 3 * a + i]]
+    for i in range(3):
+        for a in range(nA):
+            fe[i, a] = 0.0
+    if tangent:                                                # the upper block triangle only
+        for a in range(nA):
+            for i in range(3):
+                row = Ke[3 * a + i, 3 * a:]
+                for c in range(m - 3 * a):
+                    row[c] = 0.0
+            ka = kg[a, a:]
+            for b in range(nA - a):
+                ka[b] = 0.0
+    nbad, first, det_first, energy = 0, -1, 0.0, 0.0
+    for q in range(nQ):
+        g = G[e, q]                                            # (3, A): G_a^T
+        w = dV[e, q]
+        # H = sum_a u_a G_a^T: nine independent sums (not nine chains of dependent adds)
+        h00 = h01 = h02 = h10 = h11 = h12 = h20 = h21 = h22 = 0.0
+        for a in range(nA):
+            x0, x1, x2 = x[a, 0], x[a, 1], x[a, 2]
+            g0, g1, g2 = g[0, a], g[1, a], g[2, a]
+            h00 += x0 * g0
+            h01 += x0 * g1
+            h02 += x0 * g2
+            h10 += x1 * g0
+            h11 += x1 * g1
+            h12 += x1 * g2
+            h20 += x2 * g0
+            h21 += x2 * g1
+            h22 += x2 * g2
+        if flat:                                               # F0 = I: a plate in the xy plane
+            F[0, 0], F[0, 1], F[0, 2] = 1.0 + h00, h01, h02
+            F[1, 0], F[1, 1], F[1, 2] = h10, 1.0 + h11, h12
+            F[2, 0], F[2, 1], F[2, 2] = h20, h21, 1.0 + h22
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = h00, h01, h02, h10, h11, h12, h20, h21, h22
+        else:                                                  # F = F0 + H, R = F0^T H
+            R = F0[e, q]
+            F[0, 0], F[0, 1], F[0, 2] = R[0, 0] + h00, R[0, 1] + h01, R[0, 2] + h02
+            F[1, 0], F[1, 1], F[1, 2] = R[1, 0] + h10, R[1, 1] + h11, R[1, 2] + h12
+            F[2, 0], F[2, 1], F[2, 2] = R[2, 0] + h20, R[2, 1] + h21, R[2, 2] + h22
+            r00 = R[0, 0] * h00 + R[1, 0] * h10 + R[2, 0] * h20
+            r01 = R[0, 0] * h01 + R[1, 0] * h11 + R[2, 0] * h21
+            r02 = R[0, 0] * h02 + R[1, 0] * h12 + R[2, 0] * h22
+            r10 = R[0, 1] * h00 + R[1, 1] * h10 + R[2, 1] * h20
+            r11 = R[0, 1] * h01 + R[1, 1] * h11 + R[2, 1] * h21
+            r12 = R[0, 1] * h02 + R[1, 1] * h12 + R[2, 1] * h22
+            r20 = R[0, 2] * h00 + R[1, 2] * h10 + R[2, 2] * h20
+            r21 = R[0, 2] * h01 + R[1, 2] * h11 + R[2, 2] * h21
+            r22 = R[0, 2] * h02 + R[1, 2] * h12 + R[2, 2] * h22
+        det = (F[0, 0] * (F[1, 1] * F[2, 2] - F[1, 2] * F[2, 1])      # as kernels.det3
+               - F[0, 1] * (F[1, 0] * F[2, 2] - F[1, 2] * F[2, 0])
+               + F[0, 2] * (F[1, 0] * F[2, 1] - F[1, 1] * F[2, 0]))
+        if not det > 0:                                        # catches NaN too
+            if first < 0:
+                first, det_first = q, det
+            nbad += 1
+        # Green-Lagrange strain in Voigt form (engineering shears): E = sym(F0^T H) + H^T H / 2
+        e0 = r00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20)
+        e1 = r11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21)
+        e2 = r22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22)
+        e3 = r12 + r21 + (h01 * h02 + h11 * h12 + h21 * h22)
+        e4 = r02 + r20 + (h00 * h02 + h10 * h12 + h20 * h22)
+        e5 = r01 + r10 + (h00 * h01 + h10 * h11 + h20 * h21)
+        # S_v = C E_v, times dV (S as a symmetric tensor: s0 s5 s4 / s5 s1 s3 / s4 s3 s2)
+        s0 = C[0, 0] * e0 + C[0, 1] * e1 + C[0, 2] * e2 + C[0, 3] * e3 + C[0, 4] * e4 + C[0, 5] * e5
+        s1 = C[1, 0] * e0 + C[1, 1] * e1 + C[1, 2] * e2 + C[1, 3] * e3 + C[1, 4] * e4 + C[1, 5] * e5
+        s2 = C[2, 0] * e0 + C[2, 1] * e1 + C[2, 2] * e2 + C[2, 3] * e3 + C[2, 4] * e4 + C[2, 5] * e5
+        s3 = C[3, 0] * e0 + C[3, 1] * e1 + C[3, 2] * e2 + C[3, 3] * e3 + C[3, 4] * e4 + C[3, 5] * e5
+        s4 = C[4, 0] * e0 + C[4, 1] * e1 + C[4, 2] * e2 + C[4, 3] * e3 + C[4, 4] * e4 + C[4, 5] * e5
+        s5 = C[5, 0] * e0 + C[5, 1] * e1 + C[5, 2] * e2 + C[5, 3] * e3 + C[5, 4] * e4 + C[5, 5] * e5
+        s0 *= w
+        s1 *= w
+        s2 *= w
+        s3 *= w
+        s4 *= w
+        s5 *= w
+        energy += 0.5 * (e0 * s0 + e1 * s1 + e2 * s2 + e3 * s3 + e4 * s4 + e5 * s5)
+        # force: f_a -= (F S dV) G_a, along A for the three components at once
+        p00 = F[0, 0] * s0 + F[0, 1] * s5 + F[0, 2] * s4
+        p01 = F[0, 0] * s5 + F[0, 1] * s1 + F[0, 2] * s3
+        p02 = F[0, 0] * s4 + F[0, 1] * s3 + F[0, 2] * s2
+        p10 = F[1, 0] * s0 + F[1, 1] * s5 + F[1, 2] * s4
+        p11 = F[1, 0] * s5 + F[1, 1] * s1 + F[1, 2] * s3
+        p12 = F[1, 0] * s4 + F[1, 1] * s3 + F[1, 2] * s2
+        p20 = F[2, 0] * s0 + F[2, 1] * s5 + F[2, 2] * s4
+        p21 = F[2, 0] * s5 + F[2, 1] * s1 + F[2, 2] * s3
+        p22 = F[2, 0] * s4 + F[2, 1] * s3 + F[2, 2] * s2
+        f0, f1, f2, ga, gb, gc = fe[0], fe[1], fe[2], g[0], g[1], g[2]
+        for a in range(nA):
+            g0, g1, g2 = ga[a], gb[a], gc[a]
+            f0[a] -= p00 * g0 + p01 * g1 + p02 * g2
+            f1[a] -= p10 * g0 + p11 * g1 + p12 * g2
+            f2[a] -= p20 * g0 + p21 * g1 + p22 * g2
+        if not tangent:
+            continue
+        # B^T (6, 3A): B[v, 3a+i] = dE_v/dx_(a,i) = (F_iI G_aJ + F_iJ G_aI) (1/2 on normals)
+        for a in range(nA):
+            g0, g1, g2 = g[0, a], g[1, a], g[2, a]
+            for i in range(3):
+                f0, f1, f2 = F[i, 0], F[i, 1], F[i, 2]
+                c = 3 * a + i
+                Bt[0, c] = f0 * g0
+                Bt[1, c] = f1 * g1
+                Bt[2, c] = f2 * g2
+                Bt[3, c] = f1 * g2 + f2 * g1
+                Bt[4, c] = f0 * g2 + f2 * g0
+                Bt[5, c] = f0 * g1 + f1 * g0
+        # D = dV C B^T (6, 3A), over the nonzeros of C only
+        for v in range(6):
+            for c in range(m):
+                D[v, c] = 0.0
+        for k in range(Cc.shape[0]):
+            cw, cv, cc = Cw[k], Cv[k], w * Cc[k]
+            for c in range(m):
+                D[cw, c] += cc * Bt[cv, c]
+        # material part, upper block triangle: Ke[3a+i, c] += B_(a,i) . D[:, c] for c >= 3a.
+        # Row views from the block start, so that the column index provably starts at 0: numba
+        # then drops its negative-index wraparound and the loop is vectorized (2x measured)
+        for a in range(nA):
+            r = 3 * a
+            b00, b01, b02, b03, b04, b05 = Bt[0, r], Bt[1, r], Bt[2, r], Bt[3, r], Bt[4, r], Bt[5, r]
+            b10, b11, b12, b13, b14, b15 = (Bt[0, r + 1], Bt[1, r + 1], Bt[2, r + 1],
+                                            Bt[3, r + 1], Bt[4, r + 1], Bt[5, r + 1])
+            b20, b21, b22, b23, b24, b25 = (Bt[0, r + 2], Bt[1, r + 2], Bt[2, r + 2],
+                                            Bt[3, r + 2], Bt[4, r + 2], Bt[5, r + 2])
+            k0, k1, k2 = Ke[r, r:], Ke[r + 1, r:], Ke[r + 2, r:]
+            d0, d1, d2, d3, d4, d5 = D[0, r:], D[1, r:], D[2, r:], D[3, r:], D[4, r:], D[5, r:]
+            for c in range(m - r):
+                e0, e1, e2, e3, e4, e5 = d0[c], d1[c], d2[c], d3[c], d4[c], d5[c]
+                k0[c] += b00 * e0 + b01 * e1 + b02 * e2 + b03 * e3 + b04 * e4 + b05 * e5
+                k1[c] += b10 * e0 + b11 * e1 + b12 * e2 + b13 * e3 + b14 * e4 + b15 * e5
+                k2[c] += b20 * e0 + b21 * e1 + b22 * e2 + b23 * e3 + b24 * e4 + b25 * e5
+        # geometric part (scalar, A x A, b >= a): kg_ab += G_a . (S dV) G_b
+        for b in range(nA):
+            g0, g1, g2 = g[0, b], g[1, b], g[2, b]
+            SG[0, b] = s0 * g0 + s5 * g1 + s4 * g2
+            SG[1, b] = s5 * g0 + s1 * g1 + s3 * g2
+            SG[2, b] = s4 * g0 + s3 * g1 + s2 * g2
+        for a in range(nA):
+            g0, g1, g2 = g[0, a], g[1, a], g[2, a]
+            ka, s0a, s1a, s2a = kg[a, a:], SG[0, a:], SG[1, a:], SG[2, a:]
+            for b in range(nA - a):
+                ka[b] += g0 * s0a[b] + g1 * s1a[b] + g2 * s2a[b]
+    if tangent:                                                # K_ab += kg_ab I3
+        for a in range(nA):
+            for b in range(a, nA):
+                for i in range(3):
+                    Ke[3 * a + i, 3 * b + i] += kg[a, b]
+    return nbad, first, det_first, energy
+
+
+@njit()
+def scatter_element(e, dofs, csr_map, fe, Ke, tangent, force, data):
+    """Add element e's force and Ke (its upper triangle, mirrored) to the global arrays:
+    K comes out exactly symmetric (an entry and its mirror sum the same terms in the same order)."""
+    m = dofs.shape[1]
+    for a in range(m // 3):
+        for i in range(3):
+            force[dofs[e, 3 * a + i]] += fe[i, a]
+    if tangent:
+        for r in range(m):                    # row by row: the writes of a row stay in one csr row
+            row = csr_map[e, r]
+            for c in range(r):
+                data[row[c]] += Ke[c, r]          # the lower triangle is the upper one mirrored
+            for c in range(r, m):
+                data[row[c]] += Ke[r, c]
+
+
+@njit(parallel=True)
+def pass_coloured(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, order, colour_ptr, nchunk,
+                   csr_map, force, data, nbad, first, det_first, energy,
+                   x, F, Bt, D, SG, kg, fe, Ke):
+    """All elements, one colour at a time; within a colour, nchunk chunks (taken by the
+    threads as they come) each scatter straight into force (n,) / data (nnz,): no two elements
+    of a colour share a coordinate. Work buffers have a leading chunk axis.
+    Returns (points with det F <= 0 or non-finite, strain energy [J]), summed over elements."""
+    for col in range(colour_ptr.shape[0] - 1):
+        lo, hi = colour_ptr[col], colour_ptr[col + 1]
+        nc = min(nchunk, hi - lo)
+        for t in prange(nc):
+            for k in range(lo + (hi - lo) * t // nc, lo + (hi - lo) * (t + 1) // nc):
+                e = order[k]
+                nbad[e], first[e], det_first[e], energy[e] = element_force_tangent(
+                    e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
+                    x[t], F[t], Bt[t], D[t], SG[t], kg[t], fe[t], Ke[t])
+                scatter_element(e, dofs, csr_map, fe[t], Ke[t], tangent, force, data)
+    return totals(nbad, energy)
+
+
+@njit()
+def totals(nbad, energy):
+    """(sum of nbad (E,), sum of energy (E,)) in element order."""
+    bad, total = 0, 0.0
+    for e in range(nbad.shape[0]):
+        bad += nbad[e]
+        total += energy[e]
+    return bad, total
+
+
+@njit(parallel=True)
+def pass_serial(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, nchunk,
+                 csr_map, force, data, nbad, first, det_first, energy,
+                 x, F, Bt, D, SG, kg, fe_all, Ke_all):
+    """Element vectors/matrices of all elements in parallel (nchunk chunks)
+    into fe_all (E, 3, A) and Ke_all (E, 3A, 3A) (or (1, 1, 1) without tangent), then one
+    serial scatter. Returns (points with det F <= 0 or non-finite, strain energy [J])."""
+    nE = dofs.shape[0]
+    for t in prange(nchunk):
+        for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
+            nbad[e], first[e], det_first[e], energy[e] = element_force_tangent(
+                e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
+                x[t], F[t], Bt[t], D[t], SG[t], kg[t], fe_all[e], Ke_all[e if tangent else 0])
+    for e in range(nE):
+        scatter_element(e, dofs, csr_map, fe_all[e], Ke_all[e if tangent else 0], tangent, force, data)
+    return totals(nbad, energy)
+
+
+@njit(parallel=True)
+def energy_pass(u, dofs, G, F0, dV, flat, C, nchunk, partial, nbad, x):
+    """Strain energy sum_e sum_q dV E_v . C E_v / 2 of the displacement u, in nchunk fixed
+    element chunks (partial (nchunk,) sums: the total does not depend on the thread count).
+    nbad (E,): points with det F <= 0 or non-finite, per element (as :func:`element_force_tangent`);
+    x (nchunk, A, 3): work buffer."""
+    nE = dofs.shape[0]
+    nQ, nA = G.shape[1], G.shape[3]
+    for t in prange(nchunk):
+        acc = 0.0
+        for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
+            bad = 0
+            for a in range(nA):                                # gather the element's nodal vectors once
+                for i in range(3):
+                    x[t, a, i] = u[dofs[e, 3 * a + i]]
+            for q in range(nQ):
+                g = G[e, q]
+                h00 = h01 = h02 = h10 = h11 = h12 = h20 = h21 = h22 = 0.0
+                for a in range(nA):
+                    x0, x1, x2 = x[t, a, 0], x[t, a, 1], x[t, a, 2]
+                    g0, g1, g2 = g[0, a], g[1, a], g[2, a]
+                    h00 += x0 * g0
+                    h01 += x0 * g1
+                    h02 += x0 * g2
+                    h10 += x1 * g0
+                    h11 += x1 * g1
+                    h12 += x1 * g2
+                    h20 += x2 * g0
+                    h21 += x2 * g1
+                    h22 += x2 * g2
+                if flat:
+                    f00, f01, f02, f10, f11, f12, f20, f21, f22 = (1.0 + h00, h01, h02, h10, 1.0 + h11, h12,
+                                                                   h20, h21, 1.0 + h22)
+                    r00, r01, r02, r10, r11, r12, r20, r21, r22 = h00, h01, h02, h10, h11, h12, h20, h21, h22
+                else:
+                    R = F0[e, q]
+                    f00, f01, f02 = R[0, 0] + h00, R[0, 1] + h01, R[0, 2] + h02
+                    f10, f11, f12 = R[1, 0] + h10, R[1, 1] + h11, R[1, 2] + h12
+                    f20, f21, f22 = R[2, 0] + h20, R[2, 1] + h21, R[2, 2] + h22
+                    r00 = R[0, 0] * h00 + R[1, 0] * h10 + R[2, 0] * h20
+                    r01 = R[0, 0] * h01 + R[1, 0] * h11 + R[2, 0] * h21
+                    r02 = R[0, 0] * h02 + R[1, 0] * h12 + R[2, 0] * h22
+                    r10 = R[0, 1] * h00 + R[1, 1] * h10 + R[2, 1] * h20
+                    r11 = R[0, 1] * h01 + R[1, 1] * h11 + R[2, 1] * h21
+                    r12 = R[0, 1] * h02 + R[1, 1] * h12 + R[2, 1] * h22
+                    r20 = R[0, 2] * h00 + R[1, 2] * h10 + R[2, 2] * h20
+                    r21 = R[0, 2] * h01 + R[1, 2] * h11 + R[2, 2] * h21
+                    r22 = R[0, 2] * h02 + R[1, 2] * h12 + R[2, 2] * h22
+                det = (f00 * (f11 * f22 - f12 * f21) - f01 * (f10 * f22 - f12 * f20)
+                       + f02 * (f10 * f21 - f11 * f20))
+                if not det > 0:
+                    bad += 1
+                e0 = r00 + 0.5 * (h00 * h00 + h10 * h10 + h20 * h20)
+                e1 = r11 + 0.5 * (h01 * h01 + h11 * h11 + h21 * h21)
+                e2 = r22 + 0.5 * (h02 * h02 + h12 * h12 + h22 * h22)
+                e3 = r12 + r21 + (h01 * h02 + h11 * h12 + h21 * h22)
+                e4 = r02 + r20 + (h00 * h02 + h10 * h12 + h20 * h22)
+                e5 = r01 + r10 + (h00 * h01 + h10 * h11 + h20 * h21)
+                psi = 0.0
+                for i in range(6):                             # E_v . C E_v, C row by row
+                    psi += (e0 if i == 0 else e1 if i == 1 else e2 if i == 2 else e3 if i == 3
+                            else e4 if i == 4 else e5) * (C[i, 0] * e0 + C[i, 1] * e1 + C[i, 2] * e2
+                                                          + C[i, 3] * e3 + C[i, 4] * e4 + C[i, 5] * e5)
+                acc += 0.5 * dV[e, q] * psi
+            nbad[e] = bad
+        partial[t] = acc
+
+
+@njit()
+def greedy_colouring(dofs, n):
+    """Colour (E,) of each element, greedy in element order: elements sharing a coordinate
+    get different colours, so a colour's elements never write to one global entry."""
+    nE, m = dofs.shape
+    ptr = np.zeros(n + 1, np.int64)                           # coordinate -> elements (CSR)
+    for e in range(nE):
+        for r in range(m):
+            ptr[dofs[e, r] + 1] += 1
+    for i in range(n):
+        ptr[i + 1] += ptr[i]
+    fill = ptr[:-1].copy()
+    elems = np.empty(ptr[n], np.int64)
+    for e in range(nE):
+        for r in range(m):
+            elems[fill[dofs[e, r]]] = e
+            fill[dofs[e, r]] += 1
+    colour = -np.ones(nE, np.int64)
+    seen = -np.ones(nE + 1, np.int64)                         # seen[c] == e: colour c taken next to e
+    for e in range(nE):
+        for r in range(m):
+            d = dofs[e, r]
+            for k in range(ptr[d], ptr[d + 1]):
+                c = colour[elems[k]]
+                if c >= 0:
+                    seen[c] = e
+        c = 0
+        while seen[c] == e:
+            c += 1
+        colour[e] = c
+    return colour
