@@ -31,10 +31,7 @@ MESH = Path(__file__).resolve().parents[1] / "models" / "meshes" / "plate_with_h
 def build(element: str, thickness: float = 0.01):
     import exudyn as exu
 
-    from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.multibody.bridge import add_plate
-    from exudyn_ancf_tri.meshes.reading import read_mesh
-    from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_where
+    from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, clamped_coordinates, nodes_where, read_mesh
     mesh = read_mesh(MESH, element, thickness)
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e11, 0.3, 7850.0), locking_warning=False)
@@ -50,8 +47,7 @@ def main(argv=None):
     ap.add_argument("--modes", type=int, default=6)
     ap.add_argument("--skip-dense", action="store_true", help="skip Exudyn's dense route (tens of seconds)")
     args = ap.parse_args(argv)
-    from exudyn_ancf_tri.multibody.bridge import default_settings
-    from exudyn_ancf_tri.multibody.modes import plate_modes
+    from exudyn_ancf_tri import default_settings, plate_modes
     mbs, body, mesh, clamp = build(args.element)
     t0 = time.perf_counter()
     modes = plate_modes(mbs, args.modes)          # first call: includes compiling the kernels (numba)

@@ -24,8 +24,7 @@ import exudyn as exu
 import numpy as np
 
 from _results import write_section
-from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
+from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, default_settings, plate, solve_dynamic
 
 TIGHT = {"modifiedNewtonJacUpdatePerStep": True, "relativeTolerance": 1e-10}
 POLICIES = {

@@ -34,7 +34,7 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 from exudyn.shells import ShellMesh
 
-from exudyn_ancf_tri.multibody.bridge import default_settings, solve_dynamic
+from exudyn_ancf_tri import default_settings, solve_dynamic
 from exudyn_ancf_tri.results.files import write_json
 
 SEC93 = dict(length=1.0, width=1.0, thickness=0.1, youngs_modulus=2.1e6, poisson=0.27, density=7860.0)

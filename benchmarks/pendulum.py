@@ -20,8 +20,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import exudyn as exu
 import numpy as np
 
-from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
+from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, default_settings, plate, solve_dynamic
 
 try:
     from _results import machine, write_section

@@ -60,8 +60,7 @@ TIMERS = ("total", "factorization", "newtonIncrement", "ODE2RHS", "totalJacobian
 def one_case(nm: int, end_time: float, config: str, reltol: float) -> dict:
     """Run in a child process (the backend is read from the environment at import)."""
     import exudyn as exu
-    from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
+    from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, default_settings, plate, solve_dynamic
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 1.0, 1.0, 0.1, nm=nm, pattern="symmetric")
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e6, 0.27, 7860), gravity=[0, 0, -9.81])

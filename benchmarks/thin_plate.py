@@ -36,10 +36,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from _results import write_section
-from exudyn_ancf_tri import plate
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
-from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
-from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_on_segment
+from exudyn_ancf_tri import (PlaneStressCorrectedSVK, add_plate, clamped_coordinates, default_settings,
+                             nodes_on_segment, plate, solve_dynamic)
 
 #: Newton settings compared (on top of exudyn_bridge.default_settings); name -> {setting: value}
 POLICIES = {

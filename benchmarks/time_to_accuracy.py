@@ -80,8 +80,7 @@ def run_case(case: dict) -> dict:
                    coordinates=r["coordinates"], elements=r["elements"], newton_iterations=r["newton_iterations"],
                    jacobians=r["jacobians"], timers=r["timers"], settings=r["settings"])
     else:
-        from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-        from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
+        from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, default_settings, plate, solve_dynamic
         t_build = time.perf_counter()
         mbs = exu.SystemContainer().AddSystem()
         mesh = plate(case["element"], 1.0, 1.0, 0.1, nm=case["n"], pattern="symmetric")

@@ -99,7 +99,7 @@ class Run:
 
 def settings(args):
     import exudyn as exu
-    from exudyn_ancf_tri.multibody.bridge import default_settings
+    from exudyn_ancf_tri import default_settings
     s = default_settings(args.end_time, args.step, spectral_radius=args.spectral_radius,
                          solver=getattr(exu.DynamicSolverType, args.solver), write_period=args.write_period,
                          newton_tolerance=getattr(args, "newton_tolerance", None),
@@ -113,7 +113,7 @@ def simulate(run: Run, args) -> dict:
 
     On failure the data recorded so far are still written (meta.status says why)
     before the error propagates."""
-    from exudyn_ancf_tri.multibody.bridge import solve_dynamic
+    from exudyn_ancf_tri import solve_dynamic
     t0 = time.perf_counter()
     status, error = "completed", None
     try:

@@ -54,10 +54,8 @@ if __package__ in (None, ""):
 import exudyn as exu
 import numpy as np
 
-from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.multibody.connections import add_clamp, add_weld
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_static
-from exudyn_ancf_tri.meshes.mesh import Mesh
+from exudyn_ancf_tri import (Mesh, SaintVenantKirchhoff, add_clamp, add_plate, add_weld, default_settings,
+                             plate, solve_static)
 from exudyn_ancf_tri.results.files import atomic_path, write_json
 from models import common
 
@@ -210,7 +208,7 @@ def build(args, mbs=None, load: bool = True, weld: str = "weld") -> FoldRun:
     if weld == "weld":
         connectors = add_weld(A, fold, B)
     elif weld == "hinge":
-        from exudyn_ancf_tri.multibody.connections import add_hinge
+        from exudyn_ancf_tri import add_hinge
         connectors = add_hinge(A, fold, B, axis=[1, 0, 0])
     else:
         raise ValueError(f"weld must be 'weld' or 'hinge', got {weld!r}")
@@ -219,7 +217,7 @@ def build(args, mbs=None, load: bool = True, weld: str = "weld") -> FoldRun:
     add_clamp(B, np.flatnonzero(np.isclose(mB.straight[:, 0], 0.0)))
     bB = _width_b(args)
     if load and args.load == "tip":
-        from exudyn_ancf_tri.multibody.loads import add_line_load
+        from exudyn_ancf_tri import add_line_load
         add_line_load(B, [[args.length, 0.0, 0.0], [args.length, 0.0, bB]], [0.0, 0.0, -args.tip_force / bB])
     mbs.Assemble()
     meta = dict(model="folded_plate", element=mA.element.name,

@@ -46,9 +46,7 @@ import exudyn.itemInterface as ei
 import numpy as np
 from exudyn.utilities import InertiaCuboid
 
-from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.multibody.connections import add_clamp, add_hinge
-from exudyn_ancf_tri.multibody.bridge import add_plate
+from exudyn_ancf_tri import SaintVenantKirchhoff, add_clamp, add_hinge, add_plate, plate
 from exudyn_ancf_tri.results.files import atomic_path, write_json
 from models import common
 from models.rigid_pendulum import rigid_energy_sensor

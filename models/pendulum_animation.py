@@ -22,8 +22,7 @@ if __package__ in (None, ""):
 
 import numpy as np
 
-from exudyn_ancf_tri.multibody.bridge import default_settings, solution_frames, solve_dynamic
-from exudyn_ancf_tri.results.pictures import animate
+from exudyn_ancf_tri import animate, default_settings, solution_frames, solve_dynamic
 from models import common, flexible_pendulum, rigid_pendulum
 
 ROOT = Path(__file__).resolve().parents[1]

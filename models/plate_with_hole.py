@@ -18,8 +18,7 @@ if __package__ in (None, ""):
 
 import exudyn as exu
 
-from exudyn_ancf_tri.multibody.bridge import add_plate
-from exudyn_ancf_tri.meshes.reading import read_mesh
+from exudyn_ancf_tri import add_plate, read_mesh
 from models import common
 
 MESH = Path(__file__).resolve().parent / "meshes" / "plate_with_hole.msh"
@@ -55,7 +54,7 @@ def main(argv=None):
     run = build(args)
     plot, args.plot = args.plot, None            # the common history plot does not fit; draw the mesh
     res = common.simulate(run, args)
-    from exudyn_ancf_tri.meshes.reading import render_png
+    from exudyn_ancf_tri import render_png
     body = run.body
     render_png(plot, body.mesh, body.coordinates(), body.kernels, title=f"{run.meta['element']} plate with a hole "
                f"at t = {res['t'][-1]:.2f} s (sigma_xx, PK2)")

@@ -23,7 +23,7 @@ import exudyn.itemInterface as ei
 import numpy as np
 from exudyn.utilities import InertiaCuboid
 
-from exudyn_ancf_tri.multibody.bridge import add_plate
+from exudyn_ancf_tri import add_plate
 from models import common
 from models.rigid_pendulum import rigid_energy_sensor
 

@@ -41,10 +41,7 @@ import exudyn as exu
 import exudyn.itemInterface as ei
 from exudyn.utilities import InertiaCylinder
 
-from exudyn_ancf_tri import plate
-from exudyn_ancf_tri.multibody.connections import add_clamp
-from exudyn_ancf_tri.multibody.bridge import add_plate
-from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+from exudyn_ancf_tri import PlaneStressCorrectedSVK, SaintVenantKirchhoff, add_clamp, add_plate, plate
 from exudyn_ancf_tri.results.files import write_json
 from models import common
 

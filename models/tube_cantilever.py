@@ -25,8 +25,7 @@ if __package__ in (None, ""):
 import numpy as np
 import exudyn as exu
 
-from exudyn_ancf_tri import SaintVenantKirchhoff, tube
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings
+from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, default_settings, tube
 from exudyn_ancf_tri.results.files import write_json
 from models import common
 

@@ -2,8 +2,7 @@
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import ELEMENTS, SaintVenantKirchhoff
-from exudyn_ancf_tri.core.elements.base import VARIANTS
+from exudyn_ancf_tri import ELEMENTS, SaintVenantKirchhoff, VARIANTS
 
 ALL_ELEMENTS = sorted(ELEMENTS)
 TRIANGLES = [n for n in ALL_ELEMENTS if ELEMENTS[n].cell == "triangle"]

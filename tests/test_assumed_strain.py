@@ -6,9 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import ElementInversionError, MeshKernels, SaintVenantKirchhoff
-from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels, remedy_kernels
-from exudyn_ancf_tri.meshes.mesh import patch_mesh, transform_coordinates
+from exudyn_ancf_tri import AssumedStrainKernels, ElementInversionError, MeshKernels, SaintVenantKirchhoff
+from exudyn_ancf_tri.kernels.assumed_strain import remedy_kernels
+from exudyn_ancf_tri import patch_mesh, transform_coordinates
 from exudyn_ancf_tri.kernels.verification import (count_zero_modes, generalized_eigenvalues, patch_test,
                                                   rotation_matrix)
 
@@ -67,7 +67,7 @@ def _curved(element, nm=1):
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
 def test_variant_mesh_gets_the_assumed_strain_kernels(element):
     """MeshKernels of an "-AS" mesh is the remedy "ansz-ams1" on the plain element's mesh, and not the plain one."""
-    from exudyn_ancf_tri.core.elements.base import VARIANTS
+    from exudyn_ancf_tri import VARIANTS
     var, plain = _curved(element + "-AS"), _curved(element)
     assert VARIANTS[element + "-AS"].assumed_strain == "ansz-ams1"
     kern = MeshKernels(var, MAT)
@@ -80,7 +80,7 @@ def test_variant_mesh_gets_the_assumed_strain_kernels(element):
 
 
 def test_refusals_name_the_option():
-    from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
+    from exudyn_ancf_tri import triangle_prism_rule
     mesh = _curved("FNMC")
     with pytest.raises(ValueError, match="unknown remedy 'ansz-xx'"):
         AssumedStrainKernels(mesh, MAT, remedy="ansz-xx")
@@ -118,8 +118,7 @@ def test_kelvin_voigt_on_the_assumed_strain_rate():
 
 def _exudyn_cantilever(mbs, strain, damping=None):
     """Curved panel (R = 2, 1 x 0.5, h = 0.02) clamped at x = 0, under gravity, FNMC 2 x 1 macro-elements."""
-    from exudyn_ancf_tri import cylindrical_panel, plate
-    from exudyn_ancf_tri.multibody.bridge import add_plate
+    from exudyn_ancf_tri import add_plate, cylindrical_panel, plate
     mesh = plate("FNMC", 1.0, 0.5, 0.02, nm=2, ny=1, pattern="symmetric", reference=cylindrical_panel(2.0))
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e8, 0.3, 7860), gravity=[0, 0, -9.81], strain=strain,
                      damping=damping)
@@ -134,9 +133,8 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
     """add_plate(strain="ansz-ams1"): Exudyn's static solve (force + jacobian callbacks) equals the
     kernels' Newton; undamped dynamics conserves energy; Kelvin-Voigt damping dissipates it."""
     import exudyn as exu
-    from exudyn_ancf_tri.multibody.damping import KelvinVoigtDamping
-    from exudyn_ancf_tri.multibody.bridge import default_settings, solve_dynamic, solve_static
-    from exudyn_ancf_tri.kernels.statics import solve_static as newton_static
+    from exudyn_ancf_tri import (KelvinVoigtDamping, default_settings, solve_dynamic, solve_static,
+                                 solve_static as newton_static)
     mbs = exu.SystemContainer().AddSystem()
     body, fixed = _exudyn_cantilever(mbs, "ansz-ams1")
     assert isinstance(body.kernels, AssumedStrainKernels) and body.kernels.remedy == "ansz-ams1"

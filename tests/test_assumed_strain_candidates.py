@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import SaintVenantKirchhoff, cylindrical_panel, plate
-from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels, remedy_kernels
-from exudyn_ancf_tri.meshes.mesh import patch_mesh, transform_coordinates
+from exudyn_ancf_tri import AssumedStrainKernels, SaintVenantKirchhoff, cylindrical_panel, plate
+from exudyn_ancf_tri.kernels.assumed_strain import remedy_kernels
+from exudyn_ancf_tri import patch_mesh, transform_coordinates
 from exudyn_ancf_tri.kernels.verification import (count_zero_modes, generalized_eigenvalues, patch_test,
                                                   rotation_matrix)
 

@@ -11,18 +11,12 @@ import numpy as np
 import pytest
 from exudyn.utilities import InertiaCuboid
 
-from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.kernels.diagnostics import LockingWarning
-from exudyn_ancf_tri.multibody.connections import add_clamp, add_hinge, add_prescribed_motion, add_weld
-from exudyn_ancf_tri.multibody.bridge import (add_plate, check_explicit_solver, default_settings,
-                                              solve_dynamic, solve_static)
-from exudyn_ancf_tri.meshes.reading import read_mesh
-from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
-from exudyn_ancf_tri.multibody.loads import add_point_load
-from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
-from exudyn_ancf_tri.meshes.mesh import Mesh, tube
-from exudyn_ancf_tri.kernels.statics import solve_linear
-from exudyn_ancf_tri.kernels.statics import solve_static as kernel_static
+from exudyn_ancf_tri import (LockingWarning, MeshKernels, SaintVenantKirchhoff, add_clamp, add_hinge,
+                             add_plate, add_prescribed_motion, add_weld, default_settings, plate,
+                             solve_dynamic, solve_static)
+from exudyn_ancf_tri.multibody.bridge import check_explicit_solver
+from exudyn_ancf_tri import (ElementInversionError, Mesh, PlaneStressCorrectedSVK, add_point_load, read_mesh,
+                             solve_linear, solve_static as kernel_static, tube)
 
 STEEL = PlaneStressCorrectedSVK(2.1e11, 0.3, 7800)           # no locking warning with FNMC
 SQUARE = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]

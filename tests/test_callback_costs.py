@@ -10,12 +10,11 @@ import exudyn.solver as xsolver
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import SaintVenantKirchhoff, MeshKernels, plate
+from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
 from exudyn_ancf_tri.kernels import compiled
-from exudyn_ancf_tri.multibody.bridge import (add_plate, allocations_of_our_callbacks, default_settings,
-                                              solve_dynamic)
-from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
-from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
+from exudyn_ancf_tri import add_plate, default_settings, solve_dynamic
+from exudyn_ancf_tri.multibody.bridge import allocations_of_our_callbacks
+from exudyn_ancf_tri import PlaneStressCorrectedSVK, triangle_prism_rule
 
 SOFT = SaintVenantKirchhoff(2.1e6, 0.27, 7860)
 needs_numba = pytest.mark.skipif(not compiled.available(), reason="numba not installed")
@@ -148,7 +147,8 @@ def test_allocation_warning_still_printed_for_other_callbacks(monkeypatch, capfd
 def _clamped_blade():
     """Steel blade (FNMC, 16 triangles) clamped to a torque-driven hub: 6 Python connectors."""
     from exudyn.utilities import InertiaCylinder
-    from exudyn_ancf_tri.multibody.connections import CONNECTORS_KEY, add_clamp
+    from exudyn_ancf_tri import add_clamp
+    from exudyn_ancf_tri.multibody.connections import CONNECTORS_KEY
     mbs = exu.SystemContainer().AddSystem()
     hub = mbs.CreateRigidBody(inertia=InertiaCylinder(7800, 0.02, 0.1, axis=2), referencePosition=[0, 0, 0])
     mbs.CreateRevoluteJoint(itemNumbers=[mbs.CreateGround(), hub], position=[0, 0, 0], axis=[0, 0, 1])

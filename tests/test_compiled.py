@@ -10,8 +10,8 @@ import pytest
 from exudyn_ancf_tri import (ELEMENTS, ElementInversionError, MeshKernels, cylindrical_panel, plate,
                              transform_coordinates)
 from exudyn_ancf_tri.kernels import compiled
-from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
-from exudyn_ancf_tri.core.quadrature import quad_rule, triangle_prism_rule
+from exudyn_ancf_tri import PlaneStressCorrectedSVK, SaintVenantKirchhoff, triangle_prism_rule
+from exudyn_ancf_tri.core.quadrature import quad_rule
 from tests.conftest import ALL_ELEMENTS, PLATE_91, STEEL_91, affine_map, large_deformation
 
 needs_numba = pytest.mark.skipif(not compiled.available(), reason="numba is not installed")

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from exudyn.utilities import InertiaCuboid, RigidBodyInertia
 
-from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.multibody.connections import (_Frame, _FrameConnector, add_clamp, add_hinge,
-                                                   add_prescribed_motion, add_weld)
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic, solve_static
-from exudyn_ancf_tri.meshes.mesh import Mesh, map_reference, rectangle_triangulation
+from exudyn_ancf_tri import (MeshKernels, SaintVenantKirchhoff, add_clamp, add_hinge, add_prescribed_motion,
+                             add_weld, plate)
+from exudyn_ancf_tri.multibody.connections import _Frame, _FrameConnector
+from exudyn_ancf_tri import (Mesh, add_plate, default_settings, map_reference, rectangle_triangulation,
+                             solve_dynamic, solve_static)
 from exudyn_ancf_tri.core.rotations import rotation, rotation_and_derivative
 
 NODE_TYPES = {"RigidBodyEP": exu.NodeType.RotationEulerParameters,
@@ -348,7 +348,7 @@ def test_fold_read_from_a_file_is_welded_like_shared_nodes(tmp_path):
     """The same L-fold written to a VTU and read with faceted=True gives the one-mesh answer;
     without it the file is refused (not a graph over a plane) with a pointer to the option."""
     import meshio
-    from exudyn_ancf_tri.meshes.reading import read_mesh
+    from exudyn_ancf_tri import read_mesh
     a, b, xs, ys, zs = _l_shape_points()
     n = len(xs) - 1
     ia = lambda i, j: j * (n + 1) + i

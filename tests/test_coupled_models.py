@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from exudyn.utilities import InertiaCuboid
 
-from exudyn_ancf_tri.multibody.bridge import default_settings, solve_dynamic
+from exudyn_ancf_tri import default_settings, solve_dynamic
 from models import folded_plate, hinged_panels
 
 QUICK_PANELS = ["--nm", "1", "--end-time", "0.3"]

@@ -7,13 +7,10 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.multibody.damping import KelvinVoigtDamping, RayleighDamping
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
-from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
-from exudyn_ancf_tri.meshes.mesh import cylindrical_panel, transform_coordinates
-from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
-from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_on_segment
+from exudyn_ancf_tri import (KelvinVoigtDamping, MeshKernels, PlaneStressCorrectedSVK, RayleighDamping,
+                             SaintVenantKirchhoff, add_plate, clamped_coordinates, cylindrical_panel,
+                             default_settings, nodes_on_segment, plate, solve_dynamic, transform_coordinates,
+                             triangle_prism_rule)
 from conftest import complex_step_jacobian, large_deformation
 
 CASES = {  # element, curved reference, shear rule: the viscous stress follows the law's split too

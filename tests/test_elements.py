@@ -2,8 +2,7 @@
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import ELEMENTS, MeshKernels, Mesh
-from exudyn_ancf_tri.core.elements import element
+from exudyn_ancf_tri import ELEMENTS, Mesh, MeshKernels, element
 
 rng = np.random.default_rng(1)
 

@@ -6,8 +6,9 @@ import pytest
 
 meshio = pytest.importorskip("meshio")
 
-from exudyn_ancf_tri import MeshKernels
-from exudyn_ancf_tri.meshes.reading import nodal_fields, read_mesh, write_vtu
+from exudyn_ancf_tri import MeshKernels, write_vtu
+from exudyn_ancf_tri.results.vtu import nodal_fields
+from exudyn_ancf_tri import read_mesh
 from models import common, plate_with_hole
 
 
@@ -59,8 +60,7 @@ def test_plate_with_hole_runs_and_writes_paraview_files(tmp_path):
 
 
 def test_render_png_for_docs(tmp_path, steel):
-    from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.meshes.reading import render_png
+    from exudyn_ancf_tri import plate, render_png
     mesh = plate("RECT", 1, 1, 0.1, nm=2)
     q = mesh.q0.copy()
     q[mesh.position_indices[:, 2]] += 0.05 * mesh.straight[:, 0] ** 2
@@ -237,7 +237,7 @@ def test_uv_input_errors_are_clear(tmp_path):
 def test_nodal_fields_are_one_value_across_a_tied_seam(steel):
     """SNQ (fields differ between elements) on a bent tube: both copies of every seam node get
     the average over the elements of both sides."""
-    from exudyn_ancf_tri import tube, transform_coordinates
+    from exudyn_ancf_tri import transform_coordinates, tube
     from tests.conftest import large_deformation
     mesh = tube("SNQ", 0.05, 0.2, 0.005, 4, 1)
     kern = MeshKernels(mesh, steel)

@@ -17,7 +17,7 @@ import pytest
 
 from exudyn_ancf_tri import plate, tube
 from exudyn_ancf_tri.kernels.kinematics import shape_gradients
-from exudyn_ancf_tri.meshes.mesh import cylindrical_panel, spherical_cap, twisted_plate
+from exudyn_ancf_tri import cylindrical_panel, spherical_cap, twisted_plate
 
 #: (position, tangent) convergence orders of the reference interpolation, measured (see above)
 ORDERS = {"FNMC": (4, 3), "RECT": (4, 3), "TN1Q": (3, 2), "SNQ": (3, 2), "TN1": (2, 1), "TN2": (2, 1), "TNL": (2, 1)}

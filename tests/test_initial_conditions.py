@@ -6,9 +6,9 @@ import pytest
 from exudyn.utilities import InertiaCuboid
 import exudyn.itemInterface as ei
 
-from exudyn_ancf_tri import SaintVenantKirchhoff, plate, transform_coordinates, tube
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic, start_from_static
-from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_on_segment
+from exudyn_ancf_tri import (SaintVenantKirchhoff, add_plate, clamped_coordinates, default_settings,
+                             nodes_on_segment, plate, solve_dynamic, start_from_static,
+                             transform_coordinates, tube)
 from conftest import affine_map
 
 INITIAL = exu.ConfigurationType.Initial

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import MeshKernels, ElementInversionError, plate, transform_coordinates
+from exudyn_ancf_tri import ElementInversionError, MeshKernels, plate, transform_coordinates
 from tests.conftest import PLATE_91, affine_map, large_deformation, rotation
 
 PATTERNS = ["asymmetric", "symmetric"]

@@ -16,9 +16,8 @@ from scipy.integrate import solve_bvp
 from exudyn_ancf_tri import (SaintVenantKirchhoff, MeshKernels, cylindrical_panel, plate, spherical_cap,
                              transform_coordinates, twisted_plate)
 from exudyn_ancf_tri.kernels import load_vectors as lv
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic, solve_static
-from exudyn_ancf_tri.multibody.loads import (add_line_load, add_point_load, add_pressure, add_traction,
-                                             load_vector)
+from exudyn_ancf_tri import (add_line_load, add_plate, add_point_load, add_pressure, add_traction,
+                             default_settings, load_vector, solve_dynamic, solve_static)
 from tests.conftest import large_deformation, rotation
 
 LX, LY, H = 1.0, 0.5, 0.02                 # plate [0, LX] x [0, LY], thickness H [m]

@@ -82,8 +82,7 @@ def test_kernel_accepts_a_strain_dependent_tangent(steel):
 
 def test_plane_stress_corrected_law_is_consistent():
     """The locking remedy: tangent = dS/dE, S = dpsi/dE, and the kernel's FD checks hold."""
-    from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri import PlaneStressCorrectedSVK, plate
     from tests.conftest import large_deformation
     law = PlaneStressCorrectedSVK(2.1e9, 0.3, 7860)
     rng = np.random.default_rng(5)
@@ -115,8 +114,7 @@ def test_plane_stress_correction_follows_the_shell_normal(name):
     deformation rotated out of the xy plane together, stores the same energy (a law
     applied in the global frame would put its 'thickness' axis in the shell's plane)."""
     import dataclasses
-    from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri import PlaneStressCorrectedSVK, plate
     from tests.conftest import large_deformation, rotation
     law = PlaneStressCorrectedSVK(2.1e9, 0.3, 7860)
     mesh = plate(name, 0.1, 0.1, 0.01, nm=1)
@@ -136,8 +134,7 @@ def test_plane_stress_correction_on_a_plate_meshed_out_of_the_xy_plane(name):
     J0 = I, as for a fold read with faceted=True) is the same plate as in the xy plane: the
     corrected law takes the element's own normal as its thickness axis, so the deformed
     states rotated together store the same energy (before the fix the law used global z)."""
-    from exudyn_ancf_tri import Mesh, plate
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri import Mesh, PlaneStressCorrectedSVK, plate
     from tests.conftest import large_deformation, rotation
     law = PlaneStressCorrectedSVK(2.1e9, 0.3, 7860)
     flat = plate(name, 0.1, 0.1, 0.01, nm=1)

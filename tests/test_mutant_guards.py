@@ -10,8 +10,8 @@ import exudyn as exu
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import ELEMENTS, MeshKernels, SaintVenantKirchhoff, plate, transform_coordinates
-from exudyn_ancf_tri.multibody.bridge import add_plate
+from exudyn_ancf_tri import (ELEMENTS, MeshKernels, SaintVenantKirchhoff, add_plate, plate,
+                             transform_coordinates)
 from exudyn_ancf_tri.core.quadrature import collapsed_gauss_triangle, gauss_legendre
 from tests.conftest import affine_map
 
@@ -164,7 +164,7 @@ def test_jacobian_callback_scales_with_exudyns_factors():
 def test_jacobian_callback_scales_the_damping_part_with_fODE2_t():
     """Mutant: fODE2_t ignored (or used for the stiffness part). With Rayleigh damping
     D = alpha M + beta K0, J(a, b) = a K(q) + b D on the active coordinates."""
-    from exudyn_ancf_tri.multibody.damping import RayleighDamping
+    from exudyn_ancf_tri import RayleighDamping
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("TN1", 0.2, 0.1, 0.01, nm=1, pattern="asymmetric")
     alpha, beta = 3.0, 2e-4
@@ -188,7 +188,7 @@ def test_seam_nodal_fields_average_over_both_sides(name, steel):
     mean of the element-wise nodal strain (stress) over every element corner at that material
     point: the node and its tied copy on the other side of the seam (SNQ: sides differ)."""
     from exudyn_ancf_tri import tube
-    from exudyn_ancf_tri.meshes.reading import nodal_fields
+    from exudyn_ancf_tri.results.vtu import nodal_fields
     from exudyn_ancf_tri.core.materials.voigt import to_voigt
     from tests.conftest import large_deformation
     mesh = tube(name, 0.05, 0.2, 0.005, 4, 1)
@@ -224,7 +224,7 @@ def test_newton_on_a_sagging_cantilever_converges_quadratically():
     takes 16 Newton iterations with the exact tangent (4 per step to 1e-10); the wrong sign
     took 26. numpy backend (fast to start; test_compiled ties the compiled one to it, and
     the FD tangent test at a deformed state, test_kernels, kills the compiled mutant too)."""
-    from exudyn_ancf_tri.kernels.statics import solve_static
+    from exudyn_ancf_tri import solve_static
     mesh = plate("TN1", 1.0, 0.5, 0.05, nm=2, ny=1, pattern="symmetric")
     kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e8, 0.27, 7860), backend="numpy")
     clamped = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0))

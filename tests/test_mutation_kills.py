@@ -5,8 +5,7 @@ import exudyn as exu
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import SaintVenantKirchhoff, plate, rectangle_triangulation
-from exudyn_ancf_tri.multibody.bridge import add_plate
+from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, plate, rectangle_triangulation
 
 
 @pytest.mark.parametrize("point", [[0.3, 0.12, 0.0], [0.71, 0.05, 0.0], [0.18, 0.33, 0.0]])
@@ -70,7 +69,7 @@ def test_hinge_line_lets_a_sheared_reference_turn_about_the_line():
     does not. The equations are evaluated through the connectors' own callbacks at the rotated
     nodal coordinates (positions on the line unchanged, gradient vectors g -> R g); both are
     exact, so the tolerance is round-off."""
-    from exudyn_ancf_tri.multibody.connections import add_hinge
+    from exudyn_ancf_tri import add_hinge
     from tests.conftest import rotation
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 1.0, 0.5, 0.01, nm=1, reference=_sheared)
@@ -88,7 +87,7 @@ def test_prescribed_motion_turns_the_nodes_about_their_centroid():
     c + d - R c): with the default centre, the nodes' centroid c (here 0.41 m from the origin,
     where the existing test puts its centre), r = c + d(t) + R(t) (X - c) and g = R(t) g0 satisfy
     every connector exactly (round-off tolerance), and the frame about the origin does not."""
-    from exudyn_ancf_tri.multibody.connections import add_prescribed_motion
+    from exudyn_ancf_tri import add_prescribed_motion
     from tests.conftest import rotation
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 0.4, 0.2, 0.01, nm=1, pattern="symmetric")
@@ -205,7 +204,7 @@ def _weld_residual(mbs, welds, A, B, R):
 def _welded_pair(gap=0.0):
     """Two FNMC plates on the sheared reference, B's straight mesh moved by (0.5 + gap, 0, 0),
     welded along their common edge x = 0.5."""
-    from exudyn_ancf_tri.multibody.connections import add_weld
+    from exudyn_ancf_tri import add_weld
     mbs = exu.SystemContainer().AddSystem()
     law = SaintVenantKirchhoff(2.1e9, 0.0, 7800.0)
     A = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared), law)

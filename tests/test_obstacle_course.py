@@ -106,8 +106,7 @@ def test_snq_st_passes_the_course_at_8x8():
            for b, law in (("cylinder", "corrected"), ("hemisphere", "corrected"), ("roof", "svk"))}
     assert got["cylinder"] >= 0.95 and got["hemisphere"] >= 0.95 and abs(got["roof"] - 1) <= 0.01
     assert got == pytest.approx({"cylinder": 1.008, "hemisphere": 0.963, "roof": 1.006}, abs=0.002)
-    from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.meshes.mesh import patch_mesh
+    from exudyn_ancf_tri import SaintVenantKirchhoff, patch_mesh
     from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues
     mesh = patch_mesh("SNQ-ST", 0.1, 0.1, 0.01)
     kern = oc.make_kernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860.0))
@@ -125,8 +124,7 @@ def test_snq_rm_passes_the_course_at_8x8():
     assert got == pytest.approx({"cylinder": 0.953, "hemisphere": 0.969, "roof": 0.997}, abs=0.002)
     coarse = {b: oc.run_case(dict(benchmark=b, law=law, element="SNQ-RM", n=4))["ratio"] for b, law in cases[:2]}
     assert coarse == pytest.approx({"cylinder": 0.806, "hemisphere": 0.841}, abs=0.002)
-    from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.meshes.mesh import patch_mesh
+    from exudyn_ancf_tri import SaintVenantKirchhoff, patch_mesh
     from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues
     mesh = patch_mesh("SNQ-RM", 0.1, 0.1, 0.01)
     kern = oc.make_kernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860.0))

@@ -138,8 +138,7 @@ def test_quadratic_completeness_of_the_printed_elements():
     node set to the mean of 9 boundary points, 19/81, instead of f(centroid) = 1/9), TN2 is
     off by 2/27 at the centroid. This is why TN1/TN2 are too stiff in bending on every mesh
     (validation/locking.py); it is the elements' definition, not a misprint we could mend."""
-    from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, transform_coordinates
-    from exudyn_ancf_tri.meshes.mesh import patch_mesh
+    from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, patch_mesh, transform_coordinates
     centre = np.array([[1 / 3, 1 / 3, 1 / 3, 0.0]])
     e = np.zeros(12)
     e[:3] = [1.0, -2.0, -2.0]

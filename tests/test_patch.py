@@ -1,8 +1,7 @@
 """Patch test (Sec. 9.2) on an irregular 10-triangle mesh, and free / supported modal analysis."""
 import numpy as np
 
-from exudyn_ancf_tri import MeshKernels, patch_triangulation, transform_coordinates
-from exudyn_ancf_tri.meshes.mesh import patch_mesh as _patch_mesh
+from exudyn_ancf_tri import MeshKernels, patch_mesh as _patch_mesh, patch_triangulation, transform_coordinates
 from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues, patch_test
 from tests.conftest import PLATE_91, affine_map
 

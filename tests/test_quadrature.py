@@ -4,8 +4,8 @@ from math import factorial
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import ELEMENTS, MeshKernels, plate, table2, transform_coordinates
-from exudyn_ancf_tri.core.quadrature import quad_rule, triangle_prism_rule, triangle_rule
+from exudyn_ancf_tri import ELEMENTS, MeshKernels, plate, table2, transform_coordinates, triangle_prism_rule
+from exudyn_ancf_tri.core.quadrature import quad_rule, triangle_rule
 from tests.conftest import PLATE_91, large_deformation
 
 

@@ -3,10 +3,8 @@ series for several bodies, mode shapes, pictures, Exudyn's solution file and ren
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
-from exudyn_ancf_tri.results.through_thickness import shell_fields, von_mises
-from exudyn_ancf_tri.kernels.statics import solve_linear
-from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_where
+from exudyn_ancf_tri import (MeshKernels, SaintVenantKirchhoff, clamped_coordinates, nodes_where, plate,
+                             shell_fields, solve_linear, von_mises)
 
 # steel strip L x b x h, clamped at x = 0, nu = 0 so that plate = beam theory
 L, B, H, E_MOD = 1.0, 0.1, 0.01, 2.1e11
@@ -76,7 +74,7 @@ def test_von_mises_of_uniaxial_and_shear_stress():
 def test_vtu_holds_surface_stress_and_resultants_as_point_and_cell_data(tmp_path):
     import meshio
 
-    from exudyn_ancf_tri.meshes.reading import write_vtu
+    from exudyn_ancf_tri import write_vtu
     mesh, kern, clamp, tip = _strip(nm=4)
     u = solve_linear(kern, clamp, _tip_load(mesh, tip, [0, 0, -1.0]))
     back = meshio.read(write_vtu(tmp_path / "c.vtu", mesh, mesh.q0 + u, kern))
@@ -99,7 +97,7 @@ def test_vtu_holds_surface_stress_and_resultants_as_point_and_cell_data(tmp_path
 def _exudyn_cantilever(element="FNMC", nm=4):
     import exudyn as exu
 
-    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_static
+    from exudyn_ancf_tri import add_plate, default_settings, solve_static
     mesh, kern, clamp, tip = _strip(element, nm)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
@@ -139,7 +137,7 @@ def _two_plates_and_a_link(nm=1, **rigid):
     import exudyn.graphics as graphics
     from exudyn.utilities import InertiaCuboid
 
-    from exudyn_ancf_tri.multibody.bridge import add_plate
+    from exudyn_ancf_tri import add_plate
     mbs = exu.SystemContainer().AddSystem()
     steel = SaintVenantKirchhoff(2.1e9, 0.0, 7860.0)
     bodies = []
@@ -157,7 +155,7 @@ def _two_plates_and_a_link(nm=1, **rigid):
 def test_one_series_for_all_bodies_of_a_model(tmp_path):
     import meshio
 
-    from exudyn_ancf_tri.multibody.bridge import add_vtu_output, default_settings, solve_dynamic
+    from exudyn_ancf_tri import add_vtu_output, default_settings, solve_dynamic
     mbs, bodies, link = _two_plates_and_a_link()
     sensor = add_vtu_output(mbs, tmp_path, "model")
     mbs.Assemble()
@@ -186,7 +184,7 @@ def test_modes_of_a_cantilever_match_euler_bernoulli_and_the_dense_route(tmp_pat
     import meshio
     import scipy.linalg as sl
 
-    from exudyn_ancf_tri.multibody.modes import plate_modes
+    from exudyn_ancf_tri import plate_modes
     exu, mbs, body, mesh, tip, *_ = _exudyn_cantilever(nm=8)
     mbs.Assemble()
     modes = plate_modes(mbs, 4)
@@ -218,8 +216,8 @@ def test_modes_translate_spherical_joints_to_ground_and_refuse_other_constraints
     import exudyn as exu
     import exudyn.graphics  # noqa: F401
 
-    from exudyn_ancf_tri.multibody.bridge import add_plate
-    from exudyn_ancf_tri.multibody.modes import fixed_ode2_coordinates, plate_modes
+    from exudyn_ancf_tri import add_plate, plate_modes
+    from exudyn_ancf_tri.multibody.modes import fixed_ode2_coordinates
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=1)
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7860.0))
@@ -246,7 +244,7 @@ def test_default_settings_write_a_solution_file_that_replays_the_plates(tmp_path
     import exudyn as exu
     from exudyn.utilities import LoadSolutionFile, SetSolutionState
 
-    from exudyn_ancf_tri.multibody.bridge import default_settings, solve_dynamic
+    from exudyn_ancf_tri import default_settings, solve_dynamic
     mbs, bodies, link = _two_plates_and_a_link()
     mbs.Assemble()
     assert not default_settings(0.01, 1e-3, solution_file=False).solution.file.write
@@ -270,8 +268,8 @@ def test_default_settings_write_a_solution_file_that_replays_the_plates(tmp_path
 def test_pictures_stretch_a_flat_z_axis_and_draw_several_bodies(tmp_path):
     from PIL import Image
 
-    from exudyn_ancf_tri.meshes.reading import render_png
-    from exudyn_ancf_tri.results.pictures import mesh_part, z_stretch
+    from exudyn_ancf_tri import mesh_part, render_png
+    from exudyn_ancf_tri.results.pictures import z_stretch
     mesh, kern, clamp, tip = _strip(nm=4)
     u = solve_linear(kern, clamp, _tip_load(mesh, tip, [0, 0, -1.0]))       # tip deflection 0.19 mm
     pts = mesh.positions(mesh.q0 + u)
@@ -290,8 +288,7 @@ def test_pictures_stretch_a_flat_z_axis_and_draw_several_bodies(tmp_path):
 def test_animation_of_a_stored_run_from_exudyns_solution_file(tmp_path):
     from PIL import Image
 
-    from exudyn_ancf_tri.multibody.bridge import default_settings, solution_frames, solve_dynamic
-    from exudyn_ancf_tri.results.pictures import animate
+    from exudyn_ancf_tri import animate, default_settings, solution_frames, solve_dynamic
     mbs, bodies, link = _two_plates_and_a_link()
     mbs.Assemble()
     assert solve_dynamic(mbs, default_settings(0.02, 2e-3, solution_file=str(tmp_path / "run.sol")))
@@ -313,9 +310,9 @@ def _bent_plate_script(folder):
     the side (elevation 0), the solution from above."""
     return f"""
 import numpy as np, exudyn as exu
-from exudyn_ancf_tri import plate, SaintVenantKirchhoff
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, save_exudyn_image, solve_static
-from exudyn_ancf_tri.multibody.supports import clamped_coordinates, nodes_where
+from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, default_settings, plate, solve_static
+from exudyn_ancf_tri.multibody.bridge import save_exudyn_image
+from exudyn_ancf_tri import clamped_coordinates, nodes_where
 SC = exu.SystemContainer(); mbs = SC.AddSystem()
 mesh = plate("FNMC", 1.0, 0.4, 0.01, nm=3, ny=1)
 body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7860.0), gravity=[0, 0, -9.81])
@@ -336,7 +333,7 @@ def test_show_field_draws_the_visualization_state_in_colour():
     import exudyn as exu
     from exudyn.utilities import LoadSolutionFile  # noqa: F401
 
-    from exudyn_ancf_tri.multibody.bridge import default_settings, solve_static
+    from exudyn_ancf_tri import default_settings, solve_static
     exu_, mbs, body, mesh, tip, *_ = _exudyn_cantilever(nm=2)
     body.show_field("von_mises_top")
     with pytest.raises(ValueError, match="field must be one of"):
@@ -384,8 +381,7 @@ def test_exudyn_renderer_screenshot_of_a_bent_plate_under_xvfb(tmp_path):
 
 
 def test_surface_results_of_an_assumed_strain_variant_use_its_assumed_strain():
-    from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri import AssumedStrainKernels, PlaneStressCorrectedSVK
     from exudyn_ancf_tri.core.materials.voigt import to_voigt
     mesh = plate("FNMC-AS", L, B, H, nm=2, ny=1)
     kern = AssumedStrainKernels(mesh, PlaneStressCorrectedSVK(E_MOD, 0.3, 7860.0))

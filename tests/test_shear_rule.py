@@ -3,10 +3,10 @@ an exact split, the same invariants as the full rule, and its measured effect an
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import MeshKernels, plate, transform_coordinates
-from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff, VoigtPart
-from exudyn_ancf_tri.meshes.mesh import patch_mesh
-from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
+from exudyn_ancf_tri import (MeshKernels, PlaneStressCorrectedSVK, SaintVenantKirchhoff, plate,
+                             transform_coordinates)
+from exudyn_ancf_tri.core.materials.svk import VoigtPart
+from exudyn_ancf_tri import patch_mesh, triangle_prism_rule
 from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues, patch_test
 from tests.conftest import PLATE_91, affine_map, large_deformation, rotation
 

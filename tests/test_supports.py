@@ -6,11 +6,9 @@ import pytest
 
 from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate, tube
 from exudyn_ancf_tri.core.elements.base import NODE_VECTORS
-from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_static
-from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
-from exudyn_ancf_tri.kernels.statics import solve_static as newton_static
-from exudyn_ancf_tri.multibody.supports import (clamped_coordinates, nodes_on_segment, nodes_where,
-                                                rigid_diaphragm_coordinates, simply_supported_coordinates)
+from exudyn_ancf_tri import (PlaneStressCorrectedSVK, add_plate, clamped_coordinates, default_settings,
+                             nodes_on_segment, nodes_where, rigid_diaphragm_coordinates,
+                             simply_supported_coordinates, solve_static, solve_static as newton_static)
 
 
 def names(mesh, coordinates):

@@ -203,7 +203,7 @@ def run_pendulum_case(params: dict, extra_sensors=None) -> dict:
 def shear_rule(params: dict):
     """The reduced transverse-shear rule (1 point in-plane x 2 through the thickness) if the case
     asks for it (``params["reduced_shear"]``; meant for TNL, see validation/locking.py), else None."""
-    from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
+    from exudyn_ancf_tri import triangle_prism_rule
     return triangle_prism_rule(1, 2) if params.get("reduced_shear") else None
 
 
@@ -220,7 +220,7 @@ def solve_in_load_steps(mbs, steps: int) -> tuple[str, float]:
     """Exudyn SolveStatic of an assembled ``mbs`` in ``steps`` equal load steps, sensors
     stored twice per step. Returns (status, wall time [s]); a failure keeps the load steps
     that converged (in the sensors) and is reported in the status, not raised."""
-    from exudyn_ancf_tri.multibody.bridge import default_settings, solve_static
+    from exudyn_ancf_tri import default_settings, solve_static
     s = default_settings(1.0, 1.0, write_period=1.0 / steps / 2)
     s.staticSolver.numberOfLoadSteps = steps
     t0 = time.perf_counter()

@@ -35,7 +35,7 @@ def pinched_ring_deflection(mesh, law, load: float, radius: float, shear_rule=No
     the top's mean downward displacement [m]."""
     import exudyn as exu
     import exudyn.itemInterface as ei
-    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_static
+    from exudyn_ancf_tri import add_plate, default_settings, solve_static
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, law, shear_rule=shear_rule)
     X = mesh.positions(mesh.q0)

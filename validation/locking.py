@@ -34,10 +34,8 @@ REDUCED_SHEAR_DEGREE = {"TNL": 1, "TN1": 2, "TN2": 2}
 
 
 def run_case(p: dict) -> dict:
-    from exudyn_ancf_tri import MeshKernels, plate
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
-    from exudyn_ancf_tri.core.quadrature import triangle_prism_rule
-    from exudyn_ancf_tri.kernels.statics import solve_static
+    from exudyn_ancf_tri import (MeshKernels, PlaneStressCorrectedSVK, SaintVenantKirchhoff, plate,
+                                 solve_static, triangle_prism_rule)
     h, nu = p["h"], p["nu"]
     law = (PlaneStressCorrectedSVK if p["law"] == "corrected" else SaintVenantKirchhoff)(E, nu, 1.0)
     mesh = plate(p["element"], L, B, h, nm=p["nx"], ny=1, pattern="symmetric")

@@ -101,9 +101,7 @@ def hemisphere_map(radius: float, theta0: float):
 
 def build(benchmark: str, element: str, n: int):
     """(mesh, fixed coordinates, load (n,), law parameters, probe(u) -> displacement, reference)."""
-    from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.meshes.mesh import cylindrical_panel
-    from exudyn_ancf_tri.multibody.supports import nodes_on_segment, rigid_diaphragm_coordinates
+    from exudyn_ancf_tri import cylindrical_panel, nodes_on_segment, plate, rigid_diaphragm_coordinates
     b = BENCHMARKS[benchmark]
     if benchmark.startswith("twisted"):
         return build_twisted(element, n, b["load"])
@@ -147,9 +145,7 @@ def build_twisted(element: str, n: int, load: str):
     coordinate of its nodes); a unit tip force on the tip edge's nodes (trapezoid weights of a uniform
     edge load, on positions), along z ("in": in the tip's plane) or y ("out": normal to it); probe:
     the tip nodes' displacement along the load, same weights. Returns what :func:`build` returns."""
-    from exudyn_ancf_tri import plate
-    from exudyn_ancf_tri.meshes.mesh import twisted_plate
-    from exudyn_ancf_tri.multibody.supports import nodes_on_segment
+    from exudyn_ancf_tri import nodes_on_segment, plate, twisted_plate
     b, w = TWISTED, TWISTED["width"] / 2
     mesh = plate(element, b["L"], b["width"], b["h"], nm=3 * n, ny=max(1, n // 2), pattern="symmetric",
                  origin=(0.0, -w, 0.0), reference=twisted_plate(np.radians(b["twist_deg"]) / b["L"]))
@@ -172,8 +168,7 @@ def pure_bending(element: str, remedy: str | None = None, kappa: float = 0.7) ->
     field u = (kappa x z, 0, -kappa x^2 / 2) (E_xx = kappa z only) prescribed on the boundary nodes;
     K(q0) u = 0 solved for the interior. Returns the interior's largest error over the field's
     largest value and the energy (1/2) u K u over E kappa^2 (h^3 / 12) A / 2."""
-    from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.meshes.mesh import patch_mesh, transform_coordinates
+    from exudyn_ancf_tri import SaintVenantKirchhoff, patch_mesh, transform_coordinates
     from exudyn_ancf_tri.kernels.verification import boundary_coordinates
     L, h, E = 0.1, 0.01, 2.1e9
     mesh = patch_mesh(element, L, L, h)
@@ -198,7 +193,7 @@ def pure_bending(element: str, remedy: str | None = None, kappa: float = 0.7) ->
 
 
 def law_of(benchmark: str, law: str):
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK, SaintVenantKirchhoff
+    from exudyn_ancf_tri import PlaneStressCorrectedSVK, SaintVenantKirchhoff
     b = BENCHMARKS[benchmark]
     density = b["weight"] / b["h"] if benchmark == "roof" else 1.0          # self weight = rho h g, g = 1
     return (PlaneStressCorrectedSVK if law == "corrected" else SaintVenantKirchhoff)(b["E"], b["nu"], density)
@@ -333,8 +328,7 @@ def candidate_pendulum_table(checks) -> str:
 def zero_modes(element: str, remedies) -> dict:
     """Zero-energy modes (below 1 Hz) on the Sec. 9.2 patch mesh, free and with the minimal supports,
     plain and per remedy: {name: [free, supported]}, [6, 0] without spurious modes."""
-    from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.meshes.mesh import patch_mesh
+    from exudyn_ancf_tri import SaintVenantKirchhoff, patch_mesh
     from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues
     mesh = patch_mesh(element, 0.1, 0.1, 0.01)
     out = {}
@@ -352,7 +346,7 @@ def kernel_costs(remedies, n: int = 8, repeat: int = 3) -> dict:
     mesh, *_ = build("cylinder", "FNMC", n)
     law = law_of("cylinder", "corrected")
     u = 1e-6 * np.random.default_rng(0).standard_normal(mesh.n_coordinates)
-    from exudyn_ancf_tri.kernels.assumed_strain import AssumedStrainKernels
+    from exudyn_ancf_tri import AssumedStrainKernels
     kerns = {"plain (compiled)": MeshKernels(mesh, law), "plain (numpy)": MeshKernels(mesh, law, backend="numpy")}
     kerns.update({rem: AssumedStrainKernels(mesh, law, remedy=rem, backend="numpy") for rem in remedies})
     if "ansz-ams1" in remedies:
@@ -386,8 +380,7 @@ def cylinder_profile(element: str, remedy: str | None, n: int) -> dict:
     at :data:`PROFILE_CROWN` (crown line, distance from the load) and :data:`PROFILE_CIRCUMFERENCE`
     (midspan, arc length from the load): where a mesh misses the displacement, under the load or
     everywhere. The stations must be nodes of the mesh (n a multiple of 8)."""
-    from exudyn_ancf_tri.kernels.statics import solve_linear
-    from exudyn_ancf_tri.multibody.supports import nodes_on_segment
+    from exudyn_ancf_tri import nodes_on_segment, solve_linear
     b = BENCHMARKS["cylinder"]
     mesh, fixed, f, probe, ref = build("cylinder", element, n)
     u = solve_linear(make_kernels(mesh, law_of("cylinder", "corrected"), remedy), fixed, f)
@@ -447,7 +440,7 @@ def interpolant_energy(element: str, remedy: str | None, n: int, fine: int = 32)
     its energy split under the n x n kernels, beside the n x n solution's and the fine one's.
     Energies over the fine solution's total strain energy."""
     from exudyn_ancf_tri.core.elements.base import NODE_VECTORS
-    from exudyn_ancf_tri.kernels.statics import solve_linear
+    from exudyn_ancf_tri import solve_linear
     law = law_of("cylinder", "corrected")
     fmesh, ffixed, ff, _, ref = build("cylinder", "FNMC", fine)
     fk = make_kernels(fmesh, law, "ansz-ams1")
@@ -549,7 +542,7 @@ def run_case(p: dict) -> dict:
     if p.get("interpolant"):
         t0 = time.perf_counter()
         return dict(interpolant_energy(p["element"], p["remedy"], p["n"]), params=p, wall_s=time.perf_counter() - t0)
-    from exudyn_ancf_tri.kernels.statics import solve_linear
+    from exudyn_ancf_tri import solve_linear
     mesh, fixed, f, probe, ref = build(p["benchmark"], p["element"], p["n"])
     law = law_of(p["benchmark"], p["law"])
     t0 = time.perf_counter()
@@ -585,7 +578,7 @@ def cases_for(quick: bool, sizes, remedies=(None,)) -> dict:
                             continue                 # nothing locks there: plain and the variants' remedy
                         key = f"{bench}-{law}-{e}-n{n}" + (f"-{rem}" if rem else "")
                         cases[key] = dict(benchmark=bench, law=law, element=e, n=n, remedy=rem)
-    from exudyn_ancf_tri.core.elements.base import VARIANTS
+    from exudyn_ancf_tri import VARIANTS
     for c in CHECKS:
         if quick and c == "pendulum1":
             continue                                 # 1 s of simulated time per element: full runs only

@@ -20,8 +20,7 @@ import numpy as np
 
 import _study
 from _study import captioned, pyplot, results_dir, save_figures
-from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, patch_triangulation
-from exudyn_ancf_tri.meshes.mesh import patch_mesh as _patch_mesh
+from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, patch_mesh as _patch_mesh, patch_triangulation
 from exudyn_ancf_tri.results.files import write_json
 from exudyn_ancf_tri.kernels.verification import count_zero_modes, generalized_eigenvalues, patch_test
 

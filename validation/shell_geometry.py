@@ -75,7 +75,7 @@ def reference_errors(mesh, surface) -> tuple[float, float]:
 
 def dynamic_run(mesh, T, h=1e-3):
     import exudyn as exu
-    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_dynamic
+    from exudyn_ancf_tri import add_plate, default_settings, solve_dynamic
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, MAT, gravity=[0, 0, -9.81])
     body.add_revolute_support([0, 0, 0], [0, 1, 0])   # at the mapped positions of A1, A2

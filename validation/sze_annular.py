@@ -48,8 +48,7 @@ def annulus_mesh(element, nr, nt, thickness=0.03):
 def run_case(p: dict) -> dict:
     import exudyn as exu
     import exudyn.itemInterface as ei
-    from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.multibody.bridge import add_plate
+    from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate
     mesh, r, th = annulus_mesh(p["element"], p["nr"], p["nt"])
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, SaintVenantKirchhoff(21e6, 0.0, 1.0), shear_rule=_study.shear_rule(p))

@@ -33,9 +33,8 @@ REFERENCE = {0.5: (1.604, 4.933), 1.0: (3.286, 6.698)}     # P/P_max: (-u, w) at
 def run_case(params: dict) -> dict:
     import exudyn as exu
     import exudyn.itemInterface as ei
-    from exudyn_ancf_tri import SaintVenantKirchhoff, plate
-    from exudyn_ancf_tri.multibody.bridge import add_plate, default_settings, solve_static
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri import (PlaneStressCorrectedSVK, SaintVenantKirchhoff, add_plate, default_settings,
+                                 plate, solve_static)
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate(params["element"], 10.0, 1.0, 0.1, nm=params["nx"], ny=1, pattern="symmetric")
     law = PlaneStressCorrectedSVK if params.get("law") == "corrected" else SaintVenantKirchhoff

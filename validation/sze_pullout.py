@@ -56,9 +56,7 @@ def cylinder_octant(element, n_arc, n_axial):
 def run_case(p: dict) -> dict:
     import exudyn as exu
     import exudyn.itemInterface as ei
-    from exudyn_ancf_tri import SaintVenantKirchhoff
-    from exudyn_ancf_tri.multibody.bridge import add_plate
-    from exudyn_ancf_tri.core.materials.svk import PlaneStressCorrectedSVK
+    from exudyn_ancf_tri import PlaneStressCorrectedSVK, SaintVenantKirchhoff, add_plate
     law = (PlaneStressCorrectedSVK if p["law"] == "corrected" else SaintVenantKirchhoff)(YOUNGS, POISSON, 1.0)
     mesh = cylinder_octant(p["element"], p["n_arc"], p["n_axial"])
     mbs = exu.SystemContainer().AddSystem()

@@ -43,7 +43,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
-from exudyn_ancf_tri.kernels.compiled_passes import available, energy_pass, greedy_colouring, numba, pass_coloured, pass_serial
+from exudyn_ancf_tri.kernels.compiled_passes import (available, energy_pass, greedy_colouring, numba,
+                                                     pass_coloured, pass_serial)
 from exudyn_ancf_tri.core.materials.voigt import voigt_strain
 
 #: how element results reach the global arrays (benchmarks/kernels.py measures both):

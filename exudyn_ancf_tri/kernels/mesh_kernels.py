@@ -32,8 +32,9 @@ import scipy.sparse as sp
 from exudyn_ancf_tri.core.materials.svk import TRANSVERSE_SHEAR, SaintVenantKirchhoff, VoigtPart
 from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress, voigt_strain, to_voigt
 from exudyn_ancf_tri.meshes.mesh import Mesh
-from exudyn_ancf_tri.kernels.kinematics import (VOIGT_HALF, VOIGT_I, VOIGT_J, ElementInversionError, MaterialPoints, det3,
-                                                green_lagrange, reference_metric, shape_gradients)
+from exudyn_ancf_tri.kernels.kinematics import (VOIGT_HALF, VOIGT_I, VOIGT_J, ElementInversionError,
+                                                MaterialPoints, det3, green_lagrange, reference_metric,
+                                                shape_gradients)
 from exudyn_ancf_tri.core.quadrature import Rule
 
 

@@ -14,7 +14,8 @@ import scipy.linalg as sla
 
 from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
 from exudyn_ancf_tri.kernels.kinematics import green_lagrange
-from exudyn_ancf_tri.meshes.mesh import Mesh, transform_coordinates
+from exudyn_ancf_tri.meshes.mesh import Mesh
+from exudyn_ancf_tri.meshes.reference_surfaces import transform_coordinates
 
 
 def rotation_matrix(axis, angle: float) -> np.ndarray:

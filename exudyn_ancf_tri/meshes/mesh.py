@@ -1,4 +1,6 @@
-"""Mesh data and generators.
+"""Mesh data: the :class:`Mesh` of one element type, its input checks and the isoparametric
+straight coordinates (generators: :mod:`~exudyn_ancf_tri.meshes.generators`; curved references:
+:mod:`~exudyn_ancf_tri.meshes.reference_surfaces`).
 
 A :class:`Mesh` holds, for one element type:
 
@@ -31,6 +33,7 @@ from exudyn_ancf_tri.core.elements.base import ElementType
 from exudyn_ancf_tri.core.elements import element as element_type
 from exudyn_ancf_tri.core.elements.base import NODE_VECTORS
 from exudyn_ancf_tri.core.geometry import quad_frame
+from exudyn_ancf_tri.meshes.reference_surfaces import map_reference
 
 
 @dataclass
@@ -184,7 +187,7 @@ class Mesh:
         etype = element_type(element)
         pts = _check_points(points)
         nc = etype.n_corners()
-        cells = _check_cells(cells, nc, len(pts), etype.name)
+        cells = check_cells(cells, nc, len(pts), etype.name)
         W = np.asarray(thickness, float)
         if W.ndim > 1 or W.ndim == 1 and len(W) not in (1, len(cells)):
             raise ValueError(f"thickness must be a scalar or one value per element, shape ({len(cells)},); "
@@ -240,7 +243,7 @@ def _check_points(points) -> np.ndarray:
     return p
 
 
-def _check_cells(cells, n_corners, n_points, name) -> np.ndarray:
+def check_cells(cells, n_corners, n_points, name) -> np.ndarray:
     c = np.asarray(cells)
     if c.ndim != 2 or c.shape[1] != n_corners:
         raise ValueError(f"{name} needs cells of shape (E, {n_corners}), got {c.shape}")
@@ -335,80 +338,6 @@ def _straight_coordinates(etype, straight, connectivity, kinds, thickness) -> np
     return np.concatenate(out)
 
 
-def map_reference(mesh: Mesh, surface: Callable) -> np.ndarray:
-    """Curved stress-free reference coordinates q0 from a surface map (Sec. 7.2).
-
-    ``surface(xy)`` takes straight mid-surface points (N, 2) (the mesh's x, y) and
-    returns ``(X, X_x, X_y)``, each (N, 3): the mapped point and its two
-    derivatives. Nodal gradients: r_x = X_x, r_y = X_y, r_z = unit normal
-    X_x x X_y / |X_x x X_y| (thickness kept); director slopes = that normal.
-    The straight mesh must lie in a plane z = const.
-    """
-    if np.ptp(mesh.straight[:, 2]) != 0.0:
-        raise ValueError("a surface map needs a flat straight mesh in a plane z = const")
-    X, Xx, Xy = (np.asarray(a, float) for a in surface(mesh.straight[:, :2]))
-    for name, a in (("X", X), ("X_x", Xx), ("X_y", Xy)):
-        if a.shape != (mesh.n_nodes, 3) or not np.all(np.isfinite(a)):
-            raise ValueError(f"surface map must return finite {name} of shape ({mesh.n_nodes}, 3)")
-    n = np.cross(Xx, Xy)
-    norm = np.linalg.norm(n, axis=1)
-    if np.any(norm <= 0):
-        raise ValueError(f"surface map is singular at node(s) {np.flatnonzero(norm <= 0)[:10].tolist()}")
-    n /= norm[:, None]
-    out = []
-    for k, kind in enumerate(mesh.node_kinds):
-        out.append(X[k])
-        if kind == "full":
-            out += [Xx[k], Xy[k], n[k]]
-        elif kind == "director":
-            out.append(n[k])
-    return np.concatenate(out)
-
-
-# ----------------------------------------------------------- surface maps
-def cylindrical_panel(radius: float, axis_z: float | None = None):
-    """Map (x, y) -> cylinder of ``radius`` about an axis parallel to y through (0, 0, axis_z)
-    (default -radius: the panel touches the plane z = 0 along x = 0); x is the arc length
-    from the top, (0, y, axis_z + radius); the normal points away from the axis."""
-    centre = -radius if axis_z is None else axis_z
-
-    def surface(xy):
-        x, y = xy[:, 0], xy[:, 1]
-        a = x / radius
-        X = np.c_[radius * np.sin(a), y, centre + radius * np.cos(a)]
-        Xx = np.c_[np.cos(a), 0 * a, -np.sin(a)]
-        Xy = np.c_[0 * a, 1 + 0 * a, 0 * a]
-        return X, Xx, Xy
-    return surface
-
-
-def twisted_plate(twist_per_length: float):
-    """Map (x, y) -> plate twisted about the x axis by ``twist_per_length`` [rad/m]."""
-    def surface(xy):
-        x, y = xy[:, 0], xy[:, 1]
-        a = twist_per_length * x
-        X = np.c_[x, y * np.cos(a), y * np.sin(a)]
-        Xx = np.c_[1 + 0 * x, -y * twist_per_length * np.sin(a), y * twist_per_length * np.cos(a)]
-        Xy = np.c_[0 * x, np.cos(a), np.sin(a)]
-        return X, Xx, Xy
-    return surface
-
-
-def spherical_cap(radius: float, centre_xy=(0.0, 0.0)):
-    """Map (x, y) -> sphere of ``radius`` above the plane, apex at ``centre_xy`` (z = 0)."""
-    cx, cy = centre_xy
-
-    def surface(xy):
-        x, y = xy[:, 0] - cx, xy[:, 1] - cy
-        h = np.sqrt(radius**2 - x**2 - y**2)
-        X = np.c_[xy[:, 0], xy[:, 1], h - radius]
-        Xx = np.c_[np.ones_like(x), 0 * x, -x / h]
-        Xy = np.c_[0 * x, np.ones_like(x), -y / h]
-        return X, Xx, Xy
-    return surface
-
-
-# ------------------------------------------------------- structured meshes
 def coincident_pairs(points, tol: float = 1e-9) -> np.ndarray:
     """(T, 2) pairs (i < j) of points (N, 3) at the same place, within ``tol`` x the mesh size."""
     from scipy.spatial import cKDTree
@@ -416,150 +345,3 @@ def coincident_pairs(points, tol: float = 1e-9) -> np.ndarray:
     size = max(np.ptp(P, axis=0).max(), 1e-300)
     pairs = cKDTree(P).query_pairs(tol * size, output_type="ndarray")
     return np.sort(pairs, axis=1) if len(pairs) else np.zeros((0, 2), np.int64)
-
-
-def tube(element, radius: float, length: float, thickness: float, n_around: int, n_along: int,
-         pattern: str = "symmetric") -> "Mesh":
-    """Closed circular tube, axis y in [0, length] through the origin, wall mid-surface radius
-    ``radius`` [m]: the (arc length, y) rectangle in ``n_around`` x ``n_along`` macro-elements
-    wrapped round by :func:`cylindrical_panel` (analytic curved reference; arc length 0 at the
-    top, (0, y, radius)); the seam nodes at arc length 0 and 2 pi radius are tied (``mesh.ties``)."""
-    _check_lengths(radius=radius, length=length, thickness=thickness)
-    pts, cells = rectangle_triangulation(2 * np.pi * radius, length, n_around, n_along, pattern)
-    mesh = Mesh.from_arrays(pts, cells, element, thickness, reference=cylindrical_panel(radius, axis_z=0.0))
-    mesh.ties = coincident_pairs(mesh.positions(mesh.q0))
-    return mesh
-
-
-def rectangle_triangulation(length: float, width: float, nx: int, ny: int,
-                            pattern: str = "symmetric") -> tuple[np.ndarray, np.ndarray]:
-    """Triangulate [0, length] x [0, width] (z = 0) with nx x ny macro-elements.
-
-    pattern ``"asymmetric"``: each macro square cut by its diagonal from the lower
-    left to the upper right corner into 2 triangles (Fig. 11);
-    ``"symmetric"``: 8 triangles around the macro centre, nodes at the 4 corners,
-    4 edge midpoints and the centre (Fig. 16): 8 nx ny triangles.
-    Returns points (N, 3) and counter-clockwise triangles (E, 3).
-    """
-    if pattern not in ("symmetric", "asymmetric"):
-        raise ValueError(f"pattern must be 'symmetric' or 'asymmetric', got {pattern!r}")
-    for name, n in (("nx", nx), ("ny", ny)):
-        if int(n) != n or n < 1:
-            raise ValueError(f"{name} must be a positive integer, got {n!r}")
-    _check_lengths(length=length, width=width)
-    sub = 2 if pattern == "symmetric" else 1
-    gx, gy = sub * nx + 1, sub * ny + 1
-    X, Y = np.meshgrid(np.linspace(0, length, gx), np.linspace(0, width, gy), indexing="ij")
-    points = np.c_[X.ravel(), Y.ravel(), np.zeros(X.size)]
-    idx = np.arange(gx * gy).reshape(gx, gy)
-    tris = []
-    for i in range(nx):
-        for j in range(ny):
-            if pattern == "asymmetric":
-                a, b, c, d = idx[i, j], idx[i + 1, j], idx[i + 1, j + 1], idx[i, j + 1]
-                tris += [(a, b, c), (a, c, d)]
-            else:
-                I, J = 2 * i, 2 * j
-                ring = [idx[I, J], idx[I + 1, J], idx[I + 2, J], idx[I + 2, J + 1],
-                        idx[I + 2, J + 2], idx[I + 1, J + 2], idx[I, J + 2], idx[I, J + 1]]
-                ctr = idx[I + 1, J + 1]
-                tris += [(ctr, ring[k], ring[(k + 1) % 8]) for k in range(8)]
-    return points, np.array(tris, dtype=np.int64)
-
-
-def patch_triangulation(length: float, width: float) -> tuple[np.ndarray, np.ndarray]:
-    """Irregular, distorted 10-triangle mesh of [0, length] x [0, width] for the patch test (Sec. 9.2).
-
-    The paper's node table (Table 3) was lost; this mesh has 9 nodes: the 4
-    corners, 2 off-centre nodes on the lower and upper sides and 3 interior
-    nodes, so no two triangles are congruent. Returns points (9, 3), triangles (10, 3).
-    """
-    _check_lengths(length=length, width=width)
-    unit = np.array([(0, 0), (1, 0), (1, 1), (0, 1), (0.45, 0), (0.6, 1),
-                     (0.25, 0.4), (0.7, 0.35), (0.5, 0.7)], float)
-    tris = np.array([[5, 8, 2], [8, 5, 3], [6, 3, 0], [6, 8, 3], [4, 6, 0],
-                     [7, 4, 1], [2, 7, 1], [8, 7, 2], [6, 7, 8], [7, 6, 4]])
-    return np.c_[unit * [length, width], np.zeros(len(unit))], tris
-
-
-def patch_mesh(element, length: float, width: float, thickness: float) -> "Mesh":
-    """The patch-test mesh of [0, length] x [0, width]: :func:`patch_triangulation` for
-    triangles; for the rectangle (parallelograms only) an uneven 3 x 3 grid."""
-    etype = element_type(element)
-    if etype.cell == "quad":
-        pts, cells = tensor_quad_grid([0, 0.3 * length, 0.65 * length, length], [0, 0.4 * width, 0.7 * width, width])
-    else:
-        pts, cells = patch_triangulation(length, width)
-    return Mesh.from_arrays(pts, cells, etype, thickness)
-
-
-def tensor_quad_grid(xs, ys) -> tuple[np.ndarray, np.ndarray]:
-    """Quads of the tensor grid xs x ys (strictly increasing coordinate arrays)."""
-    xs, ys = np.asarray(xs, float), np.asarray(ys, float)
-    if np.any(np.diff(xs) <= 0) or np.any(np.diff(ys) <= 0):
-        raise ValueError("grid coordinates must be strictly increasing")
-    X, Y = np.meshgrid(xs, ys, indexing="ij")
-    points = np.c_[X.ravel(), Y.ravel(), np.zeros(X.size)]
-    idx = np.arange(X.size).reshape(len(xs), len(ys))
-    quads = [(idx[i, j], idx[i + 1, j], idx[i + 1, j + 1], idx[i, j + 1])
-             for i in range(len(xs) - 1) for j in range(len(ys) - 1)]
-    return points, np.array(quads, dtype=np.int64)
-
-
-def quad_grid(length: float, width: float, nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
-    """Rectangular grid of nx x ny counter-clockwise quads on [0, length] x [0, width]."""
-    _check_lengths(length=length, width=width)
-    return tensor_quad_grid(np.linspace(0, length, nx + 1), np.linspace(0, width, ny + 1))
-
-
-def _check_lengths(**values):
-    for k, v in values.items():
-        if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"{k} must be positive, got {v!r}")
-
-
-def plate(element, length: float, width: float, thickness: float, nm: int = 1,
-          pattern: str = "symmetric", ny: int | None = None, reference: Callable | None = None,
-          origin=(0.0, 0.0, 0.0)) -> Mesh:
-    """The paper's rectangular plate [0, length] x [0, width], mid-surface z = 0, moved by
-    ``origin`` (3,) [m] (its corner (0, 0, 0) goes there; e.g. a blade root at the hub radius;
-    a ``reference`` map then receives the moved straight coordinates).
-
-    Triangles use ``nm`` x ``ny`` (default nm) macro-elements of ``pattern``;
-    the rectangle element uses an nm x ny quad grid (``pattern`` is ignored).
-    """
-    etype = element_type(element)
-    ny = nm if ny is None else ny
-    if etype.cell == "quad":
-        pts, cells = quad_grid(length, width, nm, ny)
-    else:
-        pts, cells = rectangle_triangulation(length, width, nm, ny, pattern)
-    o = np.asarray(origin, float)
-    if o.shape != (3,) or not np.all(np.isfinite(o)):
-        raise ValueError(f"origin must be a finite point of shape (3,), got {o.tolist()}")
-    pts = np.c_[pts, np.zeros(len(pts))] if pts.shape[1] == 2 else pts
-    return Mesh.from_arrays(pts + o, cells, etype, thickness, reference=reference)
-
-
-def transform_coordinates(mesh: Mesh, q: np.ndarray, mapping: Callable, jacobian: Callable) -> np.ndarray:
-    """Push the nodal coordinates ``q`` (n,) through a 3D map phi: X -> phi(X).
-
-    ``mapping(X)`` and ``jacobian(X)`` take node positions (N, 3) and return
-    (N, 3) and (N, 3, 3). Positions become phi(r), gradient vectors g (r_x, r_y,
-    r_z or the director slope) become dphi(r) g. Exact for affine maps
-    (rigid motions, homogeneous deformations), which the patch and rigid-body
-    tests use; a useful smooth large deformation otherwise.
-    """
-    q = np.asarray(q, float)
-    if q.shape != (mesh.n_coordinates,):
-        raise ValueError(f"q must have shape ({mesh.n_coordinates},), got {q.shape}")
-    vec = q.reshape(-1, 3).copy()
-    pos_slots = mesh.offsets[:-1]
-    X = vec[pos_slots]
-    phi, dphi = np.asarray(mapping(X), float), np.asarray(jacobian(X), float)
-    owner = np.repeat(np.arange(mesh.n_nodes), np.diff(mesh.offsets))
-    is_pos = np.zeros(len(vec), bool)
-    is_pos[pos_slots] = True
-    out = np.einsum("sij,sj->si", dphi[owner], vec)
-    out[is_pos] = phi
-    return out.ravel()

@@ -1,28 +1,20 @@
-"""Mesh files in, ParaView files out (through meshio).
+"""Mesh files in (through meshio); ParaView files out are in :mod:`exudyn_ancf_tri.results.vtu`.
 
 * :func:`read_mesh`: triangles (or quads for the rectangle) from any file meshio reads
   (gmsh .msh, VTK/VTU, OBJ, ...): unused points dropped, non-manifold edges and mixed
   orientation rejected, a uniformly clockwise planar mesh turned round. A curved surface
   that is a graph over its best-fit plane gets nodal gradients from local surface fits
   (:func:`curved_mesh`).
-* :func:`write_vtu`: one configuration as VTU: corner-node positions, displacement, and the
-  shell results of :mod:`~exudyn_ancf_tri.results.through_thickness` (strain and 2nd Piola-Kirchhoff stress
-  at the top, mid and bottom surfaces, von Mises, resultants N, M, Q) as point data (averaged at
-  the nodes) and cell data (element centroids).
-* :class:`ModelSeries`: one PVD for several bodies (a VTU part per body per frame).
-* :class:`VTUSeries`: numbered VTU frames plus a PVD index that is rewritten (atomically)
-  after every frame, so a stopped run leaves a readable series.
 """
 from __future__ import annotations
 
 from pathlib import Path
-from xml.sax.saxutils import escape
 
 import numpy as np
 
 from exudyn_ancf_tri.core.elements import element as element_type
-from exudyn_ancf_tri.meshes.mesh import Mesh, _check_cells, coincident_pairs, map_reference
-from exudyn_ancf_tri.results.files import atomic_path, write_text
+from exudyn_ancf_tri.meshes.mesh import Mesh, check_cells, coincident_pairs
+from exudyn_ancf_tri.meshes.reference_surfaces import map_reference
 
 
 def read_mesh(path, element, thickness, *, reference=None, uv=None, faceted: bool = False) -> Mesh:
@@ -67,7 +59,7 @@ def read_mesh(path, element, thickness, *, reference=None, uv=None, faceted: boo
         raise ValueError(f"{path}: point(s) {used[bad[:10]].tolist()} (file numbering) have non-finite "
                          f"coordinates, e.g. {all_points[used[bad[0]]].tolist()}")
     try:
-        _check_cells(cells, nc, len(points), etype.name)              # duplicates, repeated nodes
+        check_cells(cells, nc, len(points), etype.name)              # duplicates, repeated nodes
     except ValueError as exc:
         raise ValueError(f"{path}: {exc} (file cells in the order {[c.type for c in found]})") from None
     _check_manifold(cells, path)
@@ -265,150 +257,3 @@ def _check_manifold(cells: np.ndarray, path) -> None:
         edge = uniq[counts > 2][0]
         owners = np.flatnonzero(np.isin(cells, edge).sum(axis=1) == 2)
         raise ValueError(f"{path}: non-manifold edge {edge.tolist()} is shared by cells {owners.tolist()}")
-
-
-def nodal_fields(kernels, q) -> dict:
-    """Shell results at the corner nodes (N_corner, k), averaged over the elements meeting
-    there (ANCF elements agree already; TNL/SNQ are averaged; the two copies of a tied seam
-    node get the average over both sides): every field of
-    :func:`~exudyn_ancf_tri.results.through_thickness.shell_fields`, i.e. ``green_lagrange_strain`` and
-    ``pk2_stress`` (k = 6, VOIGT order) at the mid-surface and with suffix ``_top`` (chi = +1)
-    / ``_bottom`` (chi = -1), ``von_mises_top/_mid/_bottom`` (k = 1) [Pa], ``membrane_force``
-    [N/m], ``bending_moment`` [N m/m], ``transverse_shear_force`` [N/m]. Components in the
-    local shell frame of the reference: x, y, z for a flat xy plate."""
-    from exudyn_ancf_tri.results.through_thickness import shell_fields
-    mesh = kernels.mesh
-    nc = mesh.element.n_corners()
-    fields = {k: v[:, :nc] for k, v in shell_fields(kernels, q, "nodes").items()}   # (E, corners, k)
-    # one group per material point: a node with all its tied copies (seams, also several)
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-    n = mesh.n_corner_nodes
-    ties = mesh.ties[np.all(mesh.ties < n, axis=1)]
-    _, group = connected_components(coo_matrix((np.ones(len(ties)), (ties[:, 0], ties[:, 1])), shape=(n, n)),
-                                    directed=False)
-    nodes = group[mesh.connectivity[:, :nc].ravel()]
-    count = np.bincount(nodes, minlength=mesh.n_corner_nodes)[:, None]
-    out = {}
-    for name, T in fields.items():
-        acc = np.zeros((mesh.n_corner_nodes, T.shape[-1]))
-        np.add.at(acc, nodes, T.reshape(-1, T.shape[-1]))
-        out[name] = (acc / np.maximum(count, 1))[group]
-    return out
-
-
-def write_vtu(path, mesh: Mesh, q, kernels=None) -> Path:
-    """Write configuration ``q`` (n,) of ``mesh`` as a VTU file (atomically).
-
-    Points: current corner-node positions; point data: ``displacement`` and, with
-    ``kernels``, the shell results of :func:`nodal_fields` (strain and stress
-    [xx, yy, zz, yz, xz, xy] at the mid-surface and ``_top`` / ``_bottom`` surfaces, von Mises,
-    ``membrane_force`` [N_xx, N_yy, N_xy], ``bending_moment`` [M_xx, M_yy, M_xy],
-    ``transverse_shear_force`` [Q_x, Q_y]); cell data: the same fields at each element's
-    centroid (unaveraged). Frame and sign conventions: :mod:`exudyn_ancf_tri.results.through_thickness`.
-    """
-    import meshio
-    nc = mesh.n_corner_nodes
-    x = mesh.positions(q)[:nc]
-    x0 = mesh.positions(mesh.q0)[:nc]
-    cell_type = "triangle" if mesh.element.cell == "triangle" else "quad"
-    data, cell_data = {"displacement": x - x0}, {}
-    if kernels is not None:
-        from exudyn_ancf_tri.results.through_thickness import shell_fields
-        data.update(nodal_fields(kernels, q))
-        cell_data = {k: [v[:, 0]] for k, v in shell_fields(kernels, q, "centroid").items()}
-    out = meshio.Mesh(x, [(cell_type, mesh.connectivity[:, :mesh.element.n_corners()])], point_data=data,
-                      cell_data=cell_data)
-    with atomic_path(path) as tmp:
-        meshio.write(tmp, out, file_format="vtu")
-    return Path(path)
-
-
-class VTUSeries:
-    """Frames ``folder/name_0000.vtu`` ... and the index ``folder/name.pvd`` for ParaView."""
-
-    def __init__(self, folder, name: str = "plate"):
-        self.folder = Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.name = name
-        self.frames: list[tuple[float, str]] = []
-
-    @property
-    def pvd(self) -> Path:
-        return self.folder / f"{self.name}.pvd"
-
-    def write(self, t: float, mesh: Mesh, q, kernels=None) -> Path:
-        file = f"{self.name}_{len(self.frames):04d}.vtu"
-        write_vtu(self.folder / file, mesh, q, kernels)
-        self.frames.append((float(t), file))
-        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{escape(f)}"/>'
-                         for t, f in self.frames)
-        write_text(self.pvd, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
-                   f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
-        return self.folder / file
-
-
-def write_shape_vtu(path, points, triangles=None, lines=None, point_data=None) -> Path:
-    """A triangle and/or line surface (a rigid body's shape or frame) as VTU, atomically.
-    points (N, 3) [m], triangles (T, 3) and lines (S, 2) point indices, point_data name -> (N, k)."""
-    import meshio
-    cells = [(kind, np.asarray(c, np.int64)) for kind, c in (("triangle", triangles), ("line", lines))
-             if c is not None and len(c)]
-    out = meshio.Mesh(np.asarray(points, float), cells, point_data=point_data or {})
-    with atomic_path(path) as tmp:
-        meshio.write(tmp, out, file_format="vtu")
-    return Path(path)
-
-
-class ModelSeries:
-    """One ParaView time series for a whole model: every frame holds one VTU per part (each
-    plate body, each rigid body), all listed in one ``folder/name.pvd`` (``part`` = the part's
-    number, ``name`` its label; ParaView shows them as one multiblock), rewritten atomically
-    after every frame. Files: ``folder/name_<part label>_0000.vtu`` ..."""
-
-    def __init__(self, folder, name: str = "model"):
-        self.folder = Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.name = name
-        self.times: list[float] = []
-        self.rows: list[tuple[float, int, str, str]] = []      # (t, part, label, file)
-
-    @property
-    def pvd(self) -> Path:
-        return self.folder / f"{self.name}.pvd"
-
-    def write(self, t: float, parts) -> list[Path]:
-        """Write one frame at time ``t`` [s]: ``parts`` is a list of (label, writer), writer(path)
-        writing that part's VTU to ``path``. Returns the files."""
-        frame = len(self.times)
-        files = []
-        for k, (label, writer) in enumerate(parts):
-            file = f"{self.name}_{label}_{frame:04d}.vtu"
-            writer(self.folder / file)
-            self.rows.append((float(t), k, label, file))
-            files.append(self.folder / file)
-        self.times.append(float(t))
-        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="{k}" name="{escape(lab)}" file="{escape(f)}"/>'
-                         for t, k, lab, f in self.rows)
-        write_text(self.pvd, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
-                   f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
-        return files
-
-
-def render_png(path, mesh: Mesh, q, kernels=None, field: str = "pk2_stress", component: int = 0,
-               title: str = "", *, scale: float = 1.0, z_scale="auto", others=()) -> Path:
-    """A matplotlib picture of configuration ``q`` for docs: the corner-node triangulation in
-    3D, coloured by a nodal field (``field`` from :func:`nodal_fields`, e.g. ``pk2_stress_top``,
-    ``von_mises_top``, ``bending_moment``; ``component`` of a multi-component one, Voigt 0..5 =
-    xx, yy, zz, yz, xz, xy; without ``kernels``: the displacement magnitude).
-
-    scale: displacement scale factor (said in the title); z_scale: "auto" (the box's z axis
-    drawn stretched by a round factor when the plate is much flatter than wide, said on the
-    axis; tick labels stay true) or a factor; others: more parts (several bodies), e.g.
-    :func:`~exudyn_ancf_tri.results.pictures.mesh_part` of other meshes or
-    :func:`~exudyn_ancf_tri.multibody.bridge.model_parts` of a model. See :mod:`exudyn_ancf_tri.results.pictures`."""
-    from exudyn_ancf_tri.results.pictures import mesh_part
-    from exudyn_ancf_tri.results.pictures import render_png as render
-    parts = [mesh_part(mesh, q, kernels, field, component)] + list(others)
-    return render(path, parts, title=title or f"{mesh.element.name}, {mesh.n_elements} elements",
-                  scale=scale, z_scale=z_scale)

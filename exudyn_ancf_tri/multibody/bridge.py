@@ -445,7 +445,7 @@ class PlateBody:
         each frame's range, written beside the plate) and replaces the plain ``triangleMesh``."""
         import matplotlib
         import exudyn.graphics as graphics
-        from exudyn_ancf_tri.meshes.reading import nodal_fields
+        from exudyn_ancf_tri.results.vtu import nodal_fields
         values = nodal_fields(self.kernels, self.mesh.q0)
         if field not in values:
             raise ValueError(f"field must be one of {sorted(values)}, got {field!r}")
@@ -481,7 +481,7 @@ class PlateBody:
         """Write the deformed mesh with strain and stress fields as a VTU series for ParaView
         (``folder/name.pvd``), at the sensor output steps at least ``period`` [s] apart
         (0: every output step). Returns the sensor (its value: frames written so far)."""
-        from exudyn_ancf_tri.meshes.reading import VTUSeries
+        from exudyn_ancf_tri.results.vtu import VTUSeries
         series = VTUSeries(folder, name)
 
         def frame(mbs, t, sensorNumbers, factors, configuration):
@@ -769,7 +769,7 @@ def add_vtu_output(mbs, folder, name: str = "model", period: float = 0.0, bodies
     (default: all; ``[]`` for none); frame_size: length of a frame's axes [m] (default a tenth of
     the largest plate). Call before ``mbs.Assemble()``. Returns the sensor (value: frames written).
     (One body alone: :meth:`PlateBody.add_vtu_output`.)"""
-    from exudyn_ancf_tri.meshes.reading import ModelSeries, write_shape_vtu, write_vtu
+    from exudyn_ancf_tri.results.vtu import ModelSeries, write_shape_vtu, write_vtu
     bodies = plate_bodies(mbs) if bodies is None else list(bodies)
     rigid = rigid_bodies(mbs) if rigid is None else [int(r) for r in rigid]
     if frame_size is None:

@@ -71,7 +71,7 @@ class Modes:
             for k, f in enumerate(self.frequencies):
                 data = {"displacement": self.displacements[b][k]}
                 if kernels:
-                    from exudyn_ancf_tri.meshes.reading import nodal_fields
+                    from exudyn_ancf_tri.results.vtu import nodal_fields
                     scale = 0.01 * size / max(np.abs(self.shapes[b][k]).max(), 1e-300)
                     data.update(nodal_fields(body.kernels, mesh.q0 + scale * self.shapes[b][k]))
                 m = meshio.Mesh(x0, cells, point_data=data, cell_data={"frequency_hz": [np.full(mesh.n_elements, f)]})
@@ -87,7 +87,7 @@ class Modes:
         """A ParaView series of ``mode`` oscillating once, ``folder/{name}{mode:02d}.pvd`` (one
         part per plate body): positions ref + amplitude sin(2 pi k / frames) shape, at times
         k / (frames f) [s]. amplitude [m]: default a tenth of the largest plate size."""
-        from exudyn_ancf_tri.meshes.reading import ModelSeries, write_vtu
+        from exudyn_ancf_tri.results.vtu import ModelSeries, write_vtu
         if not 0 <= int(mode) < len(self.frequencies):
             raise ValueError(f"mode must lie in 0..{len(self.frequencies) - 1}, got {mode!r}")
         if amplitude is None:

@@ -45,7 +45,7 @@ def mesh_part(mesh, q, kernels=None, field: str = "pk2_stress", component: int =
     cells = mesh.connectivity[:, :mesh.element.n_corners()]
     tris = cells if cells.shape[1] == 3 else np.r_[cells[:, [0, 1, 2]], cells[:, [0, 2, 3]]]
     if kernels is not None:
-        from exudyn_ancf_tri.meshes.reading import nodal_fields
+        from exudyn_ancf_tri.results.vtu import nodal_fields
         values = nodal_fields(kernels, q)
         if field not in values:
             raise ValueError(f"field must be one of {sorted(values)}, got {field!r}")
@@ -162,7 +162,7 @@ def _title(title, scale, parts):
     return t + (f"\n(displacements drawn {scale:g}x)" if scale != 1 else "")
 
 
-def render_png(path, parts, *, title: str = "", scale: float = 1.0, z_scale="auto",
+def render_parts(path, parts, *, title: str = "", scale: float = 1.0, z_scale="auto",
                size=(7.5, 5.5), dpi: int = 110, view=(25, -60)) -> Path:
     """A still picture of ``parts`` (a part dict or a list of them; see the module doc).
 
@@ -217,3 +217,20 @@ def animate(path, frames, times=None, *, title: str = "", scale: float = 1.0, z_
                 writer.grab_frame()
     plt.close(fig)
     return path
+
+
+def render_png(path, mesh, q, kernels=None, field: str = "pk2_stress", component: int = 0,
+               title: str = "", *, scale: float = 1.0, z_scale="auto", others=()) -> Path:
+    """A matplotlib picture of configuration ``q`` for docs: the corner-node triangulation in
+    3D, coloured by a nodal field (``field`` from :func:`nodal_fields`, e.g. ``pk2_stress_top``,
+    ``von_mises_top``, ``bending_moment``; ``component`` of a multi-component one, Voigt 0..5 =
+    xx, yy, zz, yz, xz, xy; without ``kernels``: the displacement magnitude).
+
+    scale: displacement scale factor (said in the title); z_scale: "auto" (the box's z axis
+    drawn stretched by a round factor when the plate is much flatter than wide, said on the
+    axis; tick labels stay true) or a factor; others: more parts (several bodies), e.g.
+    :func:`~exudyn_ancf_tri.results.pictures.mesh_part` of other meshes or
+    :func:`~exudyn_ancf_tri.multibody.bridge.model_parts` of a model. See :mod:`exudyn_ancf_tri.results.pictures`."""
+    parts = [mesh_part(mesh, q, kernels, field, component)] + list(others)
+    return render_parts(path, parts, title=title or f"{mesh.element.name}, {mesh.n_elements} elements",
+                  scale=scale, z_scale=z_scale)
