@@ -24,18 +24,19 @@ Sign conventions: ``elastic_force`` is Q_s = -dU/dq (Eq. 45); the tangent
 from __future__ import annotations
 
 import os
-from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 
 from exudyn_ancf_tri.core.materials.svk import TRANSVERSE_SHEAR, SaintVenantKirchhoff, VoigtPart
-from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress, voigt_strain, to_voigt
-from exudyn_ancf_tri.meshes.mesh import Mesh
-from exudyn_ancf_tri.kernels.kinematics import (VOIGT_HALF, VOIGT_I, VOIGT_J, ElementInversionError,
-                                                MaterialPoints, det3, green_lagrange, reference_metric,
-                                                shape_gradients)
+from exudyn_ancf_tri.core.materials.voigt import to_voigt
 from exudyn_ancf_tri.core.quadrature import Rule
+from exudyn_ancf_tri.meshes.mesh import Mesh
+from exudyn_ancf_tri.kernels.kinematics import (VOIGT_HALF, VOIGT_I, VOIGT_J, ElementInversionError, det3,
+                                                reference_metric, shape_gradients)
+from exudyn_ancf_tri.kernels.inertia import InertiaMixin
+from exudyn_ancf_tri.kernels.point_output import PointOutputMixin
+from exudyn_ancf_tri.kernels.viscous import KelvinVoigtMixin
 
 
 #: force / tangent implementations: "auto" (compiled where numba and the law allow, else numpy),
@@ -43,7 +44,7 @@ from exudyn_ancf_tri.core.quadrature import Rule
 BACKENDS = ("auto", "numpy", "compiled")
 
 
-class MeshKernels:
+class MeshKernels(InertiaMixin, KelvinVoigtMixin, PointOutputMixin):
     """Mass, body force, elastic force, strain energy, tangent and strain of a mesh.
 
     mesh:     :class:`~exudyn_ancf_tri.meshes.mesh.Mesh`
@@ -81,7 +82,7 @@ class MeshKernels:
 
     def __new__(cls, mesh=None, *args, **kwargs):
         """A mesh of an assumed-strain variant (``mesh.element.assumed_strain``, e.g. "FNMC-AS")
-        gets :class:`~exudyn_ancf_tri.kernels.assumed_strain.AssumedStrainKernels` with that remedy."""
+        gets :class:`~exudyn_ancf_tri.kernels.assumed.AssumedStrainKernels` with that remedy."""
         if cls is MeshKernels and getattr(getattr(mesh, "element", None), "assumed_strain", None):
             cls = MeshKernels._variant_kernels
         return super().__new__(cls)
@@ -162,51 +163,6 @@ class MeshKernels:
     def _expand(self, Ms: np.ndarray) -> np.ndarray:
         """Scalar element matrices (E, A, A) -> (E, 3A, 3A) = kron(Ms, I3)."""
         return np.einsum("eab,ik->eaibk", Ms, np.eye(3)).reshape(self.nE, 3 * self.nA, 3 * self.nA)
-
-    # ------------------------------------------------------------ constant
-    def mass_matrix(self) -> sp.csr_matrix:
-        """M = sum_e T^T (int rho S^T S |J0| dV) T (Eq. 43), csr (n, n) [kg]."""
-        Ms = np.einsum("eq,eqa,eqb->eab", self.material.density * self.dV, self.N, self.N)
-        Ms = 0.5 * (Ms + Ms.transpose(0, 2, 1))      # exactly symmetric, not just to round-off
-        M = self._assemble(self._expand(Ms))
-        M.eliminate_zeros()                           # the x-y-z couplings are structurally zero
-        return M
-
-    def body_force(self, acceleration) -> np.ndarray:
-        """Q_e = sum_e T^T int S^T rho g |J0| dV (Eq. 44) for a uniform field g (3,) [m/s^2]."""
-        g = np.asarray(acceleration, float)
-        if g.shape != (3,):
-            raise ValueError(f"acceleration must have shape (3,), got {g.shape}")
-        Na = np.einsum("eq,eqa->ea", self.material.density * self.dV, self.N)   # (E, A)
-        return self._scatter(Na[:, :, None] * g)
-
-    def mass_properties(self) -> dict:
-        """Mass [kg], centre of mass (3,) [m] and inertia tensor about it (3, 3) [kg m^2]
-        of the reference configuration, all from the mass matrix."""
-        M = self.mass_matrix()
-        X = self.mesh.q0.reshape(-1, 3)                     # (slots, 3)
-        Ms = M[0::3, 0::3]                                  # scalar mass matrix (M = Ms x I3)
-        trans = np.zeros(len(X))
-        trans[self.mesh.offsets[:-1]] = 1.0                 # unit translation: positions only
-        m = trans @ Ms @ trans
-        first = trans @ Ms @ X                              # int rho r dV
-        second = X.T @ Ms @ X                               # int rho r r^T dV
-        com = first / m
-        S = second - m * np.outer(com, com)
-        return {"mass": float(m), "centre_of_mass": com,
-                "inertia": np.trace(S) * np.eye(3) - S}
-
-    def momentum(self, q, v) -> tuple[np.ndarray, np.ndarray]:
-        """Linear momentum p = int rho v dV (3,) [kg m/s] and angular momentum about the
-        origin L = int rho r x v dV (3,) [kg m^2/s] of the state (q (n,), v (n,)), exact
-        for the interpolated fields (from the scalar mass matrix: M = Ms x I3)."""
-        Ms = self.mass_matrix()[0::3, 0::3]
-        R = np.asarray(q, float).reshape(-1, 3)                # (slots, 3) nodal vectors
-        V = np.asarray(v, float).reshape(-1, 3)
-        MV = Ms @ V                                            # (slots, 3)
-        trans = np.zeros(len(R))
-        trans[self.mesh.offsets[:-1]] = 1.0                    # unit translation: positions only
-        return trans @ MV, np.cross(R, MV).sum(axis=0)
 
     # ------------------------------------------------------------ state
     def deformation_gradient(self, q=None, check: bool = True, *, u=None) -> np.ndarray:
@@ -360,146 +316,3 @@ class MeshKernels:
         np.multiply(FI, self._GJ[:, :, None], out=B)
         B += FJ * self._GI[:, :, None]                                      # (E, A, 3, Q, 6)
         return B.reshape(nE, 3 * nA, nQ * 6)
-
-    # ------------------------------------------------ viscous stress (Kelvin-Voigt)
-    @cached_property
-    def reference_tangent(self) -> np.ndarray:
-        """C0 (6, 6): the law's Voigt tangent dS/dE at the reference (zero strain), the
-        modulus of the Kelvin-Voigt viscous stress S_v = eta C0 : Edot."""
-        C = np.asarray(self._law.tangent_voigt(np.zeros((3, 3))), float)
-        return C.reshape(6, 6)
-
-    def _velocity_gradient(self, v) -> np.ndarray:
-        """Fdot = sum_a v_a G_a^T (E, Q, 3, 3) from coordinate velocities v (n,) [1/s]."""
-        x_t = self._element_vectors(v)                                      # (E, A, 3)
-        return np.matmul(x_t.transpose(0, 2, 1)[:, None], self.G)
-
-    def viscous_stress(self, F, Fdot, eta: float) -> np.ndarray:
-        """Kelvin-Voigt stress S_v = eta C0 : Edot (E, Q, 3, 3) [Pa], Edot = sym(F^T Fdot):
-        zero for any rigid velocity field (Fdot = W F, W skew) at any state F."""
-        FtFd = F.swapaxes(-1, -2) @ Fdot
-        Edot = 0.5 * (FtFd + FtFd.swapaxes(-1, -2))
-        return from_voigt_stress(eta * (voigt_strain(Edot) @ self.reference_tangent.T))
-
-    def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
-        """Elastic plus Kelvin-Voigt viscous force -int B(q)^T (S(E) + eta C0 : Edot) dV, (n,) [N];
-        q or the displacement u = q - q0 (n,), coordinate velocities v (n,), eta [s] >= 0."""
-        F, E = self._state(q, u)
-        S = self._law.stress(E) + self.viscous_stress(F, self._velocity_gradient(v), eta)
-        Q = self._force_from_stress(F, S)
-        return (Q + self._shear.viscoelastic_force(q, u=u, v=v, eta=eta)) if self._shear else Q
-
-    def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float
-                                        ) -> tuple[np.ndarray, sp.csr_matrix, sp.csr_matrix]:
-        """(Q, K, D) of the elastic + Kelvin-Voigt force Q(q, v) of :meth:`viscoelastic_force`:
-        K = -dQ/dq (csr, not symmetric when v != 0) and D = -dQ/dv (symmetric csr), same
-        fixed pattern as :meth:`force_and_tangent`, one pass.
-
-        With B(F) = dE_v/dq and Bdot = B(Fdot) = d(Edot_v)/dq, S_v = eta C0 Edot_v:
-        D = eta int B^T C0 B dV (the material part of the tangent with the reference modulus),
-        K = K_elastic + int G (S_v) G^T dV (x I3, geometric part of S_v) + eta int B^T C0 Bdot dV.
-        """
-        F, strain = self._state(q, u)
-        Fdot = self._velocity_gradient(v)
-        nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
-        B = self._strain_operator(F)                                        # (E, 3A, 6Q)
-        Bdot = self._strain_operator(Fdot)
-        S = self._law.stress(strain) + self.viscous_stress(F, Fdot, eta)   # (E, Q, 3, 3) total
-        force = -(B @ (to_voigt(S) * self.dV[..., None]).reshape(nE, nQ * 6, 1)).reshape(nE, nA, 3)
-        C0 = self.reference_tangent
-        C0B = (B.reshape(-1, 6) @ C0).reshape(nE, 3 * nA, nQ, 6) * self.dV[:, None, :, None]
-        C0B = C0B.reshape(B.shape)                                          # (E, 3A, 6Q): B C0 dV
-        Kv = B @ C0B.transpose(0, 2, 1)                                     # int B C0 B^T dV
-        C = self._law.tangent_voigt(strain)
-        if C.ndim == 2 and np.array_equal(C, C0):                           # SVK-type law: K_mat = Kv
-            Kmat = Kv
-        else:
-            CB = np.einsum("emqv,eqvw->emqw", B.reshape(nE, 3 * nA, nQ, 6),
-                           np.broadcast_to(C, (nE, nQ, 6, 6))) * self.dV[:, None, :, None]
-            Kmat = B @ CB.reshape(B.shape).transpose(0, 2, 1)
-        SG = ((S * self.dV[..., None, None])[:, None] @ self._Gt[..., None])[..., 0]   # (E, A, Q, 3)
-        Kgeo = self._Gt.reshape(nE, nA, nQ * 3) @ SG.reshape(nE, nA, nQ * 3).transpose(0, 2, 1)
-        Kvel = eta * (C0B @ Bdot.transpose(0, 2, 1))                        # eta int B^T C0 Bdot dV
-        Q = self._scatter(force)
-        K = self._assemble(Kmat + Kvel + self._expand(Kgeo))
-        D = self._assemble(eta * Kv)
-        if self._shear:
-            Qs, Ks, Ds = self._shear.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
-            Q, K, D = Q + Qs, K + Ks, D + Ds
-        return Q, K, D
-
-    # ------------------------------------------------ strain and stress output
-    def material_points(self, elements, points) -> "MaterialPoints":
-        """Tabulate material points once: elements (P,) and parametric (volume)
-        coordinates points (P, nvars), e.g. (xi, eta, zeta, chi) for triangles."""
-        el = np.atleast_1d(np.asarray(elements, int))
-        pts = np.atleast_2d(np.asarray(points, float))
-        if pts.shape != (len(el), self.element.nvars()):
-            raise ValueError(f"points must have shape ({len(el)}, {self.element.nvars()}), got {pts.shape}")
-        if np.any((el < 0) | (el >= self.nE)):
-            raise ValueError(f"element index out of range 0..{self.nE - 1}: {el.tolist()}")
-        x0 = self._element_vectors(self.mesh.q0)
-        N, G = [], []
-        for e, p in zip(el, pts):           # setup only: one tabulation per point
-            Ne, Gx = shape_gradients(self.element, p[None], self.D[e:e + 1], self.T[e:e + 1])
-            N.append(Ne[0, 0])
-            G.append(reference_metric(x0[e:e + 1], Gx, self.director[e:e + 1])[2][0, 0])   # (A, 3)
-        return MaterialPoints(el, np.array(N), np.array(G))
-
-    def position_at(self, q, elements, points=None) -> np.ndarray:
-        """Positions r = S T p (P, 3) [m] of material points: ``(elements, points)`` or
-        a :class:`MaterialPoints` from :meth:`material_points`."""
-        mp = self._points(elements, points)
-        return np.einsum("pa,pai->pi", mp.N, self._element_vectors(q)[mp.elements])
-
-    def strain_at(self, q, elements, points=None) -> np.ndarray:
-        """Green-Lagrange strain (P, 3, 3) at material points (as in :meth:`position_at`), in the
-        local shell frame of the reference (global x, y, z for a plate in the xy plane)."""
-        mp = self._points(elements, points)
-        return green_lagrange(np.einsum("pai,paj->pij", self._element_vectors(q)[mp.elements], mp.G))
-
-    def stress_at(self, q, elements, points=None) -> np.ndarray:
-        """Second Piola-Kirchhoff stress (P, 3, 3) [Pa] at material points."""
-        return self.material.stress(self.strain_at(q, elements, points))
-
-    def _points(self, elements, points) -> "MaterialPoints":
-        return elements if isinstance(elements, MaterialPoints) else self.material_points(elements, points)
-
-    def nodal_strain(self, q, chi: float = 0.0) -> np.ndarray:
-        """Strain (E, n_nodes_per_element, 3, 3) at each element's nodes, layer ``chi``, in the
-        local shell frame of the reference (see :func:`shell_frame`).
-
-        ANCF elements give the same value at a shared node from every element;
-        conventional elements need not.
-        """
-        pts = self.element.node_points().copy()
-        pts[:, -1] = chi
-        _, Gx = shape_gradients(self.element, pts, self.D, self.T)        # all elements at once
-        G = reference_metric(self._element_vectors(self.mesh.q0), Gx, self.director)[2]
-        F = np.matmul(self._element_vectors(q).transpose(0, 2, 1)[:, None], G)
-        return green_lagrange(F)
-
-    def nodal_stress(self, q, chi: float = 0.0) -> np.ndarray:
-        """Second Piola-Kirchhoff stress (E, n_nodes_per_element, 3, 3) [Pa] at each element's nodes."""
-        return self.material.stress(self.nodal_strain(q, chi))
-
-    def locate(self, point, chi: float = 0.0) -> list[tuple[int, np.ndarray]]:
-        """Elements of the straight mesh containing ``point`` (x, y, z) [m] and its
-        parametric coordinates in each (all elements when it lies on a shared edge or node)."""
-        p = np.asarray(point, float)
-        verts = self.mesh.corner_vertices()
-        out = []
-        if self.element.cell == "triangle":
-            from exudyn_ancf_tri.core.geometry import volume_coordinates
-            vc = volume_coordinates(np.broadcast_to(p, (self.nE, 3)), verts, self.mesh.thickness)
-            inside = np.all(vc[:, :3] >= -1e-10, axis=1) & (np.abs(vc[:, 3]) < 1e-8)
-            for e in np.flatnonzero(inside):
-                out.append((int(e), np.r_[vc[e, :3], chi]))
-        else:
-            u = np.einsum("eij,ej->ei", self.D, p - verts[:, 0])
-            inside = np.all((u[:, :2] >= -1e-10) & (u[:, :2] <= 1 + 1e-10), axis=1) & (np.abs(u[:, 2]) < 1e-8)
-            for e in np.flatnonzero(inside):
-                out.append((int(e), np.r_[u[e, :2], chi]))
-        if not out:
-            raise ValueError(f"point {p.tolist()} lies in no element of the straight mesh")
-        return out

@@ -1,0 +1,83 @@
+"""Kelvin-Voigt damping in the kernels (part of :class:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels`).
+
+The viscous stress S_v = eta C0 : Edot with Edot = sym(F^T Fdot), Fdot = sum_a v_a G_a^T and C0 the
+law's tangent at the reference; zero for every rigid velocity field.
+"""
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+
+from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress, voigt_strain, to_voigt
+
+
+class KelvinVoigtMixin:
+    """Viscous stress, viscoelastic force and its two tangents; needs the MeshKernels tables."""
+
+    @cached_property
+    def reference_tangent(self) -> np.ndarray:
+        """C0 (6, 6): the law's Voigt tangent dS/dE at the reference (zero strain), the
+        modulus of the Kelvin-Voigt viscous stress S_v = eta C0 : Edot."""
+        C = np.asarray(self._law.tangent_voigt(np.zeros((3, 3))), float)
+        return C.reshape(6, 6)
+
+    def _velocity_gradient(self, v) -> np.ndarray:
+        """Fdot = sum_a v_a G_a^T (E, Q, 3, 3) from coordinate velocities v (n,) [1/s]."""
+        x_t = self._element_vectors(v)                                      # (E, A, 3)
+        return np.matmul(x_t.transpose(0, 2, 1)[:, None], self.G)
+
+    def viscous_stress(self, F, Fdot, eta: float) -> np.ndarray:
+        """Kelvin-Voigt stress S_v = eta C0 : Edot (E, Q, 3, 3) [Pa], Edot = sym(F^T Fdot):
+        zero for any rigid velocity field (Fdot = W F, W skew) at any state F."""
+        FtFd = F.swapaxes(-1, -2) @ Fdot
+        Edot = 0.5 * (FtFd + FtFd.swapaxes(-1, -2))
+        return from_voigt_stress(eta * (voigt_strain(Edot) @ self.reference_tangent.T))
+
+    def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
+        """Elastic plus Kelvin-Voigt viscous force -int B(q)^T (S(E) + eta C0 : Edot) dV, (n,) [N];
+        q or the displacement u = q - q0 (n,), coordinate velocities v (n,), eta [s] >= 0."""
+        F, E = self._state(q, u)
+        S = self._law.stress(E) + self.viscous_stress(F, self._velocity_gradient(v), eta)
+        Q = self._force_from_stress(F, S)
+        return (Q + self._shear.viscoelastic_force(q, u=u, v=v, eta=eta)) if self._shear else Q
+
+    def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float
+                                        ) -> tuple[np.ndarray, sp.csr_matrix, sp.csr_matrix]:
+        """(Q, K, D) of the elastic + Kelvin-Voigt force Q(q, v) of :meth:`viscoelastic_force`:
+        K = -dQ/dq (csr, not symmetric when v != 0) and D = -dQ/dv (symmetric csr), same
+        fixed pattern as :meth:`force_and_tangent`, one pass.
+
+        With B(F) = dE_v/dq and Bdot = B(Fdot) = d(Edot_v)/dq, S_v = eta C0 Edot_v:
+        D = eta int B^T C0 B dV (the material part of the tangent with the reference modulus),
+        K = K_elastic + int G (S_v) G^T dV (x I3, geometric part of S_v) + eta int B^T C0 Bdot dV.
+        """
+        F, strain = self._state(q, u)
+        Fdot = self._velocity_gradient(v)
+        nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]
+        B = self._strain_operator(F)                                        # (E, 3A, 6Q)
+        Bdot = self._strain_operator(Fdot)
+        S = self._law.stress(strain) + self.viscous_stress(F, Fdot, eta)   # (E, Q, 3, 3) total
+        force = -(B @ (to_voigt(S) * self.dV[..., None]).reshape(nE, nQ * 6, 1)).reshape(nE, nA, 3)
+        C0 = self.reference_tangent
+        C0B = (B.reshape(-1, 6) @ C0).reshape(nE, 3 * nA, nQ, 6) * self.dV[:, None, :, None]
+        C0B = C0B.reshape(B.shape)                                          # (E, 3A, 6Q): B C0 dV
+        Kv = B @ C0B.transpose(0, 2, 1)                                     # int B C0 B^T dV
+        C = self._law.tangent_voigt(strain)
+        if C.ndim == 2 and np.array_equal(C, C0):                           # SVK-type law: K_mat = Kv
+            Kmat = Kv
+        else:
+            CB = np.einsum("emqv,eqvw->emqw", B.reshape(nE, 3 * nA, nQ, 6),
+                           np.broadcast_to(C, (nE, nQ, 6, 6))) * self.dV[:, None, :, None]
+            Kmat = B @ CB.reshape(B.shape).transpose(0, 2, 1)
+        SG = ((S * self.dV[..., None, None])[:, None] @ self._Gt[..., None])[..., 0]   # (E, A, Q, 3)
+        Kgeo = self._Gt.reshape(nE, nA, nQ * 3) @ SG.reshape(nE, nA, nQ * 3).transpose(0, 2, 1)
+        Kvel = eta * (C0B @ Bdot.transpose(0, 2, 1))                        # eta int B^T C0 Bdot dV
+        Q = self._scatter(force)
+        K = self._assemble(Kmat + Kvel + self._expand(Kgeo))
+        D = self._assemble(eta * Kv)
+        if self._shear:
+            Qs, Ks, Ds = self._shear.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
+            Q, K, D = Q + Qs, K + Ks, D + Ds
+        return Q, K, D
