@@ -2,7 +2,7 @@
 
 FNMC N_m = 4 (128 triangles), 1 s at h = 1e-3 s, GeneralizedAlpha rho_inf 0.9, EigenSparse,
 compiled kernels, one position sensor (B). Each policy is a set of Exudyn Newton settings on top
-of ``exudyn_bridge.default_settings`` (modified Newton, Exudyn's residual test at 1e-8); error:
+of ``exudyn_ancf_tri.default_settings`` (modified Newton, Exudyn's residual test at 1e-8); error:
 max |z_B - z_B,tight| / range(z_B,tight) against a tight run (a jacobian every step, relative
 tolerance 1e-10). This is the evidence for the pendulum models' tolerance (models/common.py,
 NEWTON_TOLERANCE); benchmarks/thin_plate.py holds the stiff shells, where no looser test is safe.

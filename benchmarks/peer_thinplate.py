@@ -10,7 +10,7 @@ NodePointSlope12 nodes (9 coordinates per node), n x n elements, built with
 plate's fastest setting: the same z_B to 4 digits and about 4x faster, see
 benchmarks/RESULTS.md "time_to_accuracy"). Gravity: LoadMassProportional on a MarkerBodyMass
 of every element. GeneralizedAlpha (rho_inf = 0.9, modified Newton), h = 1e-3 s,
-EigenSparse, sensors every 1e-3 s: ``exudyn_ancf_tri.multibody.bridge.default_settings`` with
+EigenSparse, sensors every 1e-3 s: ``exudyn_ancf_tri.default_settings`` with
 Exudyn's own Newton residual test pinned (:func:`exudyn_newton`: relative 1e-8, absolute
 1e-10), the same settings our elements get (``configure`` may change them for both codes).
 

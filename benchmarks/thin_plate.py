@@ -32,14 +32,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import exudyn as exu
 import numpy as np
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from _results import write_section
 from exudyn_ancf_tri import (PlaneStressCorrectedSVK, add_plate, clamped_coordinates, default_settings,
                              nodes_on_segment, plate, solve_dynamic)
 
-#: Newton settings compared (on top of exudyn_bridge.default_settings); name -> {setting: value}
+#: Newton settings compared (on top of exudyn_ancf_tri.default_settings); name -> {setting: value}
 POLICIES = {
     "default_settings: residual test 1e-8, jacobian renewed below 4x contraction": {},
     "Exudyn's defaults (before): renewed below 2x": {"newton.modifiedNewtonContractivity": 0.5},

@@ -54,7 +54,7 @@ def parser(description: str, **defaults) -> argparse.ArgumentParser:
     ap.add_argument("--element", default=d["element"],
                     help="FNMC, TN1, TN2, TNL, SNQ or RECT, or an assumed-strain variant (FNMC-AS, SNQ-ST, ...)")
     ap.add_argument("--strain", default=None,
-                    help="assumed-strain remedy of exudyn_ancf_tri.kernels.assumed_strain.REMEDIES for a plain triangle "
+                    help="assumed-strain remedy of exudyn_ancf_tri.kernels.assumed.REMEDIES for a plain triangle "
                          "(add_plate's strain=), e.g. ansz-ams1")
     ap.add_argument("--pattern", default=d["pattern"], choices=["symmetric", "asymmetric"])
     ap.add_argument("--nm", type=int, default=d["nm"], help="macro-elements per side (RECT: elements per side)")
@@ -73,7 +73,7 @@ def parser(description: str, **defaults) -> argparse.ArgumentParser:
                     help="Newton relative (residual) tolerance")
     ap.add_argument("--renew-jacobian-at", type=float, default=None,
                     help="Newton: renew the jacobian when an iteration contracts by less than this "
-                         "(default exudyn_bridge.RENEW_JACOBIAN_AT, 0.25; Exudyn's own: 0.5)")
+                         "(default multibody.solve.RENEW_JACOBIAN_AT, 0.25; Exudyn's own: 0.5)")
     ap.add_argument("--solver", default="GeneralizedAlpha",
                     help="Exudyn DynamicSolverType name (explicit ones need pinned supports)")
     ap.add_argument("--out", default=None, help="results JSON file")

@@ -17,7 +17,7 @@ if __package__ in (None, ""):
 import exudyn as exu
 
 from exudyn_ancf_tri import add_plate
-from exudyn_ancf_tri.multibody.bridge import EXPLICIT_SOLVERS
+from exudyn_ancf_tri.multibody.solver_checks import EXPLICIT_SOLVERS
 from models import common
 
 

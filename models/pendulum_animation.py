@@ -4,7 +4,7 @@ Both plates (1 x 1 x 0.1 m, E = 2.1 MPa, rho = 7860 kg/m^3) start horizontal and
 the y axis under gravity: the rigid one (models/rigid_pendulum.py, an ObjectRigidBody on a
 revolute joint) and the flexible one (models/flexible_pendulum.py, FNMC plate on spherical
 joints at A1, A2). Each run writes Exudyn's solution file; the frames are read back from it
-(exudyn_bridge.solution_frames, as Exudyn's SolutionViewer replays them), the rigid pendulum
+(exudyn_ancf_tri.solution_frames, as Exudyn's SolutionViewer replays them), the rigid pendulum
 drawn 2.2 m further along x, and written with exudyn_ancf_tri.results.pictures.animate.
 
     python models/pendulum_animation.py [--out docs/rigid_vs_flexible_pendulum.gif] [--end-time 1.0]

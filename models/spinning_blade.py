@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 if __package__ in (None, ""):
@@ -141,7 +140,7 @@ def build(args, mbs=None) -> common.Run:
     sensors = {"tip": body.add_position_sensor(tip_point),
                "hub_angle": mbs.AddSensor(ei.SensorNode(nodeNumber=node, storeInternal=True,
                                                         outputVariableType=exu.OutputVariableType.Coordinates)),
-               "energy": body._user_sensor(energy)}
+               "energy": body.add_user_sensor(energy)}
     mbs.Assemble()
     meta = dict(model="spinning_blade", element=mesh.element.name,
                 mesh=f"{args.nm} x {max(1, args.nm // 2)} symmetric macro-elements, {mesh.n_elements} triangles",
@@ -231,7 +230,7 @@ def main(argv=None) -> dict:
     meta["fit"] = dict(window_s=args.fit_window, flap_frequency=w_fit, sag=None if z_mean is None else -z_mean)
     if args.omega is not None:
         beam = beam_of(args)
-        meta["beam_theory"] = dict(beam, EI=f"E h^3 c / (12 (1 - nu^2))", southwell_note="K of the 1D model")
+        meta["beam_theory"] = dict(beam, EI="E h^3 c / (12 (1 - nu^2))", southwell_note="K of the 1D model")
         if w_fit:
             meta["ratio_flap_frequency"] = w_fit / beam["flap_frequency"]
             meta["ratio_sag"] = -z_mean / beam["sag"]

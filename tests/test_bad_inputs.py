@@ -14,9 +14,10 @@ from exudyn.utilities import InertiaCuboid
 from exudyn_ancf_tri import (LockingWarning, MeshKernels, SaintVenantKirchhoff, add_clamp, add_hinge,
                              add_plate, add_prescribed_motion, add_weld, default_settings, plate,
                              solve_dynamic, solve_static)
-from exudyn_ancf_tri.multibody.bridge import check_explicit_solver
+from exudyn_ancf_tri.kernels.statics import solve_static as kernel_static
+from exudyn_ancf_tri.multibody.solver_checks import check_explicit_solver
 from exudyn_ancf_tri import (ElementInversionError, Mesh, PlaneStressCorrectedSVK, add_point_load, read_mesh,
-                             solve_linear, solve_static as kernel_static, tube)
+                             solve_linear, tube)
 
 STEEL = PlaneStressCorrectedSVK(2.1e11, 0.3, 7800)           # no locking warning with FNMC
 SQUARE = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]

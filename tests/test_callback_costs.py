@@ -13,7 +13,7 @@ import pytest
 from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
 from exudyn_ancf_tri.kernels import compiled
 from exudyn_ancf_tri import add_plate, default_settings, solve_dynamic
-from exudyn_ancf_tri.multibody.bridge import allocations_of_our_callbacks
+from exudyn_ancf_tri.multibody.allocations import allocations_of_our_callbacks
 from exudyn_ancf_tri import PlaneStressCorrectedSVK, triangle_prism_rule
 
 SOFT = SaintVenantKirchhoff(2.1e6, 0.27, 7860)
@@ -148,7 +148,7 @@ def _clamped_blade():
     """Steel blade (FNMC, 16 triangles) clamped to a torque-driven hub: 6 Python connectors."""
     from exudyn.utilities import InertiaCylinder
     from exudyn_ancf_tri import add_clamp
-    from exudyn_ancf_tri.multibody.connections import CONNECTORS_KEY
+    from exudyn_ancf_tri.multibody.registry import CONNECTORS_KEY
     mbs = exu.SystemContainer().AddSystem()
     hub = mbs.CreateRigidBody(inertia=InertiaCylinder(7800, 0.02, 0.1, axis=2), referencePosition=[0, 0, 0])
     mbs.CreateRevoluteJoint(itemNumbers=[mbs.CreateGround(), hub], position=[0, 0, 0], axis=[0, 0, 1])
@@ -163,7 +163,7 @@ def test_clamp_connector_allocations_are_as_accounted(monkeypatch, capfd):
     """The clamp's Python connectors cost Exudyn about 4 Vectors per constraint call and 4
     Matrices per jacobian call (measured); solve_dynamic discounts them (bound 5, 5), so a
     clamped blade does not warn, while plain mbs.SolveDynamic does at threshold 0."""
-    from exudyn_ancf_tri.multibody.bridge import allocations_of_connector_callbacks
+    from exudyn_ancf_tri.multibody.allocations import allocations_of_connector_callbacks
     monkeypatch.setattr(xsolver, "solverCheckMemoryAllocationsThreshold", 0)
     mbs, body, connectors = _clamped_blade()
     news, solver = _run_counted(mbs, body, end_time=0.03, plain=True)

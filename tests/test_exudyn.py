@@ -8,7 +8,8 @@ import pytest
 import scipy.linalg as sla
 
 from exudyn_ancf_tri import (SaintVenantKirchhoff, add_plate, default_settings, plate, solve_dynamic,
-                             solve_static, solve_static as newton_static)
+                             solve_static)
+from exudyn_ancf_tri.kernels.statics import solve_static as newton_static
 from models import common, flexible_pendulum, rigid_flexible_pendulum, rigid_pendulum
 
 SEC91_ARGS = ["--length", "0.1", "--width", "0.1", "--thickness", "0.01", "--youngs-modulus", "2.1e9",

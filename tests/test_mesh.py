@@ -123,7 +123,7 @@ def test_half_model_with_symmetry_plane_equals_full_model(name, steel):
     weight (large deflection): the half x in [0, a] with symmetry_coordinates on x = 0
     gives the full model's displacements. Gradients along (r_x) and across (r_y, r_z)
     the plane are both exercised."""
-    from exudyn_ancf_tri import solve_static
+    from exudyn_ancf_tri.kernels.statics import solve_static
 
     def solve(mesh, fixed):
         kern = MeshKernels(mesh, steel)

@@ -224,7 +224,7 @@ def test_newton_on_a_sagging_cantilever_converges_quadratically():
     takes 16 Newton iterations with the exact tangent (4 per step to 1e-10); the wrong sign
     took 26. numpy backend (fast to start; test_compiled ties the compiled one to it, and
     the FD tangent test at a deformed state, test_kernels, kills the compiled mutant too)."""
-    from exudyn_ancf_tri import solve_static
+    from exudyn_ancf_tri.kernels.statics import solve_static
     mesh = plate("TN1", 1.0, 0.5, 0.05, nm=2, ny=1, pattern="symmetric")
     kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e8, 0.27, 7860), backend="numpy")
     clamped = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import default_settings, solve_dynamic
-from exudyn_ancf_tri.multibody.bridge import RENEW_JACOBIAN_AT
+from exudyn_ancf_tri.multibody.solve import RENEW_JACOBIAN_AT
 from models import common, flexible_pendulum, spinning_blade
 
 

@@ -311,7 +311,7 @@ def _bent_plate_script(folder):
     return f"""
 import numpy as np, exudyn as exu
 from exudyn_ancf_tri import SaintVenantKirchhoff, add_plate, default_settings, plate, solve_static
-from exudyn_ancf_tri.multibody.bridge import save_exudyn_image
+from exudyn_ancf_tri.multibody.model_output import save_exudyn_image
 from exudyn_ancf_tri import clamped_coordinates, nodes_where
 SC = exu.SystemContainer(); mbs = SC.AddSystem()
 mesh = plate("FNMC", 1.0, 0.4, 0.01, nm=3, ny=1)

@@ -5,10 +5,11 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate, tube
+from exudyn_ancf_tri.kernels.statics import solve_static as newton_static
 from exudyn_ancf_tri.core.elements.base import NODE_VECTORS
 from exudyn_ancf_tri import (PlaneStressCorrectedSVK, add_plate, clamped_coordinates, default_settings,
                              nodes_on_segment, nodes_where, rigid_diaphragm_coordinates,
-                             simply_supported_coordinates, solve_static, solve_static as newton_static)
+                             simply_supported_coordinates, solve_static)
 
 
 def names(mesh, coordinates):

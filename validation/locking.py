@@ -35,7 +35,8 @@ REDUCED_SHEAR_DEGREE = {"TNL": 1, "TN1": 2, "TN2": 2}
 
 def run_case(p: dict) -> dict:
     from exudyn_ancf_tri import (MeshKernels, PlaneStressCorrectedSVK, SaintVenantKirchhoff, plate,
-                                 solve_static, triangle_prism_rule)
+                                 triangle_prism_rule)
+    from exudyn_ancf_tri.kernels.statics import solve_static
     h, nu = p["h"], p["nu"]
     law = (PlaneStressCorrectedSVK if p["law"] == "corrected" else SaintVenantKirchhoff)(E, nu, 1.0)
     mesh = plate(p["element"], L, B, h, nm=p["nx"], ny=1, pattern="symmetric")

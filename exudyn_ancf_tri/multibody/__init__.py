@@ -1,9 +1,10 @@
 """The Exudyn side, the only layer importing exudyn: a plate mesh as one Exudyn body
 (:func:`add_plate`, :class:`PlateBody`), connections to rigid bodies and between plates, loads,
 damping, supports, initial conditions, modes, solving and whole-model output."""
-from exudyn_ancf_tri.multibody.bridge import (PlateBody, add_plate, add_vtu_output, default_settings, model_parts,
-                                              plate_bodies, solution_frames, solve_dynamic, solve_static,
-                                              start_from_static)
+from exudyn_ancf_tri.multibody.body import PlateBody, add_plate
+from exudyn_ancf_tri.multibody.model_output import add_vtu_output, model_parts, solution_frames
+from exudyn_ancf_tri.multibody.registry import plate_bodies
+from exudyn_ancf_tri.multibody.solve import default_settings, solve_dynamic, solve_static, start_from_static
 from exudyn_ancf_tri.multibody.connections import (add_clamp, add_hinge, add_prescribed_motion, add_weld,
                                                    constraint_reaction)
 from exudyn_ancf_tri.multibody.damping import KelvinVoigtDamping, RayleighDamping

@@ -30,7 +30,7 @@ in the coordinates and use the connector's native linear form (no Python callbac
 so the two nodes share one deformation gradient (weld; exact in rigid motion, what a
 shared node of one mesh gives) or one tangent along the line (hinge).
 
-Functions take a :class:`~exudyn_ancf_tri.multibody.bridge.PlateBody` and node indices (or
+Functions take a :class:`~exudyn_ancf_tri.multibody.body.PlateBody` and node indices (or
 straight-mesh points) and return the connector object numbers:
 
     add_clamp(plate, nodes, to=None)             to: None (ground), a rigid body, a PlateBody
@@ -54,6 +54,8 @@ import numpy as np
 
 from exudyn_ancf_tri.core.elements.base import NODE_VECTORS
 from exudyn_ancf_tri.core.rotations import rotation_and_derivative
+from exudyn_ancf_tri.multibody.claims import check_free, record
+from exudyn_ancf_tri.multibody.registry import register_frame_connector
 
 
 # ------------------------------------------------------------------ frames
@@ -160,43 +162,6 @@ def _node_list(plate, nodes) -> np.ndarray:
     return idx
 
 
-def _registry(plate) -> dict:
-    return plate.__dict__.setdefault("_connections", {})
-
-
-def _check_free(plate, nodes, label: str, *, pinned_only: bool = False) -> None:
-    """Refuse a connection that would be redundant with an earlier one on the same node
-    (``pinned_only``: only refuse nodes without coordinates, for the leading side of a
-    plate-to-plate pair, whose node may be held otherwise)."""
-    reg = _registry(plate)
-    tied = getattr(plate, "_tied", {})
-    for k in nodes:
-        k = int(k)
-        if plate.pinned_node(k):
-            raise ValueError(f"{label}: node {k} is pinned (add_plate(..., pinned=...)); it is already held")
-        if pinned_only:
-            continue
-        if k in reg:
-            raise ValueError(f"{label}: node {k} is already connected by {reg[k]} (redundant constraint)")
-        sl = plate.mesh.node_coordinates(k)
-        fixed = [c for c in range(sl.start, sl.stop) if c in plate._fixed]
-        if fixed:
-            raise ValueError(f"{label}: coordinates {fixed[:6]} of node {k} are fixed by fix_coordinates "
-                             "(redundant constraint)")
-        partners = {int(np.searchsorted(plate.mesh.offsets, tied[c] // 3, side="right") - 1)
-                    for c in range(sl.start, sl.stop) if c in tied}
-        for j in partners:
-            if j in reg or j in nodes:
-                raise ValueError(f"{label}: node {k} is tied to node {j}, which is connected too "
-                                 f"({reg.get(j, label)}): redundant constraint; connect one of the two")
-
-
-def _record(plate, nodes, label: str) -> None:
-    reg = _registry(plate)
-    for k in nodes:
-        reg[int(k)] = label
-
-
 def _node_vectors(plate, k):
     """(names, reference vectors (m, 3)) of node k: r first, then its gradient vectors."""
     names = NODE_VECTORS[plate.mesh.node_kinds[k]]
@@ -204,9 +169,6 @@ def _node_vectors(plate, k):
 
 
 # ------------------------------------------------------------------ frame connectors
-CONNECTORS_KEY = "exudyn_ancf_tri_frame_connectors"   # mbs.sys entry: the _FrameConnectors of this mbs
-
-
 class _FrameConnector:
     """Constraint A q_node = p + R a (position part) or A q_node = R a (gradient part) for one
     Exudyn node of a plate node, against a frame. A (3m, n_node) acts on the node's current
@@ -241,7 +203,7 @@ class _FrameConnector:
         return J
 
     def add(self, mbs, node_marker, name) -> int:
-        mbs.sys.setdefault(CONNECTORS_KEY, []).append(self)
+        register_frame_connector(mbs, self)          # solve_dynamic counts its callbacks
         return mbs.AddObject(ei.ObjectConnectorCoordinateVector(
             name=name, markerNumbers=[self.frame.marker, node_marker],
             scalingMarker0=np.zeros((3 * self.m, 1)),          # sets the number of equations
@@ -270,7 +232,7 @@ def _connect_to_frame(plate, nodes, frame, label, line_direction=None) -> list[i
             c = _line_coefficients(names, grads, line_direction, k)
             if c is not None:                                       # director node: positions carry the line
                 specs.append((k, "gradients", np.kron(c[None], np.eye(3)), (frame.R0.T @ (c @ grads))[None], False))
-    _record(plate, nodes, label)
+    record(plate, nodes, label)
     out = []
     for k, part, A, local, with_position in specs:
         out.append(_FrameConnector(frame, A, local, with_position).add(
@@ -295,7 +257,7 @@ def _line_coefficients(names, grads, s, k):
 def add_clamp(plate, nodes, to=None, *, name: str = "clamp") -> list[int]:
     """Clamp plate ``nodes`` rigidly to ground, a rigid body, or another plate.
 
-    plate:  :class:`~exudyn_ancf_tri.multibody.bridge.PlateBody`
+    plate:  :class:`~exudyn_ancf_tri.multibody.body.PlateBody`
     nodes:  node indices (K,) or straight-mesh points (K, 3) of ``plate`` (a point, an edge,
             any set; e.g. from :func:`~exudyn_ancf_tri.multibody.supports.nodes_on_segment`)
     to:     None or an ObjectGround: fixed in space (every coordinate of the nodes held at its
@@ -314,11 +276,11 @@ def add_clamp(plate, nodes, to=None, *, name: str = "clamp") -> list[int]:
     idx = _node_list(plate, nodes)
     frame = _frame_of(plate.mbs, to)
     if frame.kind == "ground":
-        _check_free(plate, idx, f"{name} (ground)")
-        _record(plate, idx, f"{name} (ground)")
+        check_free(plate, idx, f"{name} (ground)")
+        record(plate, idx, f"{name} (ground)")
         coords = np.concatenate([np.arange(plate.mesh.n_coordinates)[plate.mesh.node_coordinates(k)] for k in idx])
         return plate.fix_coordinates(coords)
-    _check_free(plate, idx, f"{name} (to object {int(to)})")
+    check_free(plate, idx, f"{name} (to object {int(to)})")
     return _connect_to_frame(plate, idx, frame, f"{name} (to object {int(to)})")
 
 
@@ -335,7 +297,7 @@ def add_hinge(plate, nodes, to=None, *, axis=None, name: str = "hinge") -> list[
         return _plate_pairs(plate, idx, to, name, s)
     frame = _frame_of(plate.mbs, to)
     label = f"{name} (to {'ground' if frame.kind == 'ground' else f'object {int(to)}'})"
-    _check_free(plate, idx, label)
+    check_free(plate, idx, label)
     return _connect_to_frame(plate, idx, frame, label, line_direction=s)
 
 
@@ -357,7 +319,7 @@ def add_prescribed_motion(plate, nodes, motion: Callable, *, centre=None, name: 
     if np.linalg.norm(d0) > 1e-12 * max(1.0, np.abs(X).max()) or not np.allclose(R0, np.eye(3), atol=1e-12):
         raise ValueError(f"{name}: motion(0) must be (0, I) (the nodes start at their reference), got "
                          f"d = {np.round(d0, 9).tolist()}, R = {np.round(R0, 9).tolist()}")
-    _check_free(plate, idx, f"{name} (prescribed motion)")
+    check_free(plate, idx, f"{name} (prescribed motion)")
     frame = _Frame(plate.mbs, "prescribed", 0, None, np.zeros(3), np.eye(3), motion=motion, centre=c)
     return _connect_to_frame(plate, idx, frame, f"{name} (prescribed motion)")
 
@@ -404,8 +366,8 @@ def _plate_pairs(plate, idx, other, name, line_direction, atol=1e-9) -> list[int
     equation is set up (and can fail) before anything is added to the mbs."""
     jdx = _partner_nodes(plate, idx, other, name, atol)
     label = f"{name} ({'weld' if line_direction is None else 'hinge'} to another plate)"
-    _check_free(plate, idx, label, pinned_only=True)
-    _check_free(other, jdx, label)
+    check_free(plate, idx, label, pinned_only=True)
+    check_free(other, jdx, label)
     specs = []                                                      # (a, b, part, S0, S1, ref a, ref b)
     for a, b in zip(idx, jdx):
         na, ra = _node_vectors(plate, a)
@@ -426,7 +388,7 @@ def _plate_pairs(plate, idx, other, name, line_direction, atol=1e-9) -> list[int
         else:
             S0, S1 = _weld_gradient_maps(plate, a, na, ra[1:], other, b, nb, rb[1:], name)
         specs.append((a, b, "gradients", S0, S1, ra[1:].ravel(), rb[1:].ravel()))
-    _record(other, jdx, label)
+    record(other, jdx, label)
     mbs, out = plate.mbs, []
     for a, b, part, S0, S1, qa, qb in specs:
         out.append(_linear(mbs, _node_marker(plate, a, part), _node_marker(other, b, part), S0, S1, qa, qb,

@@ -5,7 +5,7 @@
 * :func:`set_initial_velocities`: any velocity field v(x) (gradients get its derivative
   along them) or a full vector of coordinate velocities;
 * :func:`set_initial_coordinates`: an initially deformed or displaced start;
-* a static (prestressed) start: :func:`~exudyn_ancf_tri.multibody.bridge.start_from_static`.
+* a static (prestressed) start: :func:`~exudyn_ancf_tri.multibody.solve.start_from_static`.
 
 Each writes the nodes' initial values (what ``mbs.Assemble()`` reads) and, when the system
 is already assembled, Exudyn's initial configuration too (what ``SolveDynamic`` starts
@@ -132,11 +132,11 @@ def _check_constrained(body, d, what) -> None:
     """d (n,), a displacement or a velocity: zero on pinned and fixed coordinates, equal on ties."""
     tol = 1e-10 * max(np.abs(d).max(), 1e-300)
     pinned = np.setdiff1d(np.arange(body.mesh.n_coordinates), body.active)
-    for c in list(pinned[np.abs(d[pinned]) > tol]) + [c for c in sorted(body._fixed) if abs(d[c]) > tol]:
+    for c in list(pinned[np.abs(d[pinned]) > tol]) + [c for c in sorted(body.fixed_coordinates) if abs(d[c]) > tol]:
         kind = "pinned" if c in pinned else "fixed"
         raise ValueError(f"{what}: mesh coordinate {c} ({_coordinate_name(body.mesh, c)}) is {kind} but gets "
                          f"{d[c]:.6g}, not 0")
-    for a, b in body._tied.items():
+    for a, b in body.tied_coordinates.items():
         if abs(d[a] - d[b]) > tol:
             raise ValueError(f"{what}: tied mesh coordinates {a} and {b} ({_coordinate_name(body.mesh, a)}) "
                              f"differ: {d[a]:.6g} and {d[b]:.6g}")

@@ -6,7 +6,7 @@ on K and M at the initial configuration, exported from Exudyn as dense matrices)
 constraints of the model translated into fixed coordinates: Exudyn's sparse route refuses
 algebraic equations, and its dense route with constraints (a nullspace projection by a dense
 SVD) gives no mode shapes and is slow (benchmarks/modes.py measures both). Supports it can
-translate: coordinates fixed to ground (:meth:`~exudyn_ancf_tri.multibody.bridge.PlateBody.fix_coordinates`,
+translate: coordinates fixed to ground (:meth:`~exudyn_ancf_tri.multibody.body.PlateBody.fix_coordinates`,
 e.g. with :func:`~exudyn_ancf_tri.multibody.supports.clamped_coordinates`), spherical joints of a plate
 node to ground, and pinned nodes (``add_plate(..., pinned=...)``, eliminated already). Anything
 else (seam ties, joints to other bodies, Python clamps) raises ValueError naming the object.
@@ -29,6 +29,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from exudyn_ancf_tri.multibody.registry import constraint_objects, plate_bodies
+from exudyn_ancf_tri.multibody.solve import default_settings
 
 
 @dataclass
@@ -106,7 +109,6 @@ def fixed_ode2_coordinates(mbs) -> np.ndarray:
     """Exudyn ODE2 indices that the model's constraints hold fixed (sorted, unique), for
     ``ComputeODE2Eigenvalues(constrainedCoordinates=...)``; call after ``mbs.Assemble()``.
     Raises ValueError for a constraint that is not a coordinate or a node fixed to ground."""
-    from exudyn_ancf_tri.multibody.bridge import constraint_objects
     sd = mbs.systemData
     out = []
     for obj in constraint_objects(mbs):
@@ -147,10 +149,9 @@ def plate_modes(mbs, n_modes: int, bodies=None, *, constrained=None, settings=No
     bodies: the PlateBodies whose shapes to map back (default: all of ``mbs``);
     constrained: Exudyn ODE2 indices to hold fixed (default :func:`fixed_ode2_coordinates`,
     from the model's supports); settings: simulation settings for the jacobian (default
-    :func:`~exudyn_ancf_tri.multibody.bridge.default_settings`). Returns :class:`Modes`.
+    :func:`~exudyn_ancf_tri.multibody.solve.default_settings`). Returns :class:`Modes`.
     A model with unsupported rigid-body motions gives (near-)zero frequencies for them.
     """
-    from exudyn_ancf_tri.multibody.bridge import default_settings, plate_bodies
     n_modes = int(n_modes)
     if n_modes < 1:
         raise ValueError(f"n_modes must be a positive integer, got {n_modes!r}")

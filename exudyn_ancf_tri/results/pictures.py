@@ -6,10 +6,10 @@ A picture is made of *parts*, dicts with
   displacement scale factor), ``triangles`` (T, 3) and optionally ``lines`` (S, 2) point indices,
 * ``values`` (N,) a nodal field to colour by (or None: a plain ``color``), ``label``.
 
-:func:`mesh_part` makes one from a mesh and its coordinates; the Exudyn bridge makes them for
-every body of a model (:func:`~exudyn_ancf_tri.multibody.bridge.model_parts`, rigid bodies
+:func:`mesh_part` makes one from a mesh and its coordinates; the multibody layer makes them for
+every body of a model (:func:`~exudyn_ancf_tri.multibody.model_output.model_parts`, rigid bodies
 included) and for every frame of Exudyn's solution file
-(:func:`~exudyn_ancf_tri.multibody.bridge.solution_frames`).
+(:func:`~exudyn_ancf_tri.multibody.model_output.solution_frames`).
 
 Thin plates bend by a fraction of their size: with ``z_scale="auto"`` the z axis of the box is
 drawn stretched (its tick labels stay true metres, the axis label says by how much) when the
@@ -230,7 +230,7 @@ def render_png(path, mesh, q, kernels=None, field: str = "pk2_stress", component
     drawn stretched by a round factor when the plate is much flatter than wide, said on the
     axis; tick labels stay true) or a factor; others: more parts (several bodies), e.g.
     :func:`~exudyn_ancf_tri.results.pictures.mesh_part` of other meshes or
-    :func:`~exudyn_ancf_tri.multibody.bridge.model_parts` of a model. See :mod:`exudyn_ancf_tri.results.pictures`."""
+    :func:`~exudyn_ancf_tri.multibody.model_output.model_parts` of a model. See :mod:`exudyn_ancf_tri.results.pictures`."""
     parts = [mesh_part(mesh, q, kernels, field, component)] + list(others)
     return render_parts(path, parts, title=title or f"{mesh.element.name}, {mesh.n_elements} elements",
                   scale=scale, z_scale=z_scale)

@@ -1,0 +1,134 @@
+"""The force and jacobian callbacks that Exudyn calls for a plate body, and their timings.
+
+Exudyn's ``ObjectGenericODE2`` of a :class:`~exudyn_ancf_tri.multibody.body.PlateBody` calls
+
+    forceUserFunction(mbs, t, itemNumber, q, q_t)                  -> f (n_active,) [N]
+    jacobianUserFunction(mbs, t, itemNumber, q, q_t, fODE2, fODE2_t) -> csr (n_active, n_active)
+
+with ``q``, ``q_t`` the displacements [m, -] and velocities of the body's active coordinates
+(Python lists, measured from the reference). The force is elastic + gravity + damping, one
+vectorized kernel call; the jacobian is the analytic sparse fODE2 (-df/dq) + fODE2_t (-df/dq_t)
+(Exudyn's factors: EXUDYN_NOTES.md), so that GeneralizedAlpha, SolveStatic and
+ComputeODE2Eigenvalues run without numerical differentiation.
+
+:class:`PlateCallbacks` is a mixin of PlateBody: it uses the body's ``mesh``, ``kernels``,
+``active``, ``gravity_force``, ``damping_matrix``, ``viscosity``, ``times`` and ``_buffers``.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
+
+
+@dataclass
+class CallbackTimes:
+    """Wall time [s] and counts of the force and jacobian callbacks, and the number of this
+    body's user-sensor evaluations (for benchmarks and
+    :func:`~exudyn_ancf_tri.multibody.solve.solve_dynamic`'s allocation check)."""
+    force: float = 0.0
+    jacobian: float = 0.0
+    n_force: int = 0
+    n_jacobian: int = 0
+    n_sensor: int = 0
+
+
+class PlateCallbacks:
+    """The force / jacobian callbacks of a PlateBody (a mixin; the state lives in PlateBody)."""
+
+    def exudyn_user_functions(self) -> dict:
+        """The ``forceUserFunction`` and ``jacobianUserFunction`` of this body's ObjectGenericODE2."""
+        return dict(forceUserFunction=self._force_for_exudyn, jacobianUserFunction=self._jacobian)
+
+    def _force(self, mbs, t, itemNumber, q, q_t) -> np.ndarray:
+        """Generalized force on the active coordinates (elastic + gravity + damping) [N], a new
+        array: Exudyn's forceUserFunction contract (Exudyn itself calls :meth:`_force_callback`,
+        which returns the same numbers in a reused buffer)."""
+        return self._force_callback(mbs, t, itemNumber, q, q_t).copy()
+
+    def _force_for_exudyn(self, mbs, t, itemNumber, q, q_t) -> memoryview:
+        """The forceUserFunction given to Exudyn: :meth:`_force_callback`'s buffer as a
+        memoryview. Exudyn 1.13.6 reads the returned sequence item by item into a std::vector;
+        from an ndarray each item becomes a numpy scalar, from a memoryview a plain float:
+        measured 0.1 ms less per call at 1356 coordinates (benchmarks/RESULTS.md, main_job)."""
+        return memoryview(self._force_callback(mbs, t, itemNumber, q, q_t))
+
+    def _force_callback(self, mbs, t, itemNumber, q, q_t) -> np.ndarray:
+        """The force behind :meth:`_force_for_exudyn`. ``q``, ``q_t``: Exudyn's displacements and
+        velocities of the active coordinates (Python lists). Returns a buffer that the next call
+        overwrites (Exudyn copies it at once): without damping a call allocates nothing that
+        scales with the mesh (list -> buffer by item assignment, the kernel writes into the
+        force buffer, gravity added in place, the finite check on a scalar sum)."""
+        t0 = time.perf_counter()
+        b = self._buffers or self._make_buffers()
+        damped = bool(self.viscosity) or self.damping_matrix is not None
+        if self.all_active:
+            u = b["u"]
+            u[:] = q                                          # no temporary array of the list
+        else:
+            b["qa"][:] = q
+            u = b["u"]
+            u[self.active] = b["qa"]
+        try:
+            if damped:
+                v = np.asarray(q_t, float)
+                if self.viscosity and v.any():
+                    f = self.kernels.viscoelastic_force(u=u.copy(), v=self.full_velocity(v), eta=self.viscosity)
+                else:
+                    f = self.kernels.elastic_force(u=u.copy())
+            elif b["out"]:
+                f = self.kernels.elastic_force(u=u, out=b["f"])
+            else:                                             # a kernel class without out=
+                f = self.kernels.elastic_force(u=u.copy())
+        except ElementInversionError as e:
+            raise ElementInversionError(f"at t = {t:.6g} s: {e}", e.element, e.point, e.det) from None
+        f += self.gravity_force
+        if self.damping_matrix is not None:                 # Rayleigh: f_d = -D q_t (active coordinates)
+            if self.all_active:
+                f -= self.damping_matrix @ v
+            else:
+                f[self.active] -= self.damping_matrix @ v
+        if not np.isfinite(f.sum()):                          # NaN/inf anywhere makes the sum so
+            bad = np.flatnonzero(~np.isfinite(f))
+            where = f"at mesh coordinate {int(bad[0])}" if bad.size else "(its sum overflows)"
+            raise FloatingPointError(f"at t = {t:.6g} s: non-finite generalized force {where}")
+        if not self.all_active:
+            f = np.take(f, self.active, out=b["fa"], mode="clip")     # "raise" would buffer a copy
+        self.times.force += time.perf_counter() - t0
+        self.times.n_force += 1
+        return f
+
+    def _make_buffers(self) -> dict:
+        """Work arrays of the force callback, sized once (mesh coordinates n, active ones)."""
+        import inspect
+        n = self.mesh.n_coordinates
+        self._buffers.update(u=np.zeros(n), f=np.zeros(n), qa=np.zeros(len(self.active)),
+                             fa=np.zeros(len(self.active)),
+                             out="out" in inspect.signature(self.kernels.elastic_force).parameters)
+        return self._buffers
+
+    def _jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
+        """fODE2 (-df/dq) + fODE2_t (-df/dq_t) (Exudyn's convention, see EXUDYN_NOTES.md)."""
+        t0 = time.perf_counter()
+        D = None                                              # -df/dq_t of the Kelvin-Voigt stress
+        v = np.asarray(q_t, float) if self.viscosity else None
+        if self.viscosity and (v.any() or fODE2_t):
+            _, K, D = self.kernels.viscoelastic_force_and_tangents(u=self.full_displacement(q),
+                                                                   v=self.full_velocity(v), eta=self.viscosity)
+        else:
+            K = self.kernels.tangent_stiffness(u=self.full_displacement(q))
+        if not self.all_active:
+            K = K[self.active][:, self.active]
+            D = None if D is None else D[self.active][:, self.active]
+        J = K * fODE2
+        if fODE2_t:
+            if D is not None:
+                J = J + D * fODE2_t
+            if self.damping_matrix is not None:
+                J = J + self.damping_matrix * fODE2_t
+        self.times.jacobian += time.perf_counter() - t0
+        self.times.n_jacobian += 1
+        return J
