@@ -1,5 +1,6 @@
-"""Invariants of the assumed-strain kernels (exudyn_ancf_tri.kernels.assumed_strain) on the Sec. 9.2 patch
-mesh, and their gain on the obstacle course's quick hemisphere."""
+"""Invariants of the assumed-strain kernels (exudyn_ancf_tri.kernels.assumed) on the Sec. 9.2 patch
+mesh, and their gain on the obstacle course's quick hemisphere: the product's remedies and their
+building blocks (the study's candidates: tests/test_assumed_strain_candidates.py)."""
 import sys
 from pathlib import Path
 
@@ -7,13 +8,16 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import AssumedStrainKernels, ElementInversionError, MeshKernels, SaintVenantKirchhoff
-from exudyn_ancf_tri.kernels.assumed_strain import remedy_kernels
+from exudyn_ancf_tri.kernels.assumed import MEMBRANE, SHEAR, Projection, Remedy, ThicknessTying, remedy_kernels
 from exudyn_ancf_tri import patch_mesh, transform_coordinates
 from exudyn_ancf_tri.kernels.verification import (count_zero_modes, generalized_eigenvalues, patch_test,
                                                   rotation_matrix)
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
 MAT = SaintVenantKirchhoff(2.1e9, 0.27, 7860)
+#: the product's building blocks alone (the study's partial remedies of the same names)
+PARTS = {"ansz": Remedy("ansz", (ThicknessTying(),)), "am1": Remedy("am1", (Projection(MEMBRANE, 1),)),
+         "ansz-am1": Remedy("ansz-am1", (ThicknessTying(), Projection(MEMBRANE, 1)))}
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
@@ -28,7 +32,7 @@ def test_no_option_is_the_plain_element(element):
 @pytest.mark.parametrize("remedy", ["ansz", "ansz-am1"])
 def test_invariants(element, remedy):
     mesh = patch_mesh(element, 0.1, 0.1, 0.01)
-    kern = remedy_kernels(mesh, MAT, remedy)
+    kern = remedy_kernels(mesh, MAT, PARTS[remedy])
     # zero-energy modes: 6 rigid modes free-free, none with the minimal supports
     assert count_zero_modes(generalized_eigenvalues(kern)) == 6
     assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
@@ -84,8 +88,14 @@ def test_refusals_name_the_option():
     mesh = _curved("FNMC")
     with pytest.raises(ValueError, match="unknown remedy 'ansz-xx'"):
         AssumedStrainKernels(mesh, MAT, remedy="ansz-xx")
-    with pytest.raises(ValueError, match="either remedy='ansz'"):
-        AssumedStrainKernels(mesh, MAT, remedy="ansz", membrane_degree=1)
+    with pytest.raises(ValueError, match="unknown remedy 'ansz-ams1-kt'.*validation/assumed_candidates.py"):
+        AssumedStrainKernels(mesh, MAT, remedy="ansz-ams1-kt")          # a study candidate, not the product's
+    with pytest.raises(TypeError, match="remedy must be a name of REMEDIES, a Remedy or None"):
+        AssumedStrainKernels(mesh, MAT, remedy=1)
+    with pytest.raises(ValueError, match="Projection and Projection both set the Voigt component 3"):
+        Remedy("x", (Projection(MEMBRANE + SHEAR, 1), Projection(SHEAR, 0)))     # one part per component
+    with pytest.raises(TypeError, match="no assumed-strain Strategy"):
+        Remedy("x", ("ansz",))
     with pytest.raises(ValueError, match="no shear_rule"):
         MeshKernels(_curved("FNMC-AS"), MAT, shear_rule=triangle_prism_rule(1, 2))
     with pytest.raises(ValueError, match="backend must be 'auto', 'numpy' or 'compiled'"):
@@ -133,8 +143,8 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
     """add_plate(strain="ansz-ams1"): Exudyn's static solve (force + jacobian callbacks) equals the
     kernels' Newton; undamped dynamics conserves energy; Kelvin-Voigt damping dissipates it."""
     import exudyn as exu
-    from exudyn_ancf_tri import (KelvinVoigtDamping, default_settings, solve_dynamic, solve_static,
-                                 solve_static as newton_static)
+    from exudyn_ancf_tri import (KelvinVoigtDamping, default_settings, solve_dynamic, solve_static)
+    from exudyn_ancf_tri.kernels.statics import solve_static as newton_static
     mbs = exu.SystemContainer().AddSystem()
     body, fixed = _exudyn_cantilever(mbs, "ansz-ams1")
     assert isinstance(body.kernels, AssumedStrainKernels) and body.kernels.remedy == "ansz-ams1"
@@ -165,15 +175,17 @@ def test_exudyn_bridge_static_and_dynamic_with_assumed_strains():
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
-@pytest.mark.parametrize("remedy", ["ansz", "am1", "ansz-ams1", "ansz-am1-sst", "ansz-ams1-kt", "ansz-ams1-ktt",
-                                    "ansz-rm-s1", "ansz-rm2-s1"])
+@pytest.mark.parametrize("remedy", ["ansz", "am1", "ansz-ams1", "ansz-ams1-st", "ansz-rm-s1"])
 def test_strain_output_is_the_assumed_strain(element, remedy):
     """strain_at (and so the Exudyn strain / stress sensors) at the rule's points = the strain the
     energy integrates, not the compatible one; nodal_strain has one value per element node."""
+    check_strain_output(remedy_kernels(_curved(element), MAT, PARTS.get(remedy, remedy)))
+
+
+def check_strain_output(kern):
+    """strain_at at the rule's points of the last element, of it and element 0 at once, against
+    assumed_strain (1e-12), and the compatible strain told apart (also the candidates' test)."""
     from exudyn_ancf_tri.core.materials.voigt import voigt_strain
-    if element == "SNQ" and "kt" in remedy:
-        pytest.skip("kirchhoff_bending is refused on SNQ")
-    kern = remedy_kernels(_curved(element), MAT, remedy)
     q = kern.mesh.q0 + 1e-3 * np.random.default_rng(5).standard_normal(kern.n)
     Es, pts, e = kern.assumed_strain(q), kern.rule.points, kern.nE - 1
     got = voigt_strain(kern.strain_at(q, np.full(len(pts), e), pts))
@@ -185,44 +197,6 @@ def test_strain_output_is_the_assumed_strain(element, remedy):
     assert kern.nodal_strain(q).shape == (kern.nE, len(kern.element.node_points()), 3, 3)
 
 
-def test_kirchhoff_bending_candidate_is_refused_on_a_quadratic_director():
-    """SNQ with kb and P1 shear had 12 free / 6 supported zero modes: refused, naming why."""
-    with pytest.raises(ValueError, match="kirchhoff_bending is set up for the elements with a linear director"):
-        remedy_kernels(_curved("SNQ"), MAT, "ansz-ams1-kb")
-
-
-def test_rejected_candidates_as_measured():
-    """kbd (zero-mean curvature correction) keeps the invariants; P0 shear (s0) has spurious modes;
-    project_shear and shear_degree exclude each other."""
-    mesh = patch_mesh("FNMC", 0.1, 0.1, 0.01)
-    kbd, s0 = remedy_kernels(mesh, MAT, "ansz-ams1-kbd"), remedy_kernels(mesh, MAT, "ansz-am1-s0")
-    assert count_zero_modes(generalized_eigenvalues(kbd, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
-    assert patch_test(kbd)["strain_error"] < 1e-10
-    assert count_zero_modes(generalized_eigenvalues(s0, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) > 0
-    with pytest.raises(ValueError, match="project_shear .* or shear_degree, not both"):
-        AssumedStrainKernels(mesh, MAT, membrane_degree=1, project_shear=True, shear_degree=0)
-
-
-def test_stabilized_shear_keeps_the_invariants_and_is_consistent():
-    """ansz-am1-sst: P0 shear plus beta (P1 - P0), beta = t^2 / (t^2 + 0.1 h^2): no spurious modes,
-    patch test, FD tangent; beta -> 1 on fine meshes (a thinner element size), < 1 on coarse ones."""
-    mesh = patch_mesh("FNMC", 0.1, 0.1, 0.01)
-    kern = remedy_kernels(mesh, MAT, "ansz-am1-sst")
-    assert count_zero_modes(generalized_eigenvalues(kern)) == 6
-    assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
-    assert patch_test(kern)["strain_error"] < 1e-10
-    q = mesh.q0 + 1e-3 * np.random.default_rng(6).standard_normal(mesh.n_coordinates)
-    Q, K = kern.force_and_tangent(q)
-    d, eps = np.random.default_rng(7).standard_normal(len(q)), 1e-7
-    fd = -(kern.elastic_force(q + eps * d) - kern.elastic_force(q - eps * d)) / (2 * eps)
-    assert np.linalg.norm(K @ d - fd) < 1e-6 * np.linalg.norm(fd)
-    assert 0 < kern.shear_beta.min() < kern.shear_beta.max() < 1
-    fine = remedy_kernels(patch_mesh("FNMC", 0.001, 0.001, 0.01), MAT, "ansz-am1-sst")
-    assert fine.shear_beta.min() > 0.99
-    with pytest.raises(ValueError, match="needs a P1 fit"):
-        AssumedStrainKernels(mesh, MAT, membrane_degree=1, shear_degree=0, shear_stabilization=0.1)
-
-
 def test_stabilized_membrane_and_shear_keep_the_invariants():
     """ansz-ams1-st: element mean + 0.1 (P1 - mean) for membrane and transverse shear: no spurious
     modes (6 free / 0 supported on the patch mesh), patch test, FD tangent; fraction 1 is ansz-ams1
@@ -232,68 +206,35 @@ def test_stabilized_membrane_and_shear_keep_the_invariants():
     assert count_zero_modes(generalized_eigenvalues(kern)) == 6
     assert count_zero_modes(generalized_eigenvalues(kern, mesh.minimal_supports([0, 0, 0], [0, 0.1, 0]))) == 0
     assert patch_test(kern)["strain_error"] < 1e-10
-    np.testing.assert_array_equal(kern.membrane_beta, 0.1)
+    np.testing.assert_array_equal(kern.parts[1][1].beta, 0.1)                   # the projection's (E,)
     q = mesh.q0 + 1e-3 * np.random.default_rng(8).standard_normal(mesh.n_coordinates)
     Q, K = kern.force_and_tangent(q)
     d, eps = np.random.default_rng(9).standard_normal(len(q)), 1e-7
     fd = -(kern.elastic_force(q + eps * d) - kern.elastic_force(q - eps * d)) / (2 * eps)
     assert np.linalg.norm(K @ d - fd) < 1e-6 * np.linalg.norm(fd)
-    full = AssumedStrainKernels(mesh, MAT, thickness_tying=True, membrane_degree=1, project_shear=True,
-                                higher_order_fraction=1.0)
+    full = AssumedStrainKernels(mesh, MAT, remedy=Remedy("st1", (ThicknessTying(), Projection(MEMBRANE + SHEAR, 1, 1.0))))
     ref = remedy_kernels(mesh, MAT, "ansz-ams1")
     np.testing.assert_allclose(full.elastic_force(q), ref.elastic_force(q), rtol=0, atol=1e-12 * np.abs(Q).max())
     assert np.abs(kern.elastic_force(q) - ref.elastic_force(q)).max() > 1e-3 * np.abs(Q).max()
     for bad in (0.0, 1.5):
-        with pytest.raises(ValueError, match="higher_order_fraction must lie in"):
-            AssumedStrainKernels(mesh, MAT, membrane_degree=1, higher_order_fraction=bad)
-
-
-def test_tied_shear_candidate_as_measured():
-    """ansz-am1-mitc (MITC3-like tied transverse shear, rejected): the tied field reproduces constant
-    and rotated-linear shears (gamma = (a + c y, b - c x)) exactly and no other linear one; pure tying
-    has spurious modes like P0 shear, with 0.1 of the compatible shear it is stable and its tangent
-    is the force's derivative; its strain output is refused, not silently the compatible strain."""
-    mesh = patch_mesh("FNMC", 0.1, 0.1, 0.01)
-    kern = remedy_kernels(mesh, MAT, "ansz-am1-mitc")
-    nQ = len(kern.rule.points)
-    chi = kern.rule.points[[0, nQ // 2], -1]
-    mids = [[0, .5, .5], [.5, 0, .5], [.5, .5, 0]]
-    allpts = np.concatenate([kern.rule.points, [[*np.eye(3)[a], c] for c in chi for a in range(3)],
-                             [[*m, c] for c in chi for m in mids]])
-    X = np.einsum("pa,eai->epi", allpts[:, :3], mesh.corner_vertices())       # (E, K, 3) global, plate in xy
-    Ev = np.zeros((kern.nE, len(allpts), 6))
-    Ev[..., 4], Ev[..., 3] = 0.1 + 2.0 * X[..., 1], 0.2 - 2.0 * X[..., 0]    # xz, yz: rotated RT0
-    Es = kern._star(Ev)
-    np.testing.assert_allclose(Es[..., 3:5], Ev[:, :nQ, 3:5], rtol=0, atol=1e-14)
-    Ev[..., 4], Ev[..., 3] = X[..., 0], 0.0                                   # not in the tied space
-    assert np.abs(kern._star(Ev)[..., 4] - Ev[:, :nQ, 4]).max() > 1e-3
-    supports = mesh.minimal_supports([0, 0, 0], [0, 0.1, 0])
-    assert count_zero_modes(generalized_eigenvalues(kern, supports)) > 0
-    stable = remedy_kernels(mesh, MAT, "ansz-am1-mitc1")
-    assert count_zero_modes(generalized_eigenvalues(stable)) == 6
-    assert count_zero_modes(generalized_eigenvalues(stable, supports)) == 0
-    q = mesh.q0 + 1e-3 * np.random.default_rng(10).standard_normal(mesh.n_coordinates)
-    Q, K = stable.force_and_tangent(q)
-    d, eps = np.random.default_rng(11).standard_normal(len(q)), 1e-7
-    fd = -(stable.elastic_force(q + eps * d) - stable.elastic_force(q - eps * d)) / (2 * eps)
-    assert np.linalg.norm(K @ d - fd) < 1e-6 * np.linalg.norm(fd)
-    with pytest.raises(NotImplementedError, match="tied-shear candidate"):
-        stable.strain_at(q, [0], [[1 / 3, 1 / 3, 1 / 3, 0.0]])
-    with pytest.raises(ValueError, match="shear_tying replaces the transverse shear"):
-        AssumedStrainKernels(mesh, MAT, membrane_degree=1, project_shear=True, shear_tying=True)
+        with pytest.raises(ValueError, match="fraction must lie in"):
+            Projection(MEMBRANE, 1, fraction=bad)
+    with pytest.raises(ValueError, match="needs a P1 fit"):
+        remedy_kernels(mesh, MAT, Remedy("st0", (Projection(MEMBRANE, 0, fraction=0.1),)))
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
-@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st", "ansz-am1-sst", "ansz-ams1-kb", "ansz-am1-mitc1",
-                                    "ansz-ams1-ktt", "ansz-rm-s1"])
+@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st", "ansz-rm-s1"])
 def test_compiled_force_and_energy_equal_the_numpy_path(element, remedy):
     """compiled_assumed (numba) against the numpy path to 1e-12 on a curved mesh at a finite,
     random state: force (also into out=, no new array), strain energy, and both with the cross terms
-    of kb / mitc1; the energy of the last force pass is reused only at that same state."""
+    of the Regge membrane (rm-s1); the energy of the last force pass is reused only at that same state."""
+    check_compiled_force_and_energy(_curved(element), remedy)
+
+
+def check_compiled_force_and_energy(mesh, remedy):
+    """The compiled force and energy of ``remedy`` (a name or Remedy) against numpy (also the candidates' test)."""
     pytest.importorskip("numba")
-    if element == "SNQ" and ("kb" in remedy or "kt" in remedy):
-        pytest.skip("kirchhoff_bending is refused on SNQ")
-    mesh = _curved(element)
     fast = AssumedStrainKernels(mesh, MAT, remedy=remedy)
     ref = AssumedStrainKernels(mesh, MAT, remedy=remedy, backend="numpy")
     assert fast._compiled_force() and not ref._compiled_force()
@@ -353,14 +294,16 @@ def test_compiled_force_names_an_inverted_element_as_numpy_does():
 
 
 @pytest.mark.parametrize("element", ["FNMC", "TN1Q", "SNQ"])
-@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st5", "ansz-ams1-kb", "ansz-am1-mitc1", "ansz-ams1-ktt"])
+@pytest.mark.parametrize("remedy", ["ansz-ams1", "ansz-ams1-st5", "ansz-rm-s1"])
 def test_compiled_tangent_equals_the_numpy_path(element, remedy):
     """The compiled force + tangent of the assumed-strain kernels against numpy to 1e-12 (same csr
-    pattern, exactly symmetric), cross terms (kb, mitc1, kt) included, at a finite random state."""
+    pattern, exactly symmetric), cross terms (rm-s1's) included, at a finite random state."""
+    check_compiled_tangent(_curved(element, nm=2), remedy)
+
+
+def check_compiled_tangent(mesh, remedy):
+    """The compiled force + tangent of ``remedy`` against numpy (also the candidates' test)."""
     pytest.importorskip("numba")
-    if element == "SNQ" and ("kb" in remedy or "kt" in remedy):
-        pytest.skip("kirchhoff_bending is refused on SNQ")
-    mesh = _curved(element, nm=2)
     fast = AssumedStrainKernels(mesh, MAT, remedy=remedy)
     ref = AssumedStrainKernels(mesh, MAT, remedy=remedy, backend="numpy")
     u = 1e-4 * np.random.default_rng(13).standard_normal(fast.n)

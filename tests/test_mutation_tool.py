@@ -23,7 +23,8 @@ def test_mutants_are_many_unique_and_name_existing_tests():
     ids = [m.id for m in MUTANTS]
     assert len(ids) >= 30 and len(set(ids)) == len(ids)
     for m in MUTANTS:
-        assert m.file.startswith("exudyn_ancf_tri/") and m.edits and m.tests, m.id
+        # the package, or study code that the validation studies import (validation/assumed_candidates.py)
+        assert m.file.startswith(("exudyn_ancf_tri/", "validation/")) and m.edits and m.tests, m.id
         assert mutation.existing_tests(m, ROOT), f"{m.id}: none of {m.tests} exists"
 
 

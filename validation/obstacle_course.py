@@ -37,8 +37,11 @@ one shows as a huge or non-finite displacement).
 
     python validation/obstacle_course.py [--quick] [--sizes 4 8 16] [--remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb]
 
-Remedies: exudyn_ancf_tri.kernels.assumed_strain (E_zz tied at the corners, P1 membrane strain; kb, kt: the
-Kirchhoff-bending candidates, not run on SNQ). Also (full runs): the pinched cylinder's displacement
+Remedies: the product's (exudyn_ancf_tri.kernels.assumed: E_zz tied at the corners, P1 membrane strain,
+its stabilized and Regge forms) and the study's candidates (validation/assumed_candidates.py; kb, kt: the
+Kirchhoff-bending candidates, not run on SNQ). The figure shows the registered elements and variants
+(plain, -AS, SNQ-ST, SNQ-RM), the candidates' numbers are in the table (REPORT Sec. 13);
+``--replot`` redraws it from the committed summary.json without running a case. Also (full runs): the pinched cylinder's displacement
 profile at 8x8 against FNMC-AS 32x32 (:func:`cylinder_profile`), and the 1-s pendulum of the
 :data:`PENDULUM_CANDIDATES`. The committed results:
 --sizes 4 8 16 --remedies am1 ansz ansz-am1 ansz-ams1 ansz-ams1-kb ansz-ams1-kbd ansz-am1-s0 ansz-am1-sst
@@ -57,8 +60,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 import _study
+import assumed_candidates
 from _study import CaseStore, captioned, pyplot, results_dir, run_cases, save_figures
-from exudyn_ancf_tri.results.files import write_json
+from exudyn_ancf_tri.results.files import read_json, write_json
 
 ROOF = dict(R=25.0, half_length=25.0, angle_deg=40.0, h=0.25, E=4.32e8, nu=0.0, weight=90.0, reference=0.3024,
             deep_reference=0.3006)
@@ -200,12 +204,12 @@ def law_of(benchmark: str, law: str):
 
 
 def make_kernels(mesh, law, remedy: str | None = None):
-    """The plain kernels, or those of a remedy (see :mod:`exudyn_ancf_tri.kernels.assumed_strain`)."""
+    """The plain kernels, or those of a remedy: a product name (:mod:`exudyn_ancf_tri.kernels.assumed`)
+    or a candidate's (:mod:`assumed_candidates`)."""
     from exudyn_ancf_tri import MeshKernels
     if not remedy:
         return MeshKernels(mesh, law)
-    from exudyn_ancf_tri.kernels.assumed_strain import remedy_kernels
-    return remedy_kernels(mesh, law, remedy)
+    return assumed_candidates.candidate_kernels(mesh, law, remedy)
 
 
 #: checks that must not get worse with the remedy, run side by side for element and its "-AS" variant
@@ -239,7 +243,7 @@ def run_check(p: dict) -> dict:
         if p.get("strain"):
             params["strain"] = p["strain"]
         try:
-            case = _study.run_pendulum_case(params)
+            case = pendulum_case(params)
         except Exception as exc:                             # an inverted element: the answer to record
             return dict(ratio=float("nan"), failure=f"{type(exc).__name__}: {exc}", params=p,
                         wall_s=time.perf_counter() - t0)
@@ -268,6 +272,22 @@ def run_check(p: dict) -> dict:
     else:
         raise ValueError(f"unknown check {p['check']!r}; known: {CHECKS}")
     return dict(out, params=p, wall_s=time.perf_counter() - t0)
+
+
+def pendulum_case(params: dict) -> dict:
+    """:func:`_study.run_pendulum_case`; a candidate's remedy (no name of add_plate's) goes to
+    add_plate as its Remedy object."""
+    from exudyn_ancf_tri.kernels.assumed import REMEDIES
+    strain = params.get("strain")
+    if strain is None or strain in REMEDIES:
+        return _study.run_pendulum_case(params)
+    from models import common, flexible_pendulum
+    args = _study.pendulum_args({k: v for k, v in params.items() if k != "strain"})
+    args.strain = assumed_candidates.remedy(strain)
+    run = flexible_pendulum.build(args)
+    run.meta["strain"] = strain
+    res = common.simulate(run, args)
+    return {k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v) for k, v in res.items()}
 
 
 def check_table(checks) -> str:
@@ -348,7 +368,8 @@ def kernel_costs(remedies, n: int = 8, repeat: int = 3) -> dict:
     u = 1e-6 * np.random.default_rng(0).standard_normal(mesh.n_coordinates)
     from exudyn_ancf_tri import AssumedStrainKernels
     kerns = {"plain (compiled)": MeshKernels(mesh, law), "plain (numpy)": MeshKernels(mesh, law, backend="numpy")}
-    kerns.update({rem: AssumedStrainKernels(mesh, law, remedy=rem, backend="numpy") for rem in remedies})
+    kerns.update({rem: AssumedStrainKernels(mesh, law, remedy=assumed_candidates.remedy(rem), backend="numpy")
+                  for rem in remedies})
     if "ansz-ams1" in remedies:
         kerns["ansz-ams1 (compiled)"] = AssumedStrainKernels(mesh, law, remedy="ansz-ams1")
     out = {}
@@ -612,33 +633,71 @@ def table(rows) -> str:
     return "\n".join(lines)
 
 
-def plot(summary: dict, cases: dict) -> dict:
-    """The displacement over the reference against mesh size, per benchmark, from a summary (the
-    cases are not needed): {file name: Figure}."""
+#: line style per registered kind: the plain element and its variants' suffixes
+PLOT_STYLE = {None: "o-", "AS": "s--", "ST": "^:", "RM": "D-."}
+
+
+def registered_curves() -> list:
+    """[(label, element, remedy, line style, colour)]: the plain elements and the registered variants
+    (:data:`~exudyn_ancf_tri.core.elements.VARIANTS`: "FNMC-AS" is FNMC + its ``assumed_strain``)."""
+    from exudyn_ancf_tri import VARIANTS
+    colour = {e: f"C{i}" for i, e in enumerate(ELEMENTS)}
+    curves = [(e, e, None, PLOT_STYLE[None], colour[e]) for e in ELEMENTS]
+    for name, cls in VARIANTS.items():
+        base, kind = name.rsplit("-", 1)
+        if base in colour and cls.assumed_strain:
+            curves.append((f"{name} ({cls.assumed_strain})", base, cls.assumed_strain, PLOT_STYLE.get(kind, "x-"), colour[base]))
+    order = list(PLOT_STYLE.values())
+    return sorted(curves, key=lambda c: (ELEMENTS.index(c[1]), order.index(c[3]) if c[3] in order else len(order)))
+
+
+def plot(summary: dict, cases: dict | None) -> dict:
+    """The displacement over the reference against mesh size, per benchmark, of the registered
+    elements and variants (corrected law, the roof SVK), one legend beside the panels; from a
+    summary alone (the cases are not needed): {file name: Figure}."""
     rows = summary["rows"]
     plt = pyplot()
-    fig, axs = plt.subplots(1, len(BENCHMARKS), figsize=(4.6 * len(BENCHMARKS), 7.5), sharey=True)
+    curves = registered_curves()
+    fig, axs = plt.subplots(1, len(BENCHMARKS) + 1, figsize=(3.4 * len(BENCHMARKS) + 2.2, 4.4),
+                            gridspec_kw=dict(width_ratios=[1] * len(BENCHMARKS) + [0.55]))
     for ax, bench in zip(axs, BENCHMARKS):
-        for key in dict.fromkeys((r["law"], r["element"], r["remedy"]) for r in rows if r["benchmark"] == bench):
-            rr = sorted((r for r in rows if r["benchmark"] == bench and (r["law"], r["element"], r["remedy"]) == key),
+        laws = BENCH_LAWS.get(bench, ["svk", "corrected"])
+        law = "corrected" if "corrected" in laws else laws[0]
+        for label, element, remedy, style, colour in curves:
+            rr = sorted((r for r in rows if (r["benchmark"], r["law"], r["element"], r["remedy"]) == (bench, law, element, remedy)),
                         key=lambda r: r["n"])
-            ax.semilogx([r["elements"] for r in rr], [r["ratio"] for r in rr], "o-" if not key[2] else "s--",
-                        label=f"{key[1]}{' + ' + key[2] if key[2] else ''} {key[0]}")
+            if rr:
+                ax.semilogx([r["elements"] for r in rr], [r["ratio"] for r in rr], style, color=colour, label=label, ms=4)
         ax.axhline(1.0, color="k", lw=0.8)
-        ax.set(title=f"{bench} (ref. {BENCHMARKS[bench]['reference']:g})", xlabel="triangles (symmetric part)")
-        ax.legend(fontsize=5, ncol=2, loc="lower right")
-    axs[0].set(ylabel="displacement / reference", ylim=(0, 1.15))
+        sizes = sorted({r["elements"] for r in rows if r["benchmark"] == bench})
+        ax.set_xticks(sizes, [str(n) for n in sizes])
+        ax.minorticks_off()
+        ax.set(title=f"{bench} ({law}, ref. {BENCHMARKS[bench]['reference']:g})", xlabel="triangles (symmetric part)",
+               ylim=(0, 1.15))
+        ax.title.set_fontsize(9)
+    axs[0].set(ylabel="displacement / reference")
+    handles, labels = axs[1].get_legend_handles_labels()
+    axs[-1].axis("off")
+    axs[-1].legend(handles, labels, loc="center left", fontsize=8, frameon=False)
     return {"obstacle_course.png": captioned(
-        fig, "linear K(q0) u = f on the symmetric part; n x n symmetric "
-             "macro-elements (8 n^2 triangles); roof 0.3024, pinched cylinder 1.8248e-5, hemisphere 0.094")}
+        fig, "linear K(q0) u = f on the symmetric part; n x n symmetric macro-elements (8 n^2 triangles); "
+             "roof 0.3024, pinched cylinder 1.8248e-5, hemisphere 0.094, twisted beam 5.424e-3 / 1.754e-3; "
+             "the registered elements and variants only (the candidates: REPORT Sec. 13's tables)")}
 
 
 def main(argv=None):
     ap = _study.parser("obstacle_course", __doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[4, 8], help="macro-elements per side")
-    ap.add_argument("--remedies", nargs="*", default=[], help="remedy names of exudyn_ancf_tri.kernels.assumed_strain")
+    ap.add_argument("--remedies", nargs="*", default=[], help="remedy names of exudyn_ancf_tri.kernels.assumed "
+                    "(REMEDIES) or validation/assumed_candidates.py (CANDIDATES)")
+    ap.add_argument("--replot", action="store_true", help="redraw the figure from the results folder's summary.json "
+                    "(no case is run)")
     args = ap.parse_args(argv)
     out = results_dir(args)
+    if args.replot:
+        summary = read_json(out / "summary.json")
+        save_figures(plot(summary, None), out)
+        return summary
     cases = cases_for(args.quick, args.sizes, [None] + list(args.remedies))
     cost = {k: p["n"] ** 2 if "n" in p else 100 for k, p in cases.items()}
     res = run_cases(args, cases, run_case, CaseStore(out), cost)

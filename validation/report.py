@@ -616,6 +616,19 @@ def obstacle_course(s, folder):
                     f"{v('twisted-in', 'corrected', 'FNMC', rem, 8)} / {v('twisted-out', 'corrected', 'FNMC', rem, 8)} | "
                     f"{'-' if pb is None else f'{pb:.4f}'} | {'-' if z is None else f'{z[0]} / {z[1]}'} | {cost(rem)} |")
     cand = "\n".join(cand)
+    from exudyn_ancf_tri import VARIANTS
+    from exudyn_ancf_tri.kernels.assumed import REMEDIES
+    registered = {}
+    for name, variant in VARIANTS.items():
+        registered.setdefault(variant.assumed_strain, []).append(name)
+    elements = ("FNMC", "TN1Q", "SNQ")
+    every = ["| remedy | in the product as | " + " | ".join(f"{el} cylinder / hemisphere 8x8" for el in elements) + " |",
+             "|---|---|" + "---|" * len(elements)]
+    for rem in dict.fromkeys(r["remedy"] for r in rows if r["remedy"]):
+        product = ", ".join(registered.get(rem, [])) or ("add_plate(strain=)" if rem in REMEDIES else "- (study)")
+        every.append(f"| {rem} | {product} | " + " | ".join(
+            f"{v('cylinder', 'corrected', el, rem, 8)} / {v('hemisphere', 'corrected', el, rem, 8)}" for el in elements) + " |")
+    every = "\n".join(every)
     return f"""## 13. Shell obstacle course: locking of the curved triangles (issue 12, ours)
 
 **Setup.** `validation/obstacle_course.py`: Scordelis-Lo roof (R 25, L 50, 40 deg, h 0.25, E 4.32e8,
@@ -627,7 +640,8 @@ symmetric macro-elements (8 n^2 triangles), and MacNeal-Harder's twisted beam (L
 90 deg twist, E 29e6, nu 0.22, root clamped, unit tip load on the tip nodes along the tip's width
 ("twisted-in", ref. 5.424e-3) or normal to it ("twisted-out", ref. 1.754e-3), 3n x n/2 macro-elements:
 n = 4 is their 12 x 2 mesh); exact curved reference, linear K(q0) u = f ({s['setup']['solver']}).
-Remedies (`exudyn_ancf_tri.kernels.assumed_strain`): `ansz` ties E_zz at the corner nodes per thickness layer
+Remedies (the product's in `exudyn_ancf_tri.kernels.assumed`, the study's candidates in
+`validation/assumed_candidates.py`): `ansz` ties E_zz at the corner nodes per thickness layer
 (ANS); `am1` a P1 element-wise membrane strain (Hu-Washizu, L2 projection of the thickness mean,
 bending at full integration); `ams1` the same with the transverse shears; rejected candidates: `kb`
 takes the bending strain from the mid-surface curvature through the shear gradient, `kbd` only its
@@ -646,6 +660,11 @@ output of the remedied kernels is the assumed strain.
 {s['table']}
 
 {fig(folder, s['figures']['obstacle_course'], 'obstacle course')}
+
+The figure shows the registered elements and variants (corrected law, the roof SVK); every remedy at 8x8
+on the two pinched shells, candidates included (all meshes: the table above):
+
+{every}
 
 **Candidates** (FNMC, corrected law except the roof; cost: force + tangent per element on the 8x8
 cylinder, best of 3, on the shared 2-core machine; the remedies on numpy here; compiled
@@ -685,7 +704,7 @@ little (cylinder 8x8 {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-st5', 8)}). 
 picked by a scan of 0.1-0.5 on these same benchmarks (outside the committed runs; 0.5: cylinder 8x8 0.894, but 4x4 overshoots to
 1.04 and the hemisphere to 1.008), and on SNQ it is too soft (cylinder 4x4 {v('cylinder', 'corrected', 'SNQ', 'ansz-am1-sst', 4)}, 8x8
 {v('cylinder', 'corrected', 'SNQ', 'ansz-am1-sst', 8)}: its P0-like shear nearly a mechanism there), so the variants keep the
-parameter-free `ansz-ams1`; `add_plate(..., strain="ansz-am1-sst")` selects it for FNMC / TN1Q. Of the
+parameter-free `ansz-ams1`; `sst` stays study code (`validation/assumed_candidates.py`). Of the
 parameter-free remedies, E_zz tying does nearly all of it on FNMC and the P1 shear adds 2-4 % at 4x4
 on TN1Q; SNQ needs the P1 membrane + shear (`ansz-ams1`; E_zz tying alone does nothing there). All remedies
 cost about the same, {ratio('plain (numpy)')} the plain numpy path and {ratio('plain (compiled)')} the compiled one;
@@ -758,7 +777,7 @@ diverges on refinement (roof 16x16 {v('roof', 'svk', 'FNMC', 'ansz-ams1-kb', 16)
 {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kb', 16)}); its conforming part (`kbd`, only the zero-mean curvature
 correction: pure bending exact, no spurious modes) gives {v('cylinder', 'corrected', 'FNMC', 'ansz-ams1-kbd', 8)}, i.e.
 nothing. The shear interpolation between P0 and P1, MITC3-like edge tying (`mitc`, 3 per element;
-tests/test_assumed_strain.py checks that it reproduces constant and rotated-linear shears exactly), is
+tests/test_assumed_strain_candidates.py checks that it reproduces constant and rotated-linear shears exactly), is
 no better than P0: {zm.get('ansz-am1-mitc', ['-', '-'])[0]} free / {zm.get('ansz-am1-mitc', ['-', '-'])[1]} supported zero modes
 on the patch mesh (cylinder 8x8 {v('cylinder', 'corrected', 'FNMC', 'ansz-am1-mitc', 8)}: a mechanism); with 0.1 of the
 compatible shear (`mitc1`) it is stable but does not converge to the reference (cylinder 16x16
@@ -888,7 +907,8 @@ this mesh (the bound above); what is left is the point load's dimple, narrower t
 SNQ meets the whole course with SNQ-RM (parameter-free) and SNQ-ST. The recommended variants stay
 FNMC-AS / TN1Q-AS / SNQ-AS, with SNQ-RM for curved shells under concentrated loads.
 
-The selectable remedies (`ansz-ams1`, `ansz-ams1-st`, `ansz-am1-sst`; SNQ-RM's `ansz-rm-s1` through the registry-wide tests) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
+The selectable remedies (`ansz-ams1`, `ansz-ams1-st`; SNQ-RM's `ansz-rm-s1` through the registry-wide tests; the study's
+`ansz-am1-sst` too, tests/test_assumed_strain_candidates.py) keep rigid motion force-free (2e-14), 6 free / 0 supported zero modes on the patch mesh,
 the FD tangent (1e-9), the constant-strain patch test (3e-13) and pure bending exactly; the mass matrix
 is the plain element's; `st` too (tests/test_assumed_strain.py). The remedies' force and strain energy are
 compiled, and their tangent (equal to numpy to 1e-12, kb / mitc / kt / Regge cross terms included);

@@ -305,11 +305,11 @@ class _AssumedPlan:
         C = np.asarray(kern.C, float)
         self.C = np.ascontiguousarray(C)
         self.dofs = np.ascontiguousarray(kern.dofs, dtype=np.int64)
-        self.GT = np.ascontiguousarray(kern._Gall.transpose(0, 1, 3, 2), dtype=float)      # (E, K, 3, A)
-        self.F0 = np.ascontiguousarray(kern._F0all, dtype=float)                          # (E, K, 3, 3)
+        self.GT = np.ascontiguousarray(kern.G_all.transpose(0, 1, 3, 2), dtype=float)      # (E, K, 3, A)
+        self.F0 = np.ascontiguousarray(kern.F0_all, dtype=float)                          # (E, K, 3, 3)
         M = kern.M.transpose(1, 0, 2, 3)                                                # (E, 6, Q, K)
         nE, nQ, nK = kern.nE, kern.M.shape[2], kern.M.shape[3]
-        cross = list(kern._cross)
+        cross = list(kern.cross)
         self.cv = np.array([c[0] for c in cross], np.int64)
         self.cs = np.array([c[1] for c in cross], np.int64)
         X = np.stack([c[2] for c in cross], axis=1) if cross else np.zeros((nE, 0, nQ, nK))
@@ -351,7 +351,7 @@ class _AssumedPlan:
             if one:
                 numba.set_num_threads(threads)
         if nbad:
-            kern._state_all(None, u)                           # the numpy path's own error
+            kern.state_all(None, u)                           # the numpy path's own error
             raise FloatingPointError(f"{kern.element.name}: compiled assumed-strain pass found {nbad} "
                                      "inverted point(s) the numpy check did not")      # cannot happen
         self.last_u[:] = u
@@ -381,7 +381,7 @@ class _AssumedPlan:
         finally:
             numba.set_parallel_chunksize(previous)
         if nbad:
-            kern._state_all(None, u)                           # the numpy path's own error
+            kern.state_all(None, u)                           # the numpy path's own error
             raise FloatingPointError(f"{kern.element.name}: compiled assumed-strain pass found {nbad} "
                                      "inverted point(s) the numpy check did not")      # cannot happen
         self.last_u[:] = u

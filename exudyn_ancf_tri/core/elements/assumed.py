@@ -7,7 +7,7 @@ large-strain Sec. 9.3 pendulum is 2.4x SNQ's; ``SNQ-RM``: the Regge-interpolated
 validation/REPORT.md section 13) are FNMC, TN1Q and SNQ with the same shape functions,
 nodes and coordinates (and so the same constant mass matrix); only the strain that enters the
 strain energy differs: :class:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels` of a mesh of a variant is an
-:class:`~exudyn_ancf_tri.kernels.assumed_strain.AssumedStrainKernels` with the remedy named by
+:class:`~exudyn_ancf_tri.kernels.assumed.AssumedStrainKernels` with the remedy named by
 ``assumed_strain`` (E_zz tied at the corner nodes, P1 membrane and transverse-shear strain). They
 live in :data:`~exudyn_ancf_tri.core.elements.base.VARIANTS`, not in ``ELEMENTS`` (the paper's studies
 loop over ELEMENTS); :func:`~exudyn_ancf_tri.core.elements.element` finds both, and the registry-wide
@@ -20,7 +20,7 @@ from exudyn_ancf_tri.core.elements.fnmc import FNMC
 from exudyn_ancf_tri.core.elements.snq import SNQ
 from exudyn_ancf_tri.core.elements.tn1q import TN1Q
 
-#: the remedy the variants use (exudyn_ancf_tri.kernels.assumed_strain.REMEDIES)
+#: the remedy the variants use (exudyn_ancf_tri.kernels.assumed.REMEDIES)
 VARIANT_REMEDY = "ansz-ams1"
 #: SNQ-ST's remedy: as ansz-ams1, the P1 fields' deviation from the element mean at 0.5 (stabilized
 #: P0 membrane and shear). No FNMC-ST / TN1Q-ST: at the fraction that helps them (0.1, "ansz-ams1-st",

@@ -33,7 +33,7 @@ from exudyn_ancf_tri.core.quadrature import Rule
 #: name -> element class, filled by subclassing :class:`ElementType`.
 ELEMENTS: dict[str, type["ElementType"]] = {}
 #: name -> assumed-strain variant of an element (same shape functions, ``assumed_strain`` names the
-#: remedy of :mod:`exudyn_ancf_tri.kernels.assumed_strain` that MeshKernels then uses), e.g. "FNMC-AS";
+#: remedy of :mod:`exudyn_ancf_tri.kernels.assumed` that MeshKernels then uses), e.g. "FNMC-AS";
 #: kept out of ELEMENTS so that the paper's studies, which loop over ELEMENTS, stay as they are.
 VARIANTS: dict[str, type["ElementType"]] = {}
 
@@ -72,7 +72,7 @@ class ElementType:
     node_roles: ClassVar[tuple[str, ...]]
     node_kinds: ClassVar[tuple[str, ...]]
     description: ClassVar[str] = ""
-    #: remedy name of :data:`exudyn_ancf_tri.kernels.assumed_strain.REMEDIES` (variants only), else None
+    #: remedy name of :data:`exudyn_ancf_tri.kernels.assumed.REMEDIES` (variants only), else None
     assumed_strain: ClassVar[str | None] = None
 
     def __init_subclass__(cls, **kwargs):

@@ -1,0 +1,224 @@
+"""AssumedStrainKernels: MeshKernels whose strain energy integrates the assumed strain E* = M E of
+a remedy (a fixed linear map per element, built by the remedy's strategies; see the package
+docstring), force and tangent its exact derivatives, numpy here and compiled in
+:mod:`~exudyn_ancf_tri.kernels.compiled_assumed`."""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress, voigt_strain
+from exudyn_ancf_tri.kernels.assumed.fields import FixedMap
+from exudyn_ancf_tri.kernels.assumed.remedies import Remedy, resolve_remedy
+from exudyn_ancf_tri.kernels.assumed.strain_output import AssumedMaterialPoints, layer_points, point_strains
+from exudyn_ancf_tri.kernels.kinematics import VOIGT_HALF, VOIGT_I, VOIGT_J
+from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
+
+
+class AssumedStrainKernels(MeshKernels, variant_kernels=True):
+    """:class:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels` with the assumed strains of a remedy.
+
+    remedy:  a name of :data:`~.remedies.REMEDIES` ("ansz-ams1", ...) or a :class:`~.remedies.Remedy`;
+             default: the mesh element's ``assumed_strain`` (variants "FNMC-AS", ...), for a plain
+             element none (the plain element comes back exactly)
+    rule:    a triangle rule of in-plane points x two symmetric thickness points, default the
+             element's (Table 2); ``shear_rule`` must be None (the assumed strains replace it)
+    backend: "auto" (force, strain energy and tangent compiled where numba imports,
+             :mod:`~exudyn_ancf_tri.kernels.compiled_assumed`), "compiled" or "numpy"
+
+    Laws with a constant Voigt tangent only (SVK, PlaneStressCorrectedSVK). ``MeshKernels(mesh, ...)``
+    of a variant mesh returns this class. Built: ``G_all`` (E, K, A, 3), ``F0_all`` (E, K, 3, 3) at the
+    rule's and the tying points, ``M`` (6, E, Q, K), ``cross`` [(v, s, X (E, Q, K))], ``parts``
+    [(strategy, its data)]; ``remedy`` the name, ``definition`` the Remedy.
+    """
+
+    def __init__(self, mesh, material, rule=None, shear_rule=None, backend=None, *, remedy: str | Remedy | None = None):
+        if remedy is None:
+            remedy = getattr(mesh.element, "assumed_strain", None)
+        definition = resolve_remedy(remedy)
+        if shear_rule is not None:
+            raise ValueError("AssumedStrainKernels takes no shear_rule (the assumed strains replace the "
+                             "reduced shear integration); pass shear_rule=None")
+        if backend not in (None, "auto", "numpy", "compiled"):
+            raise ValueError(f"backend must be 'auto', 'numpy' or 'compiled', got {backend!r}")
+        super().__init__(mesh, material, rule, backend="numpy")
+        #: force, strain energy and tangent: "auto" / "compiled" (numba; "auto" falls back to numpy
+        #: where numba is missing) or "numpy"
+        self.assumed_backend = backend or "auto"
+        if self.assumed_backend == "compiled":
+            from exudyn_ancf_tri.kernels import compiled
+            if not compiled.available():
+                raise RuntimeError("backend='compiled' needs numba, which is not installed")
+        self.definition, self.remedy = definition, definition.name
+        C = np.asarray(self._law.tangent_voigt(np.zeros((3, 3))), float)
+        if C.shape != (6, 6):
+            raise TypeError("AssumedStrainKernels needs a law with a constant Voigt tangent (SVK, "
+                            "PlaneStressCorrectedSVK)")
+        if self.element.cell != "triangle":
+            raise ValueError("assumed strains are set up for triangles")
+        self.C = C
+        self.x0 = self._element_vectors(mesh.q0)                              # (E, A, 3) reference
+        fmap = FixedMap(self, self.x0)
+        self.parts = tuple((part, part.build(self, fmap)) for part in definition.parts)
+        self.G_all, self.F0_all = np.ascontiguousarray(fmap.G), np.ascontiguousarray(fmap.F0)
+        self.M, self.cross = fmap.M, fmap.cross                               # (6, E, Q, K), [(v, s, X)]
+
+    # ------------------------------------------------------------ the fixed map
+    def star(self, Ev):
+        """E* (E, Q, 6) from the strains at all points Ev (E, K, 6)."""
+        Es = np.einsum("veqk,ekv->eqv", self.M, Ev)
+        for v, s, X in self.cross:
+            Es[..., v] += np.einsum("eqk,ek->eq", X, Ev[..., s])
+        return Es
+
+    def star_transpose(self, Sq):
+        """The transpose of :meth:`star`: (E, Q, 6) -> (E, K, 6)."""
+        St = np.einsum("veqk,eqv->ekv", self.M, Sq)
+        for v, s, X in self.cross:
+            St[..., s] += np.einsum("eqk,eq->ek", X, Sq[..., v])
+        return St
+
+    def star_operator(self, B):
+        """B* = dE*/dx (E, 3A, Q, 6) from B (E, 3A, K, 6)."""
+        Bs = np.einsum("veqk,emkv->emqv", self.M, B)
+        for v, s, X in self.cross:
+            Bs[..., v] += np.einsum("eqk,emk->emq", X, B[..., s])
+        return Bs
+
+    # ------------------------------------------------------------ strain output
+    def material_points(self, elements, points) -> AssumedMaterialPoints:
+        """As MeshKernels', plus the points' parametric coordinates and the same in-plane points on
+        the rule's two layers chi = +-c (for the bending part of :meth:`strain_at`)."""
+        mp = super().material_points(elements, points)
+        pts = np.atleast_2d(np.asarray(points, float))
+        lay = super().material_points(np.r_[mp.elements, mp.elements], layer_points(pts, self.rule.points[0, -1]))
+        return AssumedMaterialPoints(mp.elements, mp.N, mp.G, pts, lay)
+
+    def strain_at(self, q, elements, points=None) -> np.ndarray:
+        """The assumed Green-Lagrange strain (P, 3, 3) at material points (``(elements, points)`` or
+        :meth:`material_points`), local shell frame: each strategy's field (e.g. the P1 membrane
+        and shear fit plus the compatible bending part chi / c (E(+c) - E(-c)) / 2, E_zz from the
+        tied corners); equal to :meth:`assumed_strain` at the rule's points."""
+        mp = elements if isinstance(elements, AssumedMaterialPoints) else self.material_points(elements, points)
+        els = np.unique(mp.elements)
+        ps = point_strains(self, mp, self._element_vectors(q), self._element_vectors(self._displacement(q, None))[els])
+        for part, data in self.parts:
+            part.strain(self, data, ps)
+        return from_voigt_stress(ps.E * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
+
+    def nodal_strain(self, q, chi: float = 0.0) -> np.ndarray:
+        """The assumed strain (E, n_nodes_per_element, 3, 3) at each element's nodes, layer ``chi``
+        (not continuous across elements: the P1 membrane field is element-wise)."""
+        pts = self.element.node_points().copy()
+        pts[:, -1] = chi
+        el = np.repeat(np.arange(self.nE), len(pts))
+        E = self.strain_at(q, el, np.tile(pts, (self.nE, 1)))
+        return E.reshape(self.nE, len(pts), 3, 3)
+
+    # ------------------------------------------------------------ extended points
+    def state_all(self, q, u):
+        """F and Voigt strain (engineering shears) at the rule's and the tying points (E, K, ...)."""
+        x = self._element_vectors(self._displacement(q, u))                    # (E, A, 3)
+        H = np.einsum("eai,ekaJ->ekiJ", x, self.G_all)                         # (E, K, 3, 3)
+        F = self.F0_all + H
+        self._check(F[:, :self.dV.shape[1]])                                   # names element and rule point
+        RH = self.F0_all.swapaxes(-1, -2) @ H
+        E = 0.5 * (RH + RH.swapaxes(-1, -2) + H.swapaxes(-1, -2) @ H)
+        return F, voigt_strain(E)
+
+    def _B_all(self, F):
+        """dE_voigt/dx (E, 3A, K, 6) at all points."""
+        B = (np.einsum("ekiv,ekav->eaikv", F[..., VOIGT_I], self.G_all[..., VOIGT_J])
+             + np.einsum("ekiv,ekav->eaikv", F[..., VOIGT_J], self.G_all[..., VOIGT_I])) * VOIGT_HALF
+        return B.reshape(self.nE, 3 * self.nA, *B.shape[3:])
+
+    def assumed_strain(self, q=None, *, u=None) -> np.ndarray:
+        """E* in Voigt form with engineering shears (E, Q, 6) at the rule's points."""
+        return self.star(self.state_all(q, u)[1])
+
+    def _compiled_force(self) -> bool:
+        """Whether force and energy take the compiled pass (:mod:`exudyn_ancf_tri.kernels.compiled_assumed`)."""
+        if self.assumed_backend == "numpy":
+            return False
+        from exudyn_ancf_tri.kernels import compiled
+        return compiled.available()
+
+    def strain_energy(self, q=None, *, u=None) -> float:
+        if self._compiled_force():
+            from exudyn_ancf_tri.kernels.compiled_assumed import assumed_strain_energy
+            return assumed_strain_energy(self, self._displacement(q, u))
+        Ev = self.assumed_strain(q, u=u)
+        return float(0.5 * np.einsum("eq,eqi,ij,eqj->", self.dV, Ev, self.C, Ev))
+
+    def _stress_tilde(self, Ev, Edot=None, eta: float = 0.0):
+        """S~ (E, K, 6) = sum_q M[q, k] dV_q S*_q with S* = C E* (+ eta C0 Edot*), Voigt."""
+        Sq = self.star(Ev) @ self.C
+        if Edot is not None:
+            Sq = Sq + eta * (self.star(Edot) @ self.reference_tangent)
+        return self.star_transpose(Sq * self.dV[..., None])
+
+    def _force(self, F, Ev, Edot=None, eta: float = 0.0):
+        St = self._stress_tilde(Ev, Edot, eta)                                 # (E, K, 6)
+        B = self._B_all(F)
+        return -np.einsum("emkv,ekv->em", B, St).reshape(self.nE, self.nA, 3), St, B
+
+    def elastic_force(self, q=None, *, u=None, out=None) -> np.ndarray:
+        """Q_s = -dU/dq (n,) [N] of the assumed-strain energy; ``out`` as in MeshKernels (the
+        compiled pass then allocates nothing that scales with the mesh)."""
+        if self._compiled_force():
+            from exudyn_ancf_tri.kernels.compiled_assumed import assumed_elastic_force
+            return assumed_elastic_force(self, self._displacement(q, u), out=out)
+        Q = self._scatter(self._force(*self.state_all(q, u))[0])
+        if out is not None:
+            out[...] = Q
+            return out
+        return Q
+
+    def _tangent(self, force, St, B, Bdot=None, eta: float = 0.0):
+        """(Q, K, D): material B*^T C B* dV, geometric S~ part, viscous eta B*^T C0 Bdot* dV and
+        D = eta B*^T C0 B* dV (Bdot: strain operator of Fdot at all points, or None)."""
+        Bs = self.star_operator(B)                                             # B* (E, 3A, Q, 6)
+        CB = (Bs @ self.C) * self.dV[:, None, :, None]
+        Kmat = np.einsum("emqv,enqv->emn", Bs, CB)
+        S = from_voigt_stress(St)                                             # (E, K, 3, 3), dV in
+        Kgeo = np.einsum("ekaI,ekIJ,ekbJ->eab", self.G_all, S, self.G_all)
+        Ke = Kmat + self._expand(Kgeo)
+        if Bdot is None:
+            return self._scatter(force), self._assemble(Ke), None
+        C0B = CB if np.array_equal(self.C, self.reference_tangent) else \
+            (Bs @ self.reference_tangent) * self.dV[:, None, :, None]
+        Bds = self.star_operator(Bdot)
+        Ke = Ke + eta * np.einsum("emqv,enqv->emn", C0B, Bds)
+        return self._scatter(force), self._assemble(Ke), self._assemble(eta * np.einsum("emqv,enqv->emn", Bs, C0B))
+
+    def force_and_tangent(self, q=None, *, u=None) -> tuple[np.ndarray, sp.csr_matrix]:
+        """(Q_s, K = -dQ_s/dq csr in the kernels' fixed pattern) of the assumed-strain energy."""
+        if self._compiled_force():
+            from exudyn_ancf_tri.kernels.compiled_assumed import assumed_force_and_tangent
+            return assumed_force_and_tangent(self, self._displacement(q, u))
+        return self._tangent(*self._force(*self.state_all(q, u)))[:2]
+
+    # ------------------------------------------------ Kelvin-Voigt damping on the assumed strains
+    def _rates(self, F, v):
+        """Fdot (E, K, 3, 3) and Edot = sym(F^T Fdot) in Voigt form (E, K, 6) from velocities v (n,)."""
+        Fd = np.einsum("eai,ekaJ->ekiJ", self._element_vectors(v), self.G_all)
+        FtFd = F.swapaxes(-1, -2) @ Fd
+        return Fd, voigt_strain(0.5 * (FtFd + FtFd.swapaxes(-1, -2)))
+
+    def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
+        """Elastic plus Kelvin-Voigt force with the assumed strain rate Edot* = M Edot (the same
+        fixed map as E*): S* = C E* + eta C0 Edot*, zero for any rigid velocity field."""
+        F, Ev = self.state_all(q, u)
+        return self._scatter(self._force(F, Ev, self._rates(F, v)[1], eta)[0])
+
+    def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float):
+        """(Q, K = -dQ/dq, D = -dQ/dv) of :meth:`viscoelastic_force`, the kernels' fixed pattern."""
+        F, Ev = self.state_all(q, u)
+        Fd, Edot = self._rates(F, v)
+        force, St, B = self._force(F, Ev, Edot, eta)
+        return self._tangent(force, St, B, self._B_all(Fd), eta)
+
+
+def remedy_kernels(mesh, material, name: str | Remedy, rule=None, backend=None) -> AssumedStrainKernels:
+    """Kernels of a remedy (a name of :data:`~.remedies.REMEDIES` or a Remedy)."""
+    return AssumedStrainKernels(mesh, material, rule, backend=backend, remedy=name)
