@@ -6,12 +6,11 @@ import numpy as np
 import pytest
 from exudyn.utilities import InertiaCuboid, RigidBodyInertia
 
-from exudyn_ancf_tri import (MeshKernels, SaintVenantKirchhoff, add_clamp, add_hinge, add_prescribed_motion,
-                             add_weld, plate)
-from exudyn_ancf_tri.multibody.connections import _Frame, _FrameConnector
-from exudyn_ancf_tri import (Mesh, add_plate, default_settings, map_reference, rectangle_triangulation,
+from exudyn_ancf_tri import (Mesh, MeshKernels, SaintVenantKirchhoff, add_clamp, add_hinge, add_plate,
+                             add_prescribed_motion, add_weld, default_settings, map_reference, plate,
                              solve_dynamic, solve_static)
 from exudyn_ancf_tri.core.rotations import rotation, rotation_and_derivative
+from exudyn_ancf_tri.multibody.connections import _Frame, _FrameConnector
 
 NODE_TYPES = {"RigidBodyEP": exu.NodeType.RotationEulerParameters,
               "RigidBodyRotVecLG": exu.NodeType.RotationRotationVector,
@@ -426,3 +425,116 @@ def test_a_held_corner_can_also_lead_a_plate_to_plate_hinge_and_refusals_leave_n
     for k in keep:
         j = B.mesh.node_at(A.mesh.straight[k])
         assert np.linalg.norm(qA[A.mesh.position_indices[k]] - qB[B.mesh.position_indices[j]]) < 1e-10
+
+
+def _sheared(xy):
+    """Flat but sheared stress-free reference X = (x + 0.3 y, y, 0): J0 is not orthogonal, so a
+    line direction s and J0^-1 s differ (on J0 = I, the plates of the other tests, they agree)."""
+    x, y = xy[:, 0], xy[:, 1]
+    return np.c_[x + 0.3 * y, y, 0 * x], np.c_[1 + 0 * x, 0 * x, 0 * x], np.c_[0.3 + 0 * x, 1 + 0 * x, 0 * x]
+
+
+def _connector_residuals(mbs, mesh, connectors, t, R, position):
+    """Largest |residual| of the connectors' own constraint callbacks (frame connectors of
+    connections.py: ground or prescribed frames, no frame coordinates) at time t when every
+    connected node has the position ``position(X)`` (X: its reference position) and the
+    gradient vectors g = R g0."""
+    out = []
+    for c in connectors:
+        obj = mbs.GetObject(c)
+        fn = obj["constraintUserFunction"]["function"]
+        k = int(obj["name"].split("node ")[1].split()[0])
+        block = mesh.q0[mesh.node_coordinates(k)].reshape(-1, 3)
+        q = position(block[0]) if obj["name"].endswith("position") else (block[1:] @ R.T).ravel()
+        out.append(np.asarray(fn(mbs, t, c, list(q), [0.0] * len(q), False)))
+    return np.abs(np.concatenate(out)).max()
+
+
+def test_hinge_line_lets_a_sheared_reference_turn_about_the_line():
+    """Mutant conn-hinge-line-coefficients (hinge coefficients J0 s instead of J0^-1 s): a rigid
+    rotation about the hinge line satisfies every hinge equation; a rotation about another axis
+    does not. The equations are evaluated through the connectors' own callbacks at the rotated
+    nodal coordinates (positions on the line unchanged, gradient vectors g -> R g); both are
+    exact, so the tolerance is round-off."""
+    from exudyn_ancf_tri import add_hinge
+    from tests.conftest import rotation
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("FNMC", 1.0, 0.5, 0.01, nm=1, reference=_sheared)
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    line = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.0))
+    cons = add_hinge(body, line)
+    s = np.array([0.3, 1.0, 0.0]) / np.hypot(0.3, 1.0)             # the line in the reference
+    same = lambda X: X                                             # the line's nodes stay
+    assert _connector_residuals(mbs, mesh, cons, 0.0, rotation(s, 0.7), same) < 1e-12
+    assert _connector_residuals(mbs, mesh, cons, 0.0, rotation([0, 0, 1], 0.7), same) > 0.1   # it can tell
+
+
+def test_prescribed_motion_turns_the_nodes_about_their_centroid():
+    """Mutant conn-prescribed-centre-dropped (the driven frame's origin d - R c instead of
+    c + d - R c): with the default centre, the nodes' centroid c (here 0.41 m from the origin,
+    where the existing test puts its centre), r = c + d(t) + R(t) (X - c) and g = R(t) g0 satisfy
+    every connector exactly (round-off tolerance), and the frame about the origin does not."""
+    from exudyn_ancf_tri import add_prescribed_motion
+    from tests.conftest import rotation
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("FNMC", 0.4, 0.2, 0.01, nm=1, pattern="symmetric")
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    edge = np.flatnonzero(np.isclose(mesh.straight[:, 0], 0.4))
+    c = mesh.straight[edge].mean(axis=0)
+    motion = lambda t: (np.array([0.0, 0.02, 0.05]) * t, rotation([0.2, 0.1, 1.0], 0.8 * t))
+    cons = add_prescribed_motion(body, edge, motion)
+    d, R = motion(0.5)
+    assert _connector_residuals(mbs, mesh, cons, 0.5, R, lambda X: c + d + R @ (X - c)) < 1e-12
+    assert _connector_residuals(mbs, mesh, cons, 0.5, R, lambda X: d + R @ X) > 0.05      # it can tell
+
+
+def _weld_residual(mbs, welds, A, B, R):
+    """Largest |residual| of native linear weld connectors (Exudyn's form scalingMarker1 q1 -
+    scalingMarker0 q0 - offset = 0, the connectors' own parameters) when both plates' nodes
+    are turned rigidly: positions R X, gradients R g."""
+    worst = 0.0
+    for c in welds:
+        obj = mbs.GetObject(c)
+        a, b = (int(v) for v in obj["name"].split("node ")[1].split()[0:3:2])
+        pos = obj["name"].endswith("position")
+        qa = A.mesh.q0[A.mesh.node_coordinates(a)].reshape(-1, 3) @ R.T
+        qb = B.mesh.q0[B.mesh.node_coordinates(b)].reshape(-1, 3) @ R.T
+        qa, qb = (qa[0], qb[0]) if pos else (qa[1:].ravel(), qb[1:].ravel())
+        res = (np.asarray(obj["scalingMarker1"]) @ qb - np.asarray(obj["scalingMarker0"]) @ qa
+               - np.asarray(obj["offset"]))
+        worst = max(worst, np.abs(res).max())
+    return worst
+
+
+def _welded_pair(gap=0.0):
+    """Two FNMC plates on the sheared reference, B's straight mesh moved by (0.5 + gap, 0, 0),
+    welded along their common edge x = 0.5."""
+    from exudyn_ancf_tri import add_weld
+    mbs = exu.SystemContainer().AddSystem()
+    law = SaintVenantKirchhoff(2.1e9, 0.0, 7800.0)
+    A = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared), law)
+    B = add_plate(mbs, plate("FNMC", 0.5, 0.4, 0.01, nm=1, reference=_sheared, origin=(0.5 + gap, 0.0, 0.0)), law)
+    edge = np.flatnonzero(np.isclose(A.mesh.straight[:, 0], 0.5))
+    welds = add_weld(A, edge, B)
+    assert len(welds) == 2 * len(edge)
+    return mbs, A, B, welds
+
+
+def test_weld_on_a_sheared_reference_holds_in_a_rigid_rotation():
+    """Mutant conn-weld-map-transposed (the weld's gradient map G from J0a^T instead of J0a,
+    the same where J0a is symmetric, e.g. on the global axes of the other tests): two plates
+    on one sheared reference X = (x + 0.3 y, y, 0) welded along their common edge must satisfy
+    every weld equation when both turn rigidly together. Exact, round-off tolerance."""
+    from tests.conftest import rotation
+    mbs, A, B, welds = _welded_pair()
+    assert _weld_residual(mbs, welds, A, B, rotation([0.3, -0.5, 1.0], 0.9)) < 1e-12
+
+
+def test_weld_between_nodes_a_hair_apart_starts_satisfied():
+    """Mutant conn-linear-offset-sign (the linear connector's offset c = -(S0 q0 + S1 q1) of the
+    reference with the wrong sign): partners are found within 1e-9 of the size, so two nodes
+    3e-10 m apart are welded; the reference, and a rigid turn keeping the offset, must satisfy
+    the equations exactly at the reference (the system starts consistent; round-off of 1 m
+    sized coordinates: 1e-16). The mutant leaves 6e-10 m."""
+    mbs, A, B, welds = _welded_pair(gap=3e-10)
+    assert _weld_residual(mbs, welds, A, B, np.eye(3)) < 1e-13

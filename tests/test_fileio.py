@@ -1,15 +1,13 @@
 """Mesh files in (meshio; the gmsh-made plate with a hole), ParaView files out (VTU/PVD)."""
 import dataclasses
-
 import numpy as np
 import pytest
+from models import common, plate_with_hole
+
+from exudyn_ancf_tri import MeshKernels, read_mesh, rectangle_triangulation, write_vtu
+from exudyn_ancf_tri.results.vtu import nodal_fields
 
 meshio = pytest.importorskip("meshio")
-
-from exudyn_ancf_tri import MeshKernels, write_vtu
-from exudyn_ancf_tri.results.vtu import nodal_fields
-from exudyn_ancf_tri import read_mesh
-from models import common, plate_with_hole
 
 
 def test_read_gmsh_plate_with_hole():
@@ -247,3 +245,27 @@ def test_nodal_fields_are_one_value_across_a_tied_seam(steel):
     assert len(corner_ties) == 3
     np.testing.assert_array_equal(f[corner_ties[:, 0]], f[corner_ties[:, 1]])
     assert np.abs(f).max() > 0
+
+
+def test_midside_directors_of_a_fitted_surface_are_as_good_as_the_fits():
+    """Mutant fileio-fit-dv-factor (the fitted surface's dX/dv without the 2 of its dv^2 term):
+    SNQ's mid-side nodes take their director from the nearest corner's quadratic fit evaluated
+    half an edge away, so a wrong derivative of the fit shows there (at the corners du = dv = 0
+    and the fit's own gradients are used). A spherical cap (radius 1, 0.8 x 0.8, 4 x 4 squares)
+    from points: measured max director error at the mid-side nodes 1.0x that at the corners
+    (0.7-1.3x on 2 x 2 ... 8 x 8), the mutant 3.7x (4.5-5.2x); bound 2x."""
+    from exudyn_ancf_tri.meshes.reading import curved_mesh
+    pts, tris = rectangle_triangulation(0.8, 0.8, 4, 4, "asymmetric")
+    x, y = pts[:, 0] - 0.4, pts[:, 1] - 0.4
+    P = np.c_[x, y, np.sqrt(1.0 - x**2 - y**2) - 1.0]                # sphere about (0, 0, -1)
+    mesh = curved_mesh(P, tris, "SNQ", 0.01)
+
+    def director_error(nodes):
+        X = mesh.positions(mesh.q0)[nodes]
+        d = np.array([mesh.q0[mesh.node_coordinates(k)][3:] for k in nodes])
+        n = (X - [0.0, 0.0, -1.0]) / np.linalg.norm(X - [0.0, 0.0, -1.0], axis=1)[:, None]
+        return np.abs(d - n).max()
+
+    corner = director_error(np.arange(mesh.n_corner_nodes))
+    midside = director_error(np.unique(mesh.connectivity[:, 3:]))
+    assert midside < 2.0 * corner, (midside, corner)

@@ -15,9 +15,9 @@ FNMC, RECT ~16 / ~8 (h^4 / h^3, bicubic-complete), TN1Q, SNQ ~8 / ~4 (h^3 / h^2)
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import plate, tube
+from exudyn_ancf_tri import (cylindrical_panel, plate, rectangle_triangulation, spherical_cap, tube,
+                             twisted_plate)
 from exudyn_ancf_tri.kernels.kinematics import shape_gradients
-from exudyn_ancf_tri import cylindrical_panel, spherical_cap, twisted_plate
 
 #: (position, tangent) convergence orders of the reference interpolation, measured (see above)
 ORDERS = {"FNMC": (4, 3), "RECT": (4, 3), "TN1Q": (3, 2), "SNQ": (3, 2), "TN1": (2, 1), "TN2": (2, 1), "TNL": (2, 1)}
@@ -112,3 +112,21 @@ def test_hemisphere_map_follows_the_sphere(name):
     errs = [reference_errors(plate(name, L, R * np.pi / 2, 0.04, nm=n, pattern="symmetric", reference=gen), X)
             for n in (2, 4)]
     assert_converges(name, *errs, scale=1.0)
+
+
+@pytest.mark.parametrize("nx, ny", [(1, 1), (3, 2)])
+def test_asymmetric_pattern_cuts_along_the_rising_diagonal(nx, ny):
+    """Mutant mesh-asymmetric-diagonal: Fig. 11's asymmetric pattern cuts every macro square by
+    its diagonal from the lower-left to the upper-right corner (the module's and the paper's
+    mesh; mass and rigid-body checks cannot see the other diagonal). Each triangle then has a
+    right angle at the lower-right or upper-left corner, and both triangles of a square hold
+    its lower-left and upper-right corners."""
+    L, H = 1.2, 0.8
+    pts, tris = rectangle_triangulation(L, H, nx, ny, "asymmetric")
+    dx, dy = L / nx, H / ny
+    v = pts[tris]                                                  # (2 nx ny, 3, 3)
+    lo = v.min(axis=1)                                             # lower-left corner of its square
+    for tri, low in zip(v, lo):
+        rel = np.round((tri - low)[:, :2] / [dx, dy]).astype(int)
+        corners = {tuple(r) for r in rel}
+        assert (0, 0) in corners and (1, 1) in corners, f"triangle {tri[:, :2].tolist()} misses the diagonal"

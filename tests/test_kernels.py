@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import ElementInversionError, MeshKernels, plate, transform_coordinates
+from exudyn_ancf_tri import (ElementInversionError, MeshKernels, SaintVenantKirchhoff, plate,
+                             transform_coordinates)
 from tests.conftest import PLATE_91, affine_map, large_deformation, rotation
 
 PATTERNS = ["asymmetric", "symmetric"]
@@ -157,3 +158,41 @@ def test_displacement_input_has_no_round_off_floor(curved):
     big = 1e-3 * d                                           # the two inputs agree away from the floor
     np.testing.assert_allclose(kern.elastic_force(u=big), kern.elastic_force(mesh.q0 + big),
                                atol=1e-9 * np.abs(kern.elastic_force(u=big)).max())
+
+
+@pytest.mark.parametrize("name", ["FNMC", "TNL", "RECT"])
+@pytest.mark.parametrize("chi", [1.0, -0.6])
+def test_located_points_off_the_mid_surface_are_off_it(name, chi):
+    """Mutant kern-locate-chi-dropped (``MeshKernels.locate`` putting a triangle's point on the
+    mid-surface whatever chi): the material point located at (x, y, 0) and chi lies at
+    z = chi h / 2 on a flat plate; sensors off the mid-surface use it (add_position_sensor,
+    add_strain_sensor with chi). Exact (the straight fibre), round-off tolerance."""
+    from exudyn_ancf_tri import MeshKernels
+    h = 0.02
+    mesh = plate(name, 0.4, 0.2, h, nm=2)
+    kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    point = np.array([0.13, 0.07, 0.0])
+    for e, p in kern.locate(point, chi=chi):
+        x = kern.position_at(mesh.q0, [e], p[None])[0]
+        np.testing.assert_allclose(x, point + [0, 0, chi * h / 2], rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("name", ["FNMC", "SNQ"])
+def test_deformation_gradient_is_in_the_local_shell_frame_on_a_shallow_shell(name):
+    """Mutant kern-flat-frame-tolerance (the local shell frame snapped to the global axes when
+    within 1e-2 of them, not only at round-off): on a shallow spherical cap (radius 20 m over
+    0.2 x 0.2 m, frames within 0.007 rad of x, y, z) strains and stresses must still come out in
+    the frame (t1, t2, n) of the reference, what a plane-stress-type law and the output rely on.
+    For the homogeneous map x = F_g X (exact for every element), dr/dX expressed in that frame
+    is F_g R, R = shell_frame(J0); the snapped frame gives F_g, off by F_g (R - I) ~ 1e-3.
+    Round-off tolerance."""
+    from exudyn_ancf_tri import MeshKernels, spherical_cap, transform_coordinates
+    from exudyn_ancf_tri.kernels.kinematics import shell_frame
+    from tests.conftest import affine_map
+    mesh = plate(name, 0.2, 0.2, 0.005, nm=2, reference=spherical_cap(20.0, (0.1, 0.1)))
+    kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7800.0))
+    Fg = np.array([[1.01, 0.02, 0.0], [-0.01, 0.99, 0.03], [0.0, 0.01, 1.02]])
+    q = transform_coordinates(mesh, mesh.q0, *affine_map(Fg, [0.0, 0.0, 0.0]))
+    R = shell_frame(kern.J0, kern.director)
+    assert np.abs(R - np.eye(3)).max() > 1e-4                       # really not the global axes
+    np.testing.assert_allclose(kern.deformation_gradient(q), Fg @ R, rtol=0, atol=1e-12)

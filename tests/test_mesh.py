@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from exudyn_ancf_tri import (Mesh, MeshKernels, cylindrical_panel, plate, rectangle_triangulation,
-                             spherical_cap, twisted_plate)
+from exudyn_ancf_tri import (Mesh, MeshKernels, SaintVenantKirchhoff, cylindrical_panel, plate,
+                             rectangle_triangulation, spherical_cap, twisted_plate)
 
 
 @pytest.mark.parametrize("nm", [1, 3])
@@ -168,3 +168,23 @@ def test_tube_is_closed_by_ties_and_stress_free(name, steel):
     np.testing.assert_allclose(r, 0.05, rtol=1e-12)
     # (zero strain energy at q0 holds by construction; the reference between the nodes:
     # tests/test_generators.py::test_tube_reference_follows_the_cylinder)
+
+
+def test_mass_of_a_twisted_plate_is_density_thickness_area_of_the_helicoid():
+    """Mutant mesh-map-normal-not-unit (map_reference's r_z = X_x x X_y, not normalized): the
+    reference fibre then has length |X_x x X_y| h, so the shell is thicker than h wherever the
+    map stretches area (on the cylinder, an isometry, nothing shows). A twisted plate (1 x 0.5 x
+    0.01 m, 1.5 rad/m) is a piece of a helicoid, area L (W/2 sqrt(1 + t^2 W^2) + asinh(t W)/(2 t));
+    its mass is rho h area (the h^3 Gaussian-curvature term of a shell's volume is 1e-6 here).
+    Measured FNMC error -1.21e-2 (2 x 2 macro-elements) and -3.04e-3 (4 x 4): the interpolation
+    error of the reference, converging as h^2 (ratio 0.251); the mutant +8.2 % and +9.0 %."""
+    from exudyn_ancf_tri import MeshKernels, twisted_plate
+    L, W, h, t, rho = 1.0, 0.5, 0.01, 1.5, 7800.0
+    area = L * (0.5 * W * np.sqrt(1 + t**2 * W**2) + np.arcsinh(t * W) / (2 * t))
+    err = []
+    for nm in (2, 4):
+        mesh = plate("FNMC", L, W, h, nm=nm, reference=twisted_plate(t))
+        m = MeshKernels(mesh, SaintVenantKirchhoff(2e9, 0.0, rho)).mass_properties()["mass"]
+        err.append(m / (rho * h * area) - 1)
+    assert abs(err[1]) < 4e-3, err
+    assert 0.2 < err[1] / err[0] < 0.3, err                          # h^2 convergence, same sign

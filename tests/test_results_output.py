@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from exudyn_ancf_tri import (MeshKernels, SaintVenantKirchhoff, clamped_coordinates, nodes_where, plate,
-                             shell_fields, solve_linear, von_mises)
+                             shell_fields, solve_linear, transform_coordinates, von_mises)
 
 # steel strip L x b x h, clamped at x = 0, nu = 0 so that plate = beam theory
 L, B, H, E_MOD = 1.0, 0.1, 0.01, 2.1e11
@@ -393,3 +393,39 @@ def test_surface_results_of_an_assumed_strain_variant_use_its_assumed_strain():
         assert np.allclose(f[name], to_voigt(kern.nodal_strain(mesh.q0 + u, chi)), rtol=1e-10, atol=1e-16)
     M = _at_x(mesh, f, 0.5, "bending_moment")[0]
     assert M == pytest.approx(0.5 / B, rel=0.05)                      # equilibrium, per unit width
+
+
+# ------------------------------------------------------- seam nodal fields
+@pytest.mark.parametrize("name", ["SNQ", "FNMC"])
+def test_seam_nodal_fields_average_over_both_sides(name, steel):
+    """Mutant: seam nodal fields from one side. At every corner node, nodal_fields equals the
+    mean of the element-wise nodal strain (stress) over every element corner at that material
+    point: the node and its tied copy on the other side of the seam (SNQ: sides differ)."""
+    from exudyn_ancf_tri import tube
+    from exudyn_ancf_tri.results.vtu import nodal_fields
+    from exudyn_ancf_tri.core.materials.voigt import to_voigt
+    from tests.conftest import large_deformation
+    mesh = tube(name, 0.05, 0.2, 0.005, 4, 1)
+    kern = MeshKernels(mesh, steel)
+    q = transform_coordinates(mesh, mesh.q0, *large_deformation(0.2))
+    out = nodal_fields(kern, q)
+    nc = mesh.element.n_corners()
+    E = to_voigt(kern.nodal_strain(q)[:, :nc])                   # (E, corners, 6)
+    corner_ties = mesh.ties[np.all(mesh.ties < mesh.n_corner_nodes, axis=1)]
+    assert len(corner_ties) == 3
+    partner = {int(a): int(b) for a, b in corner_ties} | {int(b): int(a) for a, b in corner_ties}
+    conn = mesh.connectivity[:, :nc]
+    seam_differs = 0.0
+    for node in range(mesh.n_corner_nodes):
+        group = [node] + ([partner[node]] if node in partner else [])
+        mask = np.isin(conn, group)
+        expect = E[mask].mean(axis=0)
+        np.testing.assert_allclose(out["green_lagrange_strain"][node], expect, rtol=0,
+                                   atol=1e-12 * np.abs(E).max(), err_msg=f"node {node}")
+        np.testing.assert_allclose(out["pk2_stress"][node], to_voigt(steel.stress(
+            kern.nodal_strain(q)[:, :nc][mask])).mean(axis=0), rtol=1e-12, atol=1e-6)
+        if node in partner:
+            one = E[np.isin(conn, [node])].mean(axis=0)
+            seam_differs = max(seam_differs, np.abs(one - expect).max())
+    if name == "SNQ":                                             # the test can see a one-sided mean
+        assert seam_differs > 1e-6 * np.abs(E).max()

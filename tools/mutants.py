@@ -35,7 +35,8 @@ ELEM, FORMS, QUAD, PATCH = "tests/test_elements.py", "tests/test_paper_forms.py"
 KERN, COMP, MAT, MESH = "tests/test_kernels.py", "tests/test_compiled.py", "tests/test_material.py", "tests/test_mesh.py"
 LOADS, FILEIO, EXU, CONN = "tests/test_loads.py", "tests/test_fileio.py", "tests/test_exudyn.py", "tests/test_connections.py"
 DAMP, INIT, SUPP, SHEAR = "tests/test_damping.py", "tests/test_initial_conditions.py", "tests/test_supports.py", "tests/test_shear_rule.py"
-GUARDS, GEN, KILLS = "tests/test_mutant_guards.py", "tests/test_generators.py", "tests/test_mutation_kills.py"
+GEN, MARKERS, MASS = "tests/test_generators.py", "tests/test_markers.py", "tests/test_mass_and_energy.py"
+SENSORS, CALLBACKS, STATICS = "tests/test_sensors.py", "tests/test_callbacks.py", "tests/test_statics.py"
 RESULTS = "tests/test_results_output.py"
 
 #: obviously wrong everywhere: must be killed, else the copy is not what pytest imports
@@ -97,7 +98,7 @@ MUTANTS = [
              "    chi, wc = gauss_legendre(n_thickness)\n    chi = 0.9 * chi\n"
              "    pts = np.array([[a, b, c] for c in chi for b in u for a in u])")],
            "quad rule's thickness Gauss points moved (x 0.9): RECT integrates wrongly (issue 14 table)",
-           [QUAD, ELEM, KERN, GUARDS]),
+           [QUAD, ELEM, KERN, MASS]),
     Mutant("quad-table2-one-layer", P + "core/quadrature.py",
            [("chi = np.array([TABLE2_CHI, -TABLE2_CHI])", "chi = np.array([TABLE2_CHI, TABLE2_CHI])")],
            "Table 2's two thickness points both on the + layer", [QUAD, ELEM, KERN]),
@@ -131,7 +132,7 @@ MUTANTS = [
              "        keep = np.zeros(self.n, bool)\n"
              "        keep[self.mesh.position_indices.ravel()] = True\n"
              "        return np.where(keep, f, 0.0)")],
-           "gravity put only on position coordinates, none on gradients (issue 14 table)", [KERN, GUARDS]),
+           "gravity put only on position coordinates, none on gradients (issue 14 table)", [KERN, MASS]),
     Mutant("kern-geometric-sign-numpy", P + "kernels/mesh_kernels.py",
            [("Q, K = self._scatter(force), self._assemble(Kmat + self._expand(Kgeo))",
              "Q, K = self._scatter(force), self._assemble(Kmat - self._expand(Kgeo))")],
@@ -170,7 +171,7 @@ MUTANTS = [
     # ------------------------------------------------------------------ compiled kernels
     Mutant("comp-geometric-sign", P + "kernels/compiled_passes.py",
            [("Ke[3 * a + i, 3 * b + i] += kg[a, b]", "Ke[3 * a + i, 3 * b + i] -= kg[a, b]")],
-           "compiled tangent: geometric stiffness with the wrong sign (issue 14 table)", [COMP, KERN, GUARDS]),
+           "compiled tangent: geometric stiffness with the wrong sign (issue 14 table)", [COMP, KERN, STATICS]),
     Mutant("comp-shear-strain-half", P + "kernels/compiled_passes.py",
            [("        e5 = r01 + r10 + (h00 * h01 + h10 * h11 + h20 * h21)\n        # S_v",
              "        e5 = r01 + r10 + 0.5 * (h00 * h01 + h10 * h11 + h20 * h21)\n        # S_v")],
@@ -281,11 +282,11 @@ MUTANTS = [
     Mutant("bridge-jacobian-ignores-factor", P + "multibody/callbacks.py",
            [("        J = K * fODE2\n", "        J = K\n")],
            "jacobian callback ignoring Exudyn's factor fODE2 (issue 14 table)",
-           [EXU + "::test_eigenvalues_equal_scipy", GUARDS, EXU]),
+           [EXU + "::test_eigenvalues_equal_scipy", CALLBACKS, EXU]),
     Mutant("bridge-strain-sensor-stress", P + "multibody/sensors.py",
            [('fn = self.kernels.strain_at if quantity == "strain" else self.kernels.stress_at',
              'fn = self.kernels.stress_at if quantity == "strain" else self.kernels.strain_at')],
-           "strain sensor returns stress and vice versa (issue 14 table)", [GUARDS, EXU]),
+           "strain sensor returns stress and vice versa (issue 14 table)", [SENSORS, EXU]),
     Mutant("bridge-gravity-sign", P + "multibody/callbacks.py",
            [("        f += self.gravity_force\n", "        f -= self.gravity_force\n")],
            "force callback subtracts gravity", [EXU]),
@@ -302,7 +303,7 @@ MUTANTS = [
     Mutant("bridge-quad-marker-order", P + "multibody/markers.py",
            [("w = np.array([(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v])",
              "w = np.array([(1 - u) * (1 - v), u * (1 - v), (1 - u) * v, u * v])")],
-           "bilinear marker weights of RECT corners 3 and 4 swapped (off-by-one node order)", [KILLS, EXU, CONN]),
+           "bilinear marker weights of RECT corners 3 and 4 swapped (off-by-one node order)", [MARKERS, EXU, CONN]),
     Mutant("bridge-pinned-drops-z", P + "multibody/body.py",
            [("fixed[3 * mesh.offsets[k]: 3 * mesh.offsets[k] + 3] = True",
              "fixed[3 * mesh.offsets[k]: 3 * mesh.offsets[k] + 2] = True")],
@@ -340,7 +341,7 @@ MUTANTS = [
     Mutant("fileio-seam-one-side", P + "results/vtu.py",
            [("    nodes = group[mesh.connectivity[:, :nc].ravel()]\n", "    nodes = mesh.connectivity[:, :nc].ravel()\n"),
             ("        out[name] = (acc / np.maximum(count, 1))[group]", "        out[name] = acc / np.maximum(count, 1)")],
-           "nodal fields of a tied seam copy taken from its own side only (issue 14 table)", [FILEIO, GUARDS]),
+           "nodal fields of a tied seam copy taken from its own side only (issue 14 table)", [FILEIO, RESULTS]),
     Mutant("fileio-clockwise-kept", P + "meshes/reading.py",
            [("cells = cells[:, ::-1].copy()                       # a uniformly clockwise file",
              "cells = cells.copy()                       # a uniformly clockwise file")],
@@ -348,7 +349,7 @@ MUTANTS = [
     Mutant("fileio-fit-dv-factor", P + "meshes/reading.py",
            [("Xv = a[:, 1] + du[:, None] * a[:, 3] + 2 * dv[:, None] * a[:, 4]",
              "Xv = a[:, 1] + du[:, None] * a[:, 3] + dv[:, None] * a[:, 4]")],
-           "fitted surface's dX/dv without the factor 2 on the dv^2 term", [FILEIO, GEN, KILLS]),
+           "fitted surface's dX/dv without the factor 2 on the dv^2 term", [FILEIO, GEN]),
     Mutant("fileio-displacement-sign", P + "results/vtu.py",
            [('data = {"displacement": x - x0}', 'data = {"displacement": x0 - x}')],
            "VTU displacement x0 - x", [FILEIO]),
@@ -356,7 +357,7 @@ MUTANTS = [
     Mutant("mesh-twisted-dXdx-0.8", P + "meshes/reference_surfaces.py",
            [("Xx = np.c_[1 + 0 * x, -y * twist_per_length * np.sin(a), y * twist_per_length * np.cos(a)]",
              "Xx = 0.8 * np.c_[1 + 0 * x, -y * twist_per_length * np.sin(a), y * twist_per_length * np.cos(a)]")],
-           "twisted_plate reference gradient dX/dx scaled by 0.8 (issue 14 table)", [MESH, GEN, GUARDS]),
+           "twisted_plate reference gradient dX/dx scaled by 0.8 (issue 14 table)", [MESH, GEN, MASS]),
     Mutant("mesh-cylinder-slope-sign", P + "meshes/reference_surfaces.py",
            [("Xx = np.c_[np.cos(a), 0 * a, -np.sin(a)]", "Xx = np.c_[np.cos(a), 0 * a, np.sin(a)]")],
            "cylindrical_panel dX/dx with the wrong z sign", [MESH, GEN]),
@@ -365,10 +366,10 @@ MUTANTS = [
            "spherical_cap dX/dx with the wrong z sign", [MESH, GEN]),
     Mutant("mesh-map-normal-not-unit", P + "meshes/reference_surfaces.py",
            [("    n /= norm[:, None]\n    out = []", "    out = []")],
-           "map_reference's r_z not normalized", [MESH, GEN, KILLS]),
+           "map_reference's r_z not normalized", [MESH, GEN]),
     Mutant("mesh-asymmetric-diagonal", P + "meshes/generators.py",
            [("tris += [(a, b, c), (a, c, d)]", "tris += [(a, b, d), (b, c, d)]")],
-           "asymmetric pattern cut along the other diagonal (not Fig. 11's)", [KILLS, MESH]),
+           "asymmetric pattern cut along the other diagonal (not Fig. 11's)", [GEN, MESH]),
     Mutant("mesh-minimal-supports-axis", P + "meshes/mesh.py",
            [('self.coordinate_index(n1, "r_z", "x")])', 'self.coordinate_index(n1, "r_z", "y")])')],
            "minimal supports fix r_z[y] at A1 instead of r_z[x]", [PATCH]),
@@ -386,14 +387,14 @@ MUTANTS = [
     Mutant("conn-linear-offset-sign", P + "multibody/connections.py",
            [("    c = -(S0 @ q0_ref + S1 @ q1_ref)\n", "    c = (S0 @ q0_ref + S1 @ q1_ref)\n")],
            "plate-to-plate linear connector offset with the wrong sign (zero for coincident partners; "
-           "partners may be 1e-9 of the size apart)", [KILLS, CONN]),
+           "partners may be 1e-9 of the size apart)", [CONN]),
     Mutant("conn-hinge-line-coefficients", P + "multibody/connections.py",
            [("    c = np.linalg.solve(J0, s)\n", "    c = J0 @ s\n")],
            "hinge line coefficients J0 s instead of J0^-1 s (wrong where J0 is not orthogonal; "
-           "the code's own check J0 c = s then refuses the reference)", [KILLS, CONN]),
+           "the code's own check J0 c = s then refuses the reference)", [CONN]),
     Mutant("conn-hinge-target-transposed", P + "multibody/connections.py",
            [("(frame.R0.T @ (c @ grads))[None]", "(frame.R0.T @ (grads @ c))[None]")],
-           "hinge's target tangent J0^T c instead of J0 c (equal where J0 is symmetric, e.g. I)", [KILLS, CONN]),
+           "hinge's target tangent J0^T c instead of J0 c (equal where J0 is symmetric, e.g. I)", [CONN]),
     # ------------------------------------------------------------------ more modules
     Mutant("bridge-energy-gravity-sign", P + "multibody/body.py",
            [("return np.array([kinetic, -self.gravity_force @ u, self.kernels.strain_energy(u=u)])",
@@ -405,7 +406,7 @@ MUTANTS = [
            "position sensor at a node reads the previous node (off by one)", [EXU]),
     Mutant("kern-locate-chi-dropped", P + "kernels/point_output.py",
            [("out.append((int(e), np.r_[vc[e, :3], chi]))", "out.append((int(e), np.r_[vc[e, :3], 0.0]))")],
-           "material points located off the mid-surface (chi != 0) put on it (triangles)", [KILLS, GUARDS, EXU]),
+           "material points located off the mid-surface (chi != 0) put on it (triangles)", [KERN, SENSORS, EXU]),
     Mutant("lv-traction-straight-area", P + "kernels/load_vectors.py",
            [("dA = sq.wA * np.linalg.norm(sq.c0, axis=-1)                           # (S, Q) reference area",
              "dA = sq.wA                           # (S, Q) reference area")],
@@ -425,7 +426,7 @@ MUTANTS = [
     Mutant("conn-prescribed-centre-dropped", P + "multibody/connections.py",
            [("return self.centre + d - R @ self.centre, R, np.zeros((3, 0)), np.zeros((0, 3, 3))",
              "return d - R @ self.centre, R, np.zeros((3, 0)), np.zeros((0, 3, 3))")],
-           "prescribed motion's frame origin without the centre", [KILLS, CONN]),
+           "prescribed motion's frame origin without the centre", [CONN]),
     Mutant("rot-rxyz-sign", P + "core/rotations.py",
            [("np.stack([c1 * c2, -c1 * s2, s1], -1),", "np.stack([c1 * c2, c1 * s2, s1], -1),")],
            "Tait-Bryan rotation matrix entry R01 with the wrong sign", [CONN]),
@@ -443,7 +444,7 @@ MUTANTS = [
            [("return list(to_voigt(fn(self.coordinates(configuration), mp)).mean(axis=0))",
              "return list(to_voigt(fn(self.coordinates(configuration), mp))[0])")],
            "strain sensor with average=True reads the first element only (TNL/SNQ are discontinuous)",
-           [GUARDS, EXU, RESULTS]),
+           [SENSORS, EXU, RESULTS]),
     Mutant("rect-rule-underintegrated", P + "core/elements/rectangle.py",
            [("return quad_rule(5, 2)", "return quad_rule(3, 2)")],
            "RECT default rule 3 x 3 in-plane instead of 5 x 5", [QUAD, ELEM]),
@@ -454,7 +455,7 @@ MUTANTS = [
     Mutant("kern-flat-frame-tolerance", P + "kernels/kinematics.py",
            [("R[np.abs(R - np.eye(3)).max(axis=(-1, -2)) < 1e-12] = np.eye(3)",
              "R[np.abs(R - np.eye(3)).max(axis=(-1, -2)) < 1e-2] = np.eye(3)")],
-           "local shell frame snapped to the global axes within 1e-2 instead of round-off", [KILLS, MESH, GEN, MAT, KERN]),
+           "local shell frame snapped to the global axes within 1e-2 instead of round-off", [KERN, MESH, GEN, MAT]),
     Mutant("shell-top-bottom-swapped", P + "results/through_thickness.py",
            [('SURFACES = {"top": 1.0, "mid": 0.0, "bottom": -1.0}', 'SURFACES = {"top": -1.0, "mid": 0.0, "bottom": 1.0}')],
            "shell results' top and bottom surfaces swapped", [RESULTS]),
@@ -487,7 +488,7 @@ MUTANTS = [
     Mutant("conn-weld-map-transposed", P + "multibody/connections.py",
            [("c = np.linalg.solve(ga.T, gb.T)                  # (3, mb): J0a c = (g_b columns)",
              "c = np.linalg.solve(ga, gb.T)                  # (3, mb): J0a c = (g_b columns)")],
-           "weld gradient map from J0a^T instead of J0a (equal on the global axes)", [KILLS, CONN]),
+           "weld gradient map from J0a^T instead of J0a (equal on the global axes)", [CONN]),
     Mutant("bridge-ties-dropped", P + "multibody/body.py",
            [("body.tie_constraints = body.tie_nodes(mesh.ties)", "body.tie_constraints = []")],
            "add_plate does not tie the seam nodes of a closed surface", [INIT, EXU]),

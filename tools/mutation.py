@@ -33,7 +33,7 @@ Usage::
     .venv/bin/python tools/mutation.py --only kern-geo-sign --only bridge-jac-factor
     .venv/bin/python tools/mutation.py --jobs 2 --timeout 240
     .venv/bin/python tools/mutation.py --check          # staleness only (fast, runs nothing)
-    .venv/bin/python tools/mutation.py --without tests/test_mutation_kills.py --out /tmp/m
+    .venv/bin/python tools/mutation.py --without tests/test_connections.py --out /tmp/m
 
 Exit status: 0 when every survivor is explained as an equivalent mutant (its ``equivalent``
 note) and none is stale, 1 otherwise, 2 on a setup failure.
@@ -283,7 +283,7 @@ def main(argv=None) -> int:
     ap.add_argument("--keep", action="store_true", help="keep the private work directory")
     ap.add_argument("--without", action="append", default=[], metavar="TESTFILE",
                     help="leave this test file out of every mutant's run (repeatable), e.g. to see "
-                    "which mutants only tests/test_mutation_kills.py kills")
+                    "which mutants only tests/test_connections.py kills")
     ap.add_argument("--from-head", action="store_true", help="mutate the committed tree (git HEAD), "
                     "not the working tree with its uncommitted edits")
     args = ap.parse_args(argv)
