@@ -103,7 +103,7 @@ def write_main_job(rows: dict, repeat: int) -> str:
              "Where it came from: the compiled kernels (issue 11 item 2); the Newton settings (models/common.py: the "
              "pendulum models' relative tolerance 1e-5 instead of Exudyn's 1e-8; default_settings: a jacobian renewed "
              "below 4x contraction; benchmarks/newton_policy.py has each alone); the force "
-             "callback without per-call arrays (exudyn_bridge: buffers, no list-to-array temporary, finite check on "
+             "callback without per-call arrays (multibody.callbacks: buffers, no list-to-array temporary, finite check on "
              "the sum); the energy sensor on the compiled strain energy (compiled.compiled_strain_energy) and the "
              "scalar mass matrix."]
     return "\n".join(lines)
@@ -144,7 +144,7 @@ def main(argv=None):
               f"jacobian {r['jac']:.2f} s ({r['n_jac']}), solver+rest {r['solver']:.2f} s")
     lines = ["## Flexible pendulum in Exudyn (`python benchmarks/pendulum.py`)", "",
              f"Machine: {machine_text()}; exudyn {exu.__version__}. Sec. 9.3 plate, FNMC, symmetric meshes, "
-             f"GeneralizedAlpha rho_inf = 0.9 with modified Newton (exudyn_bridge.default_settings), h = {a.step} s, EigenSparse; "
+             f"GeneralizedAlpha rho_inf = 0.9 with modified Newton (multibody.solve.default_settings), h = {a.step} s, EigenSparse; "
              f"simulated {a.end_time} s per case and scaled to 1 s.", "",
              "| triangles | coordinates | wall s per simulated s | ms per step | force callback s (calls) "
              "| jacobian callback s (calls) | Exudyn solver and rest s | z_B(T) m |",

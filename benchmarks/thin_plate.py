@@ -209,7 +209,7 @@ def main(argv=None):
               f"({before['force_per_step']:.2f} -> {now['force_per_step']:.2f} force calls and "
               f"{before['jac_per_step']:.2f} -> {now['jac_per_step']:.2f} jacobians per step, wall "
               f"{before['wall']:.1f} -> {now['wall']:.1f} s), elsewhere it costs about nothing; "
-              "exudyn_bridge.default_settings uses it (``renew_jacobian_at=0.5`` restores Exudyn's)."]
+              "multibody.solve.default_settings uses it (``renew_jacobian_at=0.5`` restores Exudyn's)."]
     text = "\n".join(lines)
     if not a.no_write:
         write_section("thin_plate", text)

@@ -91,7 +91,7 @@ def hemisphere_map(radius: float, theta0: float):
     """Map the straight (x, y) -> sphere of ``radius`` about the origin: polar angle
     theta = theta0 + x / radius (from +z), azimuth phi = y / radius (from +x); x is the
     meridian arc length, y the arc length on the equator. Valid up to the equator and past it
-    (unlike :func:`~exudyn_ancf_tri.meshes.mesh.spherical_cap`, a graph over a plane); the normal
+    (unlike :func:`~exudyn_ancf_tri.meshes.reference_surfaces.spherical_cap`, a graph over a plane); the normal
     X_x x X_y points outwards."""
     def surface(xy):
         th, ph = theta0 + xy[:, 0] / radius, xy[:, 1] / radius
@@ -144,7 +144,7 @@ def build(benchmark: str, element: str, n: int):
 
 def build_twisted(element: str, n: int, load: str):
     """MacNeal-Harder twisted beam on 3n x n/2 macro-elements (n = 4: their 12 x 2 mesh): the straight
-    strip [0, 12] x [-0.55, 0.55] mapped by :func:`~exudyn_ancf_tri.meshes.mesh.twisted_plate` (90 deg about x
+    strip [0, 12] x [-0.55, 0.55] mapped by :func:`~exudyn_ancf_tri.meshes.reference_surfaces.twisted_plate` (90 deg about x
     over the length: the root's width lies along y, the tip's along z). Clamped root x = 0 (every
     coordinate of its nodes); a unit tip force on the tip edge's nodes (trapezoid weights of a uniform
     edge load, on positions), along z ("in": in the tip's plane) or y ("out": normal to it); probe:

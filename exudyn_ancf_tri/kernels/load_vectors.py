@@ -23,7 +23,7 @@ Sign convention (as Abaqus' P load): a positive pressure pushes against the mid-
 normal n, force -p n dA; n is the reference normal X_1 x X_2 / |X_1 x X_2|, oriented
 like the element director (for a plate in the xy plane with counter-clockwise corners +z;
 for a mapped reference the normal the mesh stores as r_z, e.g. away from the axis of a
-:func:`~exudyn_ancf_tri.meshes.mesh.cylindrical_panel`). A follower pressure uses the current
+:func:`~exudyn_ancf_tri.meshes.reference_surfaces.cylindrical_panel`). A follower pressure uses the current
 normal; its load stiffness ``K_p = df/dq`` is not symmetric.
 
 Quadrature: surfaces use the symmetric degree-6 triangle rule (Table 2's 12 points) or

@@ -10,7 +10,7 @@ point at chi lies at zeta = chi h / 2 from the mid-surface along the reference d
   tension when the tip is pushed down).
 
 All components are in the local shell frame of the reference (t1, t2, n) of
-:func:`~exudyn_ancf_tri.kernels.mesh_kernels.shell_frame` (global x, y, z for a plate in the xy plane).
+:func:`~exudyn_ancf_tri.kernels.kinematics.shell_frame` (global x, y, z for a plate in the xy plane).
 Stress is the 2nd Piola-Kirchhoff stress S [Pa] (rotation-free; Cauchy to first order in
 the strain). Resultants per unit length of the reference mid-surface, integrated with a
 ``n_gauss``-point Gauss rule in chi (default 3: on a flat reference the elements' F is
