@@ -156,3 +156,29 @@ def test_one_import_for_a_model_without_exudyn_until_it_is_used():
               "print('ok')\n")
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=PKG.parent)
     assert out.returncode == 0, out.stderr
+
+
+def _resolves(dotted: str) -> bool:
+    import importlib
+    parts = dotted.split(".")
+    obj = importlib.import_module(parts[0])
+    for i, a in enumerate(parts[1:], start=1):
+        if hasattr(obj, a):
+            obj = getattr(obj, a)
+            continue
+        try:
+            obj = importlib.import_module(".".join(parts[:i + 1]))
+        except ImportError:
+            return False
+    return True
+
+
+def test_dotted_references_in_the_docs_resolve():
+    """Every ``exudyn_ancf_tri.x.y`` named in the package's docstrings, README.md and ARCHITECTURE.md
+    exists (a module moved or renamed leaves no dangling pointer behind)."""
+    import re
+    pattern = re.compile(r"\bexudyn_ancf_tri(?:\.[A-Za-z_][A-Za-z0-9_]*)+")
+    files = list(PKG.rglob("*.py")) + [PKG.parent / "README.md", PKG.parent / "ARCHITECTURE.md"]
+    bad = sorted({(m.group(0), f.name) for f in files for m in pattern.finditer(f.read_text())
+                  if not m.group(0).endswith(".py") and not _resolves(m.group(0))})
+    assert not bad, bad
