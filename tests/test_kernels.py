@@ -196,3 +196,36 @@ def test_deformation_gradient_is_in_the_local_shell_frame_on_a_shallow_shell(nam
     R = shell_frame(kern.J0, kern.director)
     assert np.abs(R - np.eye(3)).max() > 1e-4                       # really not the global axes
     np.testing.assert_allclose(kern.deformation_gradient(q), Fg @ R, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["FNMC", "TN1Q", "SNQ", "TNL", "RECT", "FNMC-AS", "SNQ-RM"])
+def test_material_points_equal_one_point_at_a_time_and_tabulate_once(name, monkeypatch):
+    """material_points (the sensors', results' and VTU output's source) tabulates all points in one
+    call (a per-point loop made one VTU frame of 128 FNMC-AS triangles take 15 s) and equals the
+    one-point-at-a-time tabulation on a curved reference, to round-off."""
+    from exudyn_ancf_tri import cylindrical_panel
+    from exudyn_ancf_tri.kernels.kinematics import reference_metric, shape_gradients
+    mesh = plate(name, 1.0, 0.5, 0.02, nm=2, reference=cylindrical_panel(1.5))
+    kern = MeshKernels(mesh, SaintVenantKirchhoff(2.1e11, 0.3, 7850))
+    rng = np.random.default_rng(1)
+    el = rng.integers(0, kern.nE, 25)
+    if kern.element.cell == "triangle":
+        pts = np.c_[rng.dirichlet([1, 1, 1], 25), rng.uniform(-1, 1, 25)]
+    else:
+        pts = rng.uniform(0, 1, (25, kern.element.nvars()))
+    calls = []
+    real = kern.element.tabulate                                        # a classmethod, bound
+
+    def counted(points):
+        calls.append(len(points))
+        return real(points)
+    monkeypatch.setattr(kern.element, "tabulate", counted)
+    mp = kern.material_points(el, pts)
+    assert len(calls) <= 3, f"{len(calls)} tabulations for 25 points"   # assumed strains: + 2 layers
+    monkeypatch.undo()
+    x0 = kern._element_vectors(mesh.q0)
+    for k, (e, p) in enumerate(zip(el, pts)):
+        N, Gx = shape_gradients(kern.element, p[None], kern.D[e:e + 1], kern.T[e:e + 1])
+        G = reference_metric(x0[e:e + 1], Gx, kern.director[e:e + 1])[2][0, 0]
+        np.testing.assert_allclose(mp.N[k], N[0, 0], rtol=0, atol=1e-14)
+        np.testing.assert_allclose(mp.G[k], G, rtol=0, atol=1e-12 * np.abs(G).max())

@@ -23,13 +23,16 @@ class PointOutputMixin:
             raise ValueError(f"points must have shape ({len(el)}, {self.element.nvars()}), got {pts.shape}")
         if np.any((el < 0) | (el >= self.nE)):
             raise ValueError(f"element index out of range 0..{self.nE - 1}: {el.tolist()}")
-        x0 = self._element_vectors(self.mesh.q0)
-        N, G = [], []
-        for e, p in zip(el, pts):           # setup only: one tabulation per point
-            Ne, Gx = shape_gradients(self.element, p[None], self.D[e:e + 1], self.T[e:e + 1])
-            N.append(Ne[0, 0])
-            G.append(reference_metric(x0[e:e + 1], Gx, self.director[e:e + 1])[2][0, 0])   # (A, 3)
-        return MaterialPoints(el, np.array(N), np.array(G))
+        # one tabulation of all points, each with its own element's maps (no loop over points:
+        # the results and VTU output call this with every element's points for every frame)
+        vals, ders = self.element.tabulate(pts)                              # (P, A_e), (nvars, P, A_e)
+        T = self.T[el]                                                       # (P, A_e, A)
+        dx = np.einsum("vpb,pvj->pbj", ders, self.D[el])                     # (P, A_e, 3) d s / dx
+        N = np.einsum("pb,pba->pa", vals, T)                                 # (P, A)
+        Gx = np.einsum("pbj,pba->paj", dx, T)                                # (P, A, 3)
+        x0 = self._element_vectors(self.mesh.q0)[el]                         # (P, A, 3)
+        G = reference_metric(x0, Gx[:, None], self.director[el])[2][:, 0]    # (P, A, 3) local frame
+        return MaterialPoints(el, N, G)
 
     def position_at(self, q, elements, points=None) -> np.ndarray:
         """Positions r = S T p (P, 3) [m] of material points: ``(elements, points)`` or
