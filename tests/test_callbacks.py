@@ -24,8 +24,9 @@ def test_jacobian_callback_scales_with_exudyns_factors():
 
 
 def test_jacobian_callback_scales_the_damping_part_with_fODE2_t():
-    """Mutant: fODE2_t ignored (or used for the stiffness part). With Rayleigh damping
-    D = alpha M + beta K0, J(a, b) = a K(q) + b D on the active coordinates."""
+    """Mutant: fODE2_t ignored (or used for the stiffness part). With Rayleigh damping (alpha M
+    plus the Kelvin-Voigt stress with eta = beta) at rest, J(a, b) = a K(q) + b D(q) on the active
+    coordinates, D(q) = alpha M + beta int B(q)^T C0 B(q) dV (the numpy path's Kelvin-Voigt tangent)."""
     from exudyn_ancf_tri import RayleighDamping
     mbs = exu.SystemContainer().AddSystem()
     mesh = plate("TN1", 0.2, 0.1, 0.01, nm=1, pattern="asymmetric")
@@ -36,7 +37,11 @@ def test_jacobian_callback_scales_the_damping_part_with_fODE2_t():
     act = body.active
     u = 1e-3 * np.random.default_rng(5).standard_normal(len(act))
     K = body.kernels.tangent_stiffness(u=body.full_displacement(u))[act][:, act].toarray()
-    D = (alpha * body.kernels.mass_matrix() + beta * body.kernels.tangent_stiffness(mesh.q0))[act][:, act].toarray()
+    from exudyn_ancf_tri import MeshKernels
+    numpy_path = MeshKernels(mesh, SaintVenantKirchhoff(2.1e8, 0.27, 7860), backend="numpy")
+    Dv = numpy_path.viscoelastic_force_and_tangents(u=body.full_displacement(u), v=np.zeros(mesh.n_coordinates),
+                                                    eta=beta)[2]
+    D = (alpha * body.kernels.mass_matrix() + Dv)[act][:, act].toarray()
     for a, b in ((2.77e-7, 5.53e-4), (1.0, 0.0), (0.0, 1.0)):
         J = body._jacobian(mbs, 0.0, 0, u, 0 * u, a, b)
         J = J.toarray() if hasattr(J, "toarray") else np.asarray(J)

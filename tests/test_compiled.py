@@ -205,3 +205,71 @@ def test_backend_is_chosen_at_one_place():
         MeshKernels(mesh, Doubled(**STEEL_91), backend="compiled").elastic_force(u=u)
     with pytest.raises(ValueError, match="backend must be one of"):
         MeshKernels(mesh, LAWS["SVK"], backend="fortran")
+
+
+# ------------------------------------------------------------------ Kelvin-Voigt (compiled_viscous)
+@needs_numba
+@pytest.mark.parametrize("shear", [False, True], ids=["full", "shear-rule"])
+@pytest.mark.parametrize("reference", ["flat", "curved"])
+@pytest.mark.parametrize("name", ALL_ELEMENTS)
+def test_compiled_kelvin_voigt_equals_numpy(name, reference, shear):
+    """Viscoelastic force and both tangents (-d/du, not symmetric; -d/dv) of the compiled path
+    against the numpy reference, at a strongly deformed state with random velocities."""
+    from exudyn_ancf_tri.kernels import compiled_viscous
+    kern = _kernels(name, reference, "PSC", shear)
+    u = _displacement(kern.mesh)
+    v = np.random.default_rng(7).standard_normal(kern.n)
+    eta = 1e-3
+    Q, K, D = kern.viscoelastic_force_and_tangents(u=u, v=v, eta=eta)
+    assert np.abs(Q - kern.elastic_force(u=u)).max() > 1e-3 * np.abs(Q).max()     # the viscous part is there
+    _close(compiled_viscous.compiled_viscoelastic_force(kern, u, v, eta), Q)
+    Qc, Kc, Dc = compiled_viscous.compiled_viscoelastic_force_and_tangents(kern, u, v, eta)
+    _close(Qc, Q)
+    for actual, expected in ((Kc, K), (Dc, D)):
+        np.testing.assert_array_equal(actual.indptr, K.indptr)          # the kernels' fixed pattern
+        np.testing.assert_array_equal(actual.indices, K.indices)
+        _close(actual.data, expected.data)
+    auto = MeshKernels(kern.mesh, LAWS["PSC"], shear_rule=kern._shear.rule if shear else None)
+    out = np.full(kern.n, np.nan)
+    assert auto.viscoelastic_force(u=u, v=v, eta=eta, out=out) is out      # MeshKernels takes this path
+    _close(out, Q)
+
+
+@needs_numba
+@pytest.mark.parametrize("threads", [1, None])
+@pytest.mark.parametrize("serial_below", [0, 10**9])      # small-mesh rule off / on
+def test_compiled_kelvin_voigt_does_not_depend_on_the_thread_count(threads, serial_below, monkeypatch):
+    import numba
+    from exudyn_ancf_tri.kernels import compiled_viscous
+    monkeypatch.setattr(compiled, "SERIAL_BELOW", serial_below)
+    kern = MeshKernels(plate("FNMC", **PLATE_91, nm=2, reference=cylindrical_panel(0.2)), LAWS["SVK"],
+                       shear_rule=triangle_prism_rule(1, 2), backend="numpy")
+    u, v = _displacement(kern.mesh), np.random.default_rng(8).standard_normal(kern.n)
+    Q, K, D = kern.viscoelastic_force_and_tangents(u=u, v=v, eta=2e-3)
+    before, full = numba.get_num_threads(), numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(threads or full)
+    try:
+        Qc, Kc, Dc = compiled_viscous.compiled_viscoelastic_force_and_tangents(kern, u, v, 2e-3)
+        assert numba.get_num_threads() == (threads or full) and numba.get_parallel_chunksize() == 0
+    finally:
+        numba.set_num_threads(before)
+    _close(Qc, Q)
+    _close(Kc.data, K.data)
+    _close(Dc.data, D.data)
+    Dd = Dc.toarray()
+    np.testing.assert_array_equal(Dd, Dd.T)                 # one triangle computed, mirrored
+
+
+@needs_numba
+def test_compiled_kelvin_voigt_inversion_names_the_same_element_and_point():
+    from exudyn_ancf_tri.kernels import compiled_viscous
+    kern = _kernels("FNMC", "flat", "SVK", False, nm=2)
+    u = np.zeros(kern.n)
+    last = np.setdiff1d(kern.dofs[-1], kern.dofs[:kern.nE // 2])
+    u[last] = 0.05 * np.random.default_rng(1).standard_normal(len(last))
+    v = np.ones(kern.n)
+    ref = _inversion(kern, lambda: kern.viscoelastic_force(u=u, v=v, eta=1e-3))
+    assert ref.element > 0
+    for fn in (compiled_viscous.compiled_viscoelastic_force, compiled_viscous.compiled_viscoelastic_force_and_tangents):
+        err = _inversion(kern, lambda: fn(kern, u, v, 1e-3))
+        assert (str(err), err.element, err.point) == (str(ref), ref.element, ref.point)

@@ -199,6 +199,88 @@ def test_undamped_and_kelvin_voigt_equals_rayleigh_beta():
     assert kv == pytest.approx(rb, rel=2e-3)
 
 
+# ------------------------------------------------------------ large rotation: no damping of rigid motion
+def test_rayleigh_stiffness_part_gives_no_force_for_a_rigid_velocity_at_any_rotation():
+    """A plate turned by 1 rad and bent, moving rigidly (v0 + omega x r, omega x g): the force
+    callback with RayleighDamping(beta) gives the elastic force alone. The constant beta K(q0) of
+    the law before gave a damping force of 1 % of the elastic one there."""
+    mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=1)
+    law = SaintVenantKirchhoff(2.1e9, 0.27, 7860)
+    q = transform_coordinates(mesh, mesh.q0, *large_deformation(0.1))
+    omega, v0 = np.array([3.0, -1.0, 2.0]), np.array([0.5, 0.2, -0.4])
+    rigid = np.cross(omega, q.reshape(-1, 3))
+    rigid[mesh.offsets[:-1]] += v0
+    forces = {}
+    for name, damping in (("undamped", None), ("rayleigh", RayleighDamping(beta=1e-3))):
+        mbs = exu.SystemContainer().AddSystem()
+        body = add_plate(mbs, mesh, law, damping=damping, locking_warning=False)
+        mbs.Assemble()
+        forces[name] = body._force(mbs, 0.0, body.object_number, list(q - mesh.q0), list(rigid.ravel()))
+    strain_rate = 1e-3 * np.abs(forces["undamped"]).max()          # a damping force worth noticing
+    assert np.abs(forces["rayleigh"] - forces["undamped"]).max() < 1e-9 * strain_rate
+
+
+# ------------------------------------------------------------ amplitude: a thin steel cantilever plate
+PL, PB, PH = 0.5, 0.2, 0.002                                 # the tip turns by h/L at a tip deflection of 0.3 % L
+
+
+@lru_cache(maxsize=None)
+def thin_cantilever():
+    """(mesh, law, kernels, clamped coordinates, omega_1 [rad/s]) of the plate clamped at x = 0."""
+    mesh = plate("FNMC", PL, PB, PH, nm=4, ny=1)
+    steel = PlaneStressCorrectedSVK(2.1e11, 0.3, 7800)
+    kern = MeshKernels(mesh, steel)
+    clamped = clamped_coordinates(mesh, nodes_on_segment(mesh, (0, 0, 0), (0, PB, 0)))
+    free = np.setdiff1d(np.arange(mesh.n_coordinates), clamped)
+    K = kern.tangent_stiffness(mesh.q0).toarray()[np.ix_(free, free)]
+    M = kern.mass_matrix().toarray()[np.ix_(free, free)]
+    lam = sla.eigh(K, M, eigvals_only=True, subset_by_index=[0, 0])[0]
+    return mesh, steel, kern, clamped, float(np.sqrt(lam))
+
+
+def released_damping_ratio(damping, tip_deflection, periods=2, steps_per_period=200):
+    """Damping ratio of the thin cantilever released from rest at its static deflection under a
+    tip load (``tip_deflection``: that of the linear beam, a fraction of L), from the log decrement
+    of the mid-tip point's peaks over ``periods`` periods (GeneralizedAlpha, spectral radius 1)."""
+    from exudyn_ancf_tri.kernels.statics import solve_static as newton_static
+    mesh, steel, kern, clamped, omega = thin_cantilever()
+    D = 2.1e11 * PH**3 / (12 * (1 - 0.3**2))
+    force = 3 * D * PB * tip_deflection * PL / PL**3        # beam: w = F L^3 / (3 D b)
+    load = np.zeros(mesh.n_coordinates)
+    for corner in ((PL, 0, 0), (PL, PB, 0)):
+        load[mesh.position_indices[mesh.node_at(corner), 2]] = -force / 2
+    q, _ = newton_static(kern, mesh.q0, clamped, load, load_steps=4)
+    mbs = exu.SystemContainer().AddSystem()
+    body = add_plate(mbs, mesh, steel, damping=damping, locking_warning=False)
+    body.fix_coordinates(clamped)
+    body.set_initial_coordinates(q)
+    sensor = body.add_position_sensor((PL, PB / 2, 0))
+    mbs.Assemble()
+    period = 2 * np.pi / omega
+    solve_dynamic(mbs, default_settings(periods * period, period / steps_per_period, spectral_radius=1.0,
+                                        solution_file=False))
+    t, z = mbs.GetSensorStoredData(sensor)[:, [0, 3]].T
+    assert abs(z[0]) == pytest.approx(tip_deflection * PL, rel=0.2)
+    k = np.flatnonzero((np.abs(z[1:-1]) > np.abs(z[:-2])) & (np.abs(z[1:-1]) >= np.abs(z[2:]))) + 1
+    za, zb, zc = z[k - 1], z[k], z[k + 1]
+    shift = 0.5 * (za - zc) / (za - 2 * zb + zc)
+    t_peak, z_peak = t[k] + shift * (t[1] - t[0]), np.abs(zb - 0.25 * (za - zc) * shift)
+    assert len(t_peak) >= periods                           # 2 periods - 1 here (the law before: 2 at 1.5 % L)
+    delta = -np.polyfit(t_peak, np.log(z_peak), 1)[0] * 2 * np.mean(np.diff(t_peak))
+    return delta / np.sqrt(4 * np.pi**2 + delta**2)
+
+
+def test_rayleigh_decay_does_not_depend_on_the_amplitude():
+    """Issue 22: beta set for 2 % at f1, released from 0.04 % and 1.5 % of L (the tip turning by
+    0.1 and 4 times h/L). The constant beta K(q0) of the law before decayed at 0.020 and 0.069 here
+    (its stiff membrane directions fixed in space); measured now: 0.0198 at both."""
+    omega = thin_cantilever()[-1]
+    law = RayleighDamping(beta=2 * 0.02 / omega)
+    small, large = released_damping_ratio(law, 4e-4), released_damping_ratio(law, 1.5e-2)
+    assert large == pytest.approx(small, rel=0.1)
+    assert small == pytest.approx(0.02, rel=0.03) and large == pytest.approx(0.02, rel=0.03)
+
+
 # ------------------------------------------------------------ input
 @pytest.mark.parametrize("make", [lambda: RayleighDamping(alpha=-1.0), lambda: RayleighDamping(beta=-1e-4),
                                   lambda: RayleighDamping(alpha=np.nan), lambda: KelvinVoigtDamping(-1e-3),

@@ -38,6 +38,7 @@ DAMP, INIT, SUPP, SHEAR = "tests/test_damping.py", "tests/test_initial_condition
 GEN, MARKERS, MASS = "tests/test_generators.py", "tests/test_markers.py", "tests/test_mass_and_energy.py"
 SENSORS, CALLBACKS, STATICS = "tests/test_sensors.py", "tests/test_callbacks.py", "tests/test_statics.py"
 RESULTS = "tests/test_results_output.py"
+REACT = "tests/test_reactions.py"
 
 #: obviously wrong everywhere: must be killed, else the copy is not what pytest imports
 SANITY = Mutant(
@@ -412,9 +413,18 @@ MUTANTS = [
              "dA = sq.wA                           # (S, Q) reference area")],
            "traction per straight-mesh area instead of reference area (wrong on curved references)", [LOADS]),
     Mutant("damping-rayleigh-swapped", P + "multibody/damping.py",
-           [("return self.alpha * mass_matrix + self.beta * stiffness_matrix",
-             "return self.beta * mass_matrix + self.alpha * stiffness_matrix")],
-           "Rayleigh matrix with alpha and beta swapped", [DAMP]),
+           [("return (self.alpha, self.beta)", "return (self.beta, self.alpha)")],
+           "Rayleigh coefficients with alpha and beta swapped", [DAMP]),
+    Mutant("reaction-gradient-moment-dropped", P + "multibody/reactions.py",
+           [("M += np.cross(qk[0] - p, fk[0]) + np.cross(qk[1:], fk[1:]).sum(axis=0)",
+             "M += np.cross(qk[0] - p, fk[0])")],
+           "reaction moment without the moments the gradient coordinates carry (g x f_g)", [REACT]),
+    Mutant("reaction-static-sign", P + "multibody/reactions.py",
+           [('(("staticSolver", 1.0), ("dynamicSolver", -1.0))', '(("staticSolver", -1.0), ("dynamicSolver", -1.0))')],
+           "reaction with the dynamic solver's multiplier sign after SolveStatic too", [REACT]),
+    Mutant("compiled-viscous-d-without-eta", P + "kernels/compiled_viscous.py",
+           [("data_D[row[c]] += eta * km", "data_D[row[c]] += km")],
+           "compiled Kelvin-Voigt velocity tangent D without its eta", [COMP]),
     Mutant("damping-ratio-factor", P + "multibody/damping.py",
            [("return self.alpha / (2 * omega) + self.beta * omega / 2",
              "return self.alpha / omega + self.beta * omega / 2")],

@@ -1,7 +1,9 @@
 """Kelvin-Voigt damping in the kernels (part of :class:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels`).
 
 The viscous stress S_v = eta C0 : Edot with Edot = sym(F^T Fdot), Fdot = sum_a v_a G_a^T and C0 the
-law's tangent at the reference; zero for every rigid velocity field.
+law's tangent at the reference; zero for every rigid velocity field. This numpy path is the
+reference; laws with a constant tangent take the compiled one
+(:mod:`~exudyn_ancf_tri.kernels.compiled_viscous`), as the elastic force does.
 """
 from __future__ import annotations
 
@@ -35,13 +37,22 @@ class KelvinVoigtMixin:
         Edot = 0.5 * (FtFd + FtFd.swapaxes(-1, -2))
         return from_voigt_stress(eta * (voigt_strain(Edot) @ self.reference_tangent.T))
 
-    def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
+    def viscoelastic_force(self, q=None, *, u=None, v, eta: float, out=None) -> np.ndarray:
         """Elastic plus Kelvin-Voigt viscous force -int B(q)^T (S(E) + eta C0 : Edot) dV, (n,) [N];
-        q or the displacement u = q - q0 (n,), coordinate velocities v (n,), eta [s] >= 0."""
+        q or the displacement u = q - q0 (n,), coordinate velocities v (n,), eta [s] >= 0.
+        ``out``: optional float64 (n,) array the result is written into and returned. Compiled
+        (:mod:`~exudyn_ancf_tri.kernels.compiled_viscous`) where the elastic force is."""
+        if self._use_compiled():
+            from exudyn_ancf_tri.kernels.compiled_viscous import compiled_viscoelastic_force
+            return compiled_viscoelastic_force(self, self._displacement(q, u), v, eta, out=out)
         F, E = self._state(q, u)
         S = self._law.stress(E) + self.viscous_stress(F, self._velocity_gradient(v), eta)
         Q = self._force_from_stress(F, S)
-        return (Q + self._shear.viscoelastic_force(q, u=u, v=v, eta=eta)) if self._shear else Q
+        Q = (Q + self._shear.viscoelastic_force(q, u=u, v=v, eta=eta)) if self._shear else Q
+        if out is not None:
+            out[...] = Q
+            return out
+        return Q
 
     def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float
                                         ) -> tuple[np.ndarray, sp.csr_matrix, sp.csr_matrix]:
@@ -52,7 +63,11 @@ class KelvinVoigtMixin:
         With B(F) = dE_v/dq and Bdot = B(Fdot) = d(Edot_v)/dq, S_v = eta C0 Edot_v:
         D = eta int B^T C0 B dV (the material part of the tangent with the reference modulus),
         K = K_elastic + int G (S_v) G^T dV (x I3, geometric part of S_v) + eta int B^T C0 Bdot dV.
+        Compiled (:mod:`~exudyn_ancf_tri.kernels.compiled_viscous`) where the elastic tangent is.
         """
+        if self._use_compiled():
+            from exudyn_ancf_tri.kernels.compiled_viscous import compiled_viscoelastic_force_and_tangents
+            return compiled_viscoelastic_force_and_tangents(self, self._displacement(q, u), v, eta)
         F, strain = self._state(q, u)
         Fdot = self._velocity_gradient(v)
         nE, nA, nQ = self.nE, self.nA, self.dV.shape[1]

@@ -8,6 +8,7 @@ from exudyn_ancf_tri.multibody.solve import default_settings, solve_dynamic, sol
 from exudyn_ancf_tri.multibody.connections import (add_clamp, add_hinge, add_prescribed_motion, add_weld,
                                                    constraint_reaction)
 from exudyn_ancf_tri.multibody.damping import KelvinVoigtDamping, RayleighDamping
+from exudyn_ancf_tri.multibody.reactions import add_reaction_sensor, reaction
 from exudyn_ancf_tri.multibody.initial_conditions import (set_initial_coordinates, set_initial_velocities,
                                                           set_rigid_body_velocity)
 from exudyn_ancf_tri.multibody.loads import add_line_load, add_point_load, add_pressure, add_traction, load_vector
@@ -17,7 +18,8 @@ from exudyn_ancf_tri.multibody.supports import (clamped_coordinates, nodes_on_se
 
 __all__ = ["PlateBody", "add_plate", "add_vtu_output", "default_settings", "model_parts", "plate_bodies",
            "solution_frames", "solve_dynamic", "solve_static", "start_from_static", "add_clamp", "add_hinge",
-           "add_prescribed_motion", "add_weld", "constraint_reaction", "KelvinVoigtDamping", "RayleighDamping",
-           "set_initial_coordinates", "set_initial_velocities", "set_rigid_body_velocity", "add_line_load",
+           "add_prescribed_motion", "add_weld", "constraint_reaction", "reaction", "add_reaction_sensor",
+           "KelvinVoigtDamping", "RayleighDamping", "set_initial_coordinates", "set_initial_velocities",
+           "set_rigid_body_velocity", "add_line_load",
            "add_point_load", "add_pressure", "add_traction", "load_vector", "plate_modes", "clamped_coordinates",
            "nodes_on_segment", "nodes_where", "rigid_diaphragm_coordinates", "simply_supported_coordinates"]

@@ -51,7 +51,7 @@ from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
 from exudyn_ancf_tri.meshes.mesh import Mesh
 from exudyn_ancf_tri.multibody import initial_conditions
 from exudyn_ancf_tri.multibody.callbacks import CallbackTimes, PlateCallbacks
-from exudyn_ancf_tri.multibody.damping import KelvinVoigtDamping, RayleighDamping, damping_laws
+from exudyn_ancf_tri.multibody.damping import damping_coefficients, damping_laws
 from exudyn_ancf_tri.multibody.drawing import PlateDrawing, drawing_triangles
 from exudyn_ancf_tri.multibody.joints import PlateJoints
 from exudyn_ancf_tri.multibody.markers import PlateMarkers
@@ -68,9 +68,9 @@ class PlateBody(PlateMarkers, PlateJoints, PlateSensors, PlateDrawing, PlateCall
     ``gradient_nodes`` (N, NodeGenericODE2 or None), ``kernels``
     (:class:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels`), ``active`` (indices of the
     mesh coordinates Exudyn integrates), ``q_ref`` (n,) reference coordinates,
-    ``damping`` (the damping laws given to :func:`add_plate`), ``damping_matrix`` (the
-    Rayleigh matrix alpha M + beta K(q0) on the active coordinates, csr, or None),
-    ``viscosity`` (the Kelvin-Voigt eta [s], 0 without).
+    ``damping`` (the damping laws given to :func:`add_plate`), ``damping_matrix`` (Rayleigh's
+    mass-proportional part alpha M on the active coordinates, csr, or None), ``viscosity``
+    (the Kelvin-Voigt eta [s] plus Rayleigh's beta, 0 without).
     """
     mbs: exu.MainSystem
     mesh: Mesh
@@ -89,8 +89,8 @@ class PlateBody(PlateMarkers, PlateJoints, PlateSensors, PlateDrawing, PlateCall
     _fixed: set = field(default_factory=set)           # mesh coordinates fixed to ground
     _tied: dict = field(default_factory=dict)          # tied mesh coordinate -> its partner
     damping: tuple = ()                                # damping laws (RayleighDamping, KelvinVoigtDamping)
-    damping_matrix: object = None                      # Rayleigh alpha M + beta K(q0), csr on the active coordinates
-    viscosity: float = 0.0                             # Kelvin-Voigt eta [s]
+    damping_matrix: object = None                      # Rayleigh's alpha M, csr on the active coordinates
+    viscosity: float = 0.0                             # Kelvin-Voigt eta + Rayleigh beta [s]
     _buffers: dict = field(default_factory=dict)       # force-callback work arrays, made on first call
     _scalar_mass: object = None                        # Ms (slots, slots), M = Ms x I3, for the energy sensor
 
@@ -192,9 +192,10 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     shear_rule: optional reduced rule for the transverse shear energy (see
               :class:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels`; for TNL against shear locking)
     damping:  None, :class:`~exudyn_ancf_tri.multibody.damping.RayleighDamping` ``(alpha, beta)``
-              (D = alpha M + beta K(q0), computed once), :class:`~exudyn_ancf_tri.multibody.damping.KelvinVoigtDamping`
+              (alpha M, constant, plus the Kelvin-Voigt stress with eta = beta: beta K(q0) at the
+              reference, no force from rigid rotations), :class:`~exudyn_ancf_tri.multibody.damping.KelvinVoigtDamping`
               ``(eta)`` (viscous stress eta C0 : Edot, frame indifferent) or a list of them;
-              both act in the force callback with their velocity jacobian in the jacobian callback
+              both act in the force callback with their exact jacobian in the jacobian callback
     strain:   None (the element's own strains; an assumed-strain variant such as "FNMC-AS" brings
               its remedy) or a remedy of :data:`exudyn_ancf_tri.kernels.assumed.remedies.REMEDIES`, e.g.
               "ansz-ams1" (E_zz tied at the corners, P1 membrane + shear strain: against locking on
@@ -205,7 +206,7 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
               (TN1, TN2, TNL; factor from validation/locking.py) or the plain SaintVenantKirchhoff
               law with nu > 0 stiffens bending (Poisson thickness locking), or a curved triangle mesh
               is too coarse for its curvature and thickness (sagitta / thickness against the shell
-              obstacle course's measurements, input_checks.curved_locking_warning), naming the
+              obstacle course's measurements, kernels.diagnostics.curved_locking_warning), naming the
               alternative; False: the element and law as they are (e.g. the paper's), without the warning
     The mesh's ``ties`` (seam of a closed surface) become coordinate constraints.
     Returns a :class:`PlateBody` with the node and object numbers.
@@ -256,13 +257,9 @@ def add_plate(mbs, mesh: Mesh, material, *, gravity=(0.0, 0.0, 0.0), pinned=(), 
     # local index (into nodeNumbers) of every NodePoint, for markers and the drawing
     body._local_point_index = {k: node_numbers.index(body.point_nodes[k]) for k in range(mesh.n_nodes)}
     body.damping = laws
-    body.viscosity = float(sum(law.eta for law in laws if isinstance(law, KelvinVoigtDamping)))
-    rayleigh = [law for law in laws if isinstance(law, RayleighDamping)]
-    if rayleigh:
-        alpha, beta = sum(law.alpha for law in rayleigh), sum(law.beta for law in rayleigh)
-        K0 = kernels.tangent_stiffness(u=np.zeros(n)) if beta else sp.csr_matrix(M.shape)   # K at the reference
-        D = RayleighDamping(alpha, beta).matrix(M, K0)
-        body.damping_matrix = sp.csr_matrix(D[active][:, active] if len(active) < n else D)
+    alpha, body.viscosity = damping_coefficients(laws)   # Rayleigh's beta is a Kelvin-Voigt viscosity
+    if alpha:
+        body.damping_matrix = sp.csr_matrix(alpha * (M[active][:, active] if len(active) < n else M))
     if len(active) < n:
         M = M[active][:, active]
     body.object_number = mbs.AddObject(ei.ObjectGenericODE2(

@@ -443,5 +443,8 @@ def _line_direction(plate, idx, axis, name) -> np.ndarray:
 
 
 def constraint_reaction(mbs, connectors) -> np.ndarray:
-    """Lagrange multipliers of connectors, concatenated (diagnostics)."""
+    """Exudyn's raw Lagrange multipliers of ``connectors``, concatenated (diagnostics: one row per
+    constraint equation, e.g. 18 for a clamp of three FNMC corner nodes; their sign flips between
+    SolveStatic and SolveDynamic). The force and moment a connection carries:
+    :func:`~exudyn_ancf_tri.multibody.reactions.reaction`."""
     return np.concatenate([np.atleast_1d(mbs.GetObjectOutput(c, exu.OutputVariableType.Force)) for c in connectors])

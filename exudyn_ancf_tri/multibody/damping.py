@@ -2,17 +2,28 @@
 
 Two laws, each a small frozen dataclass with its coefficients checked on creation:
 
-* :class:`RayleighDamping` ``(alpha, beta)``: the constant matrix D = alpha M + beta K(q0)
-  (K at the stress-free reference), generalized force f_d = -D q_t. Linear: it damps rigid
-  rotations too (beta K(q0) does not vanish on a rotation velocity away from the reference).
 * :class:`KelvinVoigtDamping` ``(eta)``: a viscous second Piola-Kirchhoff stress
   S_v = eta C0 : Edot added to the elastic one (C0 the law's tangent at the reference,
   Edot = sym(F^T Fdot) the Green-Lagrange strain rate), so f_d = -int B(q)^T S_v dV. Frame
-  indifferent: any rigid-body velocity gives zero viscous force, at any deformation. At small
-  strain it equals Rayleigh's stiffness-proportional part with beta = eta.
+  indifferent: any rigid-body velocity gives zero viscous force, at any deformation and rotation.
+  Its velocity tangent -df_d/dq_t = eta int B(q)^T C0 B(q) dV is eta times the current material
+  tangent; at the stress-free reference it is eta K(q0).
+* :class:`RayleighDamping` ``(alpha, beta)``: alpha M + beta K. The mass-proportional part is the
+  constant matrix alpha M, f = -alpha M q_t (it damps absolute velocities: rigid motion too, like
+  a surrounding fluid). The stiffness-proportional part is the Kelvin-Voigt stress with
+  eta = beta: beta K(q0) q_t at the reference (the classical Rayleigh term, the same modal ratios)
+  and beta times the current material tangent away from it, so it does not damp rigid rotations.
+
+Why not the constant beta K(q0) (the law before): on a thin plate K(q0) holds the membrane and
+thickness stiffness, (L/h)^2 times the bending one, in the reference directions; once the plate
+turns by about h/L, beta K(q0) q_t reads that rotation as a membrane strain rate. A steel
+cantilever plate 0.5 x 0.2 x 0.002 m released from a tip deflection of 0.04 / 0.38 / 1.55 % of L
+with beta set for 2 % at f1 decayed at 0.020 / 0.038 / 0.047 with the constant matrix, and at
+0.0200 at all three with this law (tests/test_damping.py).
 
 Modal damping ratio of a mode of circular frequency omega [rad/s] (small vibrations):
 zeta = alpha / (2 omega) + beta omega / 2 (Rayleigh), eta omega / 2 (Kelvin-Voigt).
+For large rigid motion (a spinning or flying body) use Kelvin-Voigt alone (or alpha = 0).
 """
 from __future__ import annotations
 
@@ -30,9 +41,11 @@ def _check_coefficient(name: str, value: float) -> float:
 
 @dataclass(frozen=True)
 class RayleighDamping:
-    """Rayleigh damping D = alpha M + beta K(q0), constant; f_d = -D q_t.
+    """Rayleigh damping alpha M + beta K: f_d = -alpha M q_t (constant) plus the Kelvin-Voigt
+    stress with eta = beta (beta K(q0) q_t at the reference; frame indifferent: no force from
+    rigid rotations).
 
-    alpha: mass-proportional coefficient [1/s] >= 0
+    alpha: mass-proportional coefficient [1/s] >= 0 (damps rigid motion too)
     beta:  stiffness-proportional coefficient [s] >= 0
     """
     alpha: float = 0.0
@@ -55,9 +68,11 @@ class RayleighDamping:
         alpha, beta = np.linalg.solve(A, [zeta1, zeta2])
         return cls(alpha, beta)
 
-    def matrix(self, mass_matrix, stiffness_matrix):
-        """alpha M + beta K0 (same type as the inputs, e.g. scipy csr) [N s/m]."""
-        return self.alpha * mass_matrix + self.beta * stiffness_matrix
+    @property
+    def coefficients(self) -> tuple[float, float]:
+        """(alpha [1/s], eta [s]): the mass-proportional coefficient and the viscosity of the
+        Kelvin-Voigt stress that carries the stiffness-proportional part (eta = beta)."""
+        return (self.alpha, self.beta)
 
 
 @dataclass(frozen=True)
@@ -75,6 +90,11 @@ class KelvinVoigtDamping:
         """Small-strain modal damping ratio eta omega / 2 at omega [rad/s]."""
         return self.eta * omega / 2
 
+    @property
+    def coefficients(self) -> tuple[float, float]:
+        """(alpha [1/s], eta [s]) = (0, eta): no mass-proportional part."""
+        return (0.0, self.eta)
+
 
 DAMPING_LAWS = (RayleighDamping, KelvinVoigtDamping)
 
@@ -90,3 +110,11 @@ def damping_laws(damping) -> tuple:
             raise TypeError(f"damping must be RayleighDamping, KelvinVoigtDamping or a list of them, "
                             f"got {law!r}")
     return laws
+
+
+def damping_coefficients(laws) -> tuple[float, float]:
+    """(alpha [1/s], eta [s]) of a tuple of laws (from :func:`damping_laws`): the summed
+    mass-proportional coefficient (f = -alpha M q_t) and the summed viscosity of the Kelvin-Voigt
+    stress (Kelvin-Voigt's eta plus Rayleigh's beta)."""
+    pairs = [law.coefficients for law in laws]
+    return float(sum(a for a, _ in pairs)), float(sum(e for _, e in pairs))
