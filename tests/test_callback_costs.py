@@ -14,6 +14,7 @@ from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
 from exudyn_ancf_tri.kernels import compiled
 from exudyn_ancf_tri import add_plate, default_settings, solve_dynamic
 from exudyn_ancf_tri.multibody.allocations import allocations_of_our_callbacks
+from exudyn_ancf_tri.multibody.initial_accelerations import step_consistent_initial_accelerations
 from exudyn_ancf_tri import PlaneStressCorrectedSVK, triangle_prism_rule
 
 SOFT = SaintVenantKirchhoff(2.1e6, 0.27, 7860)
@@ -99,6 +100,15 @@ def _run_counted(mbs, body, end_time=0.1, plain=False):
     return stat[[0, 2, 4]], mbs.sys["dynamicSolver"]
 
 
+def _start_news(mbs):
+    """Exudyn's [array, vector, matrix] news of solve_dynamic's start, once per run (the
+    step-consistent initial accelerations: one solver initialization, each plate's mass matrix
+    swapped and restored; measured 51, 14, 4 on this pendulum)."""
+    stat0 = np.asarray(exu.special.InfoStat(False))
+    step_consistent_initial_accelerations(mbs, default_settings(0.1, 1e-3, spectral_radius=0.9))
+    return (np.asarray(exu.special.InfoStat(False)) - stat0)[[0, 2, 4]]
+
+
 def test_exudyn_allocation_counts_per_callback_are_as_accounted(monkeypatch):
     """Exudyn's own temporaries per callback (2 Vectors per force call, 1 per user-sensor
     evaluation, arrays per jacobian) are what solve_dynamic discounts: the rest is a small
@@ -111,6 +121,7 @@ def test_exudyn_allocation_counts_per_callback_are_as_accounted(monkeypatch):
     assert t.n_force > 150 and t.n_sensor > 100
     ours = allocations_of_our_callbacks(body, t.n_force, t.n_jacobian, t.n_sensor)
     assert news[1] >= 2 * t.n_force + t.n_sensor                  # at least what we discount ...
+    news = news - _start_news(mbs)                                # (the start's, once)
     assert np.all(news - ours < 40)                               # ... and not much more
     assert np.all(news - ours < solver.it.newtonStepsCount)
 

@@ -60,9 +60,12 @@ def _rigid_triple_pendulum(args):
 
 def test_stiff_hinged_panels_swing_like_the_rigid_triple_pendulum():
     """E x 100: the panels' free corner follows the rigid model within 1e-5 m while it moves
-    0.42 m (measured 7e-7; the aluminium panels' own flexibility gives 6e-5). A root clamped
-    instead of hinged, or a hinge that does not turn, is metres off."""
-    argv = QUICK_PANELS + ["--youngs-modulus", "7e12"]
+    0.42 m (measured 6e-7; the aluminium panels' own flexibility gives 6e-5). A root clamped
+    instead of hinged, or a hinge that does not turn, is metres off. Newton to 1e-7: these
+    panels' force round-off (~1e-6 N) stalls Newton at relative 3e-8 of a step's first residual
+    (22 N) after t = 0.15 s; Exudyn's exact initial accelerations hid it, their undamped stiff
+    modes making every first residual 5e4 N (solve_dynamic's default start: 22 ... 1300 N)."""
+    argv = QUICK_PANELS + ["--youngs-modulus", "7e12", "--newton-tolerance", "1e-7"]
     res = hinged_panels.main(argv)
     ref = _rigid_triple_pendulum(hinged_panels.parser().parse_args(argv))
     tip = np.asarray(res["tip"])

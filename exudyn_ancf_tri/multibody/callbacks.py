@@ -74,11 +74,16 @@ class PlateCallbacks:
             u[self.active] = b["qa"]
         try:
             if damped:
-                v = np.asarray(q_t, float)
-                if self.viscosity and v.any():
-                    f = self.kernels.viscoelastic_force(u=u.copy(), v=self.full_velocity(v), eta=self.viscosity)
-                else:
-                    f = self.kernels.elastic_force(u=u.copy())
+                v = b["va"]
+                v[:] = q_t
+            if self.viscosity and v.any():                    # Kelvin-Voigt (and Rayleigh's beta)
+                if not self.all_active:
+                    b["v"][self.active] = v                   # pinned coordinates stay at rest
+                vf = v if self.all_active else b["v"]
+                if b["viscous_out"]:
+                    f = self.kernels.viscoelastic_force(u=u, v=vf, eta=self.viscosity, out=b["f"])
+                else:                                         # a kernel class without out=
+                    f = self.kernels.viscoelastic_force(u=u.copy(), v=vf.copy(), eta=self.viscosity)
             elif b["out"]:
                 f = self.kernels.elastic_force(u=u, out=b["f"])
             else:                                             # a kernel class without out=
@@ -86,7 +91,7 @@ class PlateCallbacks:
         except ElementInversionError as e:
             raise ElementInversionError(f"at t = {t:.6g} s: {e}", e.element, e.point, e.det) from None
         f += self.gravity_force
-        if self.damping_matrix is not None:                 # Rayleigh: f_d = -D q_t (active coordinates)
+        if self.damping_matrix is not None:                 # Rayleigh's alpha M: f_d = -D q_t (active coordinates)
             if self.all_active:
                 f -= self.damping_matrix @ v
             else:
@@ -106,9 +111,24 @@ class PlateCallbacks:
         import inspect
         n = self.mesh.n_coordinates
         self._buffers.update(u=np.zeros(n), f=np.zeros(n), qa=np.zeros(len(self.active)),
-                             fa=np.zeros(len(self.active)),
-                             out="out" in inspect.signature(self.kernels.elastic_force).parameters)
+                             fa=np.zeros(len(self.active)), v=np.zeros(n), va=np.zeros(len(self.active)),
+                             out="out" in inspect.signature(self.kernels.elastic_force).parameters,
+                             viscous_out="out" in inspect.signature(self.kernels.viscoelastic_force).parameters)
         return self._buffers
+
+    def jacobian_matrix(self, q, q_t, fODE2: float, fODE2_t: float, t: float = 0.0):
+        """The jacobian callback's matrix fODE2 (-df/dq) + fODE2_t (-df/dq_t), csr (n_active,
+        n_active) [fODE2 N/m + fODE2_t N s/m], at Exudyn's displacements ``q`` [m, -] and
+        velocities ``q_t`` of the active coordinates at time ``t`` [s] (named in an inversion
+        error), without counting as a callback call (for
+        :mod:`~exudyn_ancf_tri.multibody.initial_accelerations`)."""
+        counts = (self.times.jacobian, self.times.n_jacobian)
+        try:
+            return self._jacobian(self.mbs, t, self.object_number, q, q_t, fODE2, fODE2_t)
+        except ElementInversionError as e:
+            raise ElementInversionError(f"at t = {t:.6g} s: {e}", e.element, e.point, e.det) from None
+        finally:
+            self.times.jacobian, self.times.n_jacobian = counts
 
     def _jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         """fODE2 (-df/dq) + fODE2_t (-df/dq_t) (Exudyn's convention, see EXUDYN_NOTES.md)."""

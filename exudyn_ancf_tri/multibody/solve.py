@@ -7,8 +7,12 @@ Exudyn's ``SolveDynamic`` / ``SolveStatic`` with the checks these bodies need.
   :mod:`~exudyn_ancf_tri.multibody.solver_checks` first; an element inversion or non-finite
   force raised inside a callback comes out as the original error (Exudyn wraps it); the
   dynamic solve runs Exudyn's allocation check without our callbacks' temporaries
-  (:mod:`~exudyn_ancf_tri.multibody.allocations`);
-- :func:`start_from_static`: a static solution (prestress included) as the start of the dynamics.
+  (:mod:`~exudyn_ancf_tri.multibody.allocations`), starts from step-consistent initial
+  accelerations (:mod:`~exudyn_ancf_tri.multibody.initial_accelerations`) and says, with an
+  element inversion, in which step it happened and what to try;
+- :func:`start_from_static`: a static solution (prestress included) as the start of the dynamics;
+- progress: :func:`solve_dynamic` prints a line every 5 s of wall time (``progress=False``: none;
+  :mod:`~exudyn_ancf_tri.multibody.progress`).
 
 Times in [s]; Exudyn's settings object is returned and taken as it is.
 """
@@ -20,6 +24,9 @@ import numpy as np
 
 from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
 from exudyn_ancf_tri.multibody.allocations import AllocationCheck
+from exudyn_ancf_tri.multibody.initial_accelerations import initial_accelerations as start_accelerations
+from exudyn_ancf_tri.multibody.initial_accelerations import nominal_step
+from exudyn_ancf_tri.multibody.progress import progress_lines
 from exudyn_ancf_tri.multibody.solver_checks import check_explicit_solver, check_loads, check_static_supports
 
 
@@ -56,7 +63,7 @@ def default_settings(end_time: float, step: float, *, spectral_radius: float = 1
     ``solution/coordinatesSolution.sol`` (relative to the working directory; a str names the
     file, False writes none) every ``solution_period`` [s] (default end_time / 100, at least one
     step): the system's coordinates, which ``mbs.SolutionViewer()`` replays with each plate's
-    triangle mesh, and :func:`~exudyn_ancf_tri.meshes.reading.animate_solution` turns into a gif.
+    triangle mesh, and :func:`~exudyn_ancf_tri.multibody.model_output.solution_frames` with :func:`~exudyn_ancf_tri.results.pictures.animate` turn into a gif.
 
     The tolerance stays Exudyn's: no looser setting kept every case within 1e-4 of the tip's
     range (the blade drifts by 1e-4 at relative 1e-6, the stiff hub blade by 5e-4 at 1e-4), and
@@ -70,7 +77,7 @@ def default_settings(end_time: float, step: float, *, spectral_radius: float = 1
     s = exu.SimulationSettings()
     s.timeIntegration.endTime = end_time
     s.timeIntegration.numberOfSteps = int(round(end_time / step))
-    s.timeIntegration.verboseMode = 0
+    s.timeIntegration.verboseMode = 0         # Exudyn's own output off: solve_dynamic prints progress lines
     s.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
     s.timeIntegration.newton.useModifiedNewton = modified_newton
     s.timeIntegration.newton.modifiedNewtonContractivity = float(renew_jacobian_at)
@@ -80,7 +87,7 @@ def default_settings(end_time: float, step: float, *, spectral_radius: float = 1
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     s.staticSolver.verboseMode = 0
     s.solution.sensors.writePeriod = write_period or step
-    # Exudyn's solution file (replayed by mbs.SolutionViewer(), or fileio.animate_solution): binary,
+    # Exudyn's solution file (replayed by mbs.SolutionViewer(), or solution_frames + animate): binary,
     # coordinates only (no velocities/accelerations), about 100 frames per run
     s.solution.file.write = bool(solution_file)
     if solution_file:
@@ -103,24 +110,47 @@ def _root_cause(exc: BaseException) -> BaseException:
     return exc
 
 
-def solve_dynamic(mbs, settings, **kwargs) -> bool:
+def solve_dynamic(mbs, settings, progress=True, initial_accelerations: str = "step", **kwargs) -> bool:
     """``mbs.SolveDynamic`` with the checks these bodies need: refuses explicit solvers
     on constrained systems, re-raises an element inversion or non-finite force from
     inside a callback as the original error (element, point and time in its message), and
     runs Exudyn's memory-allocation check without the allocations Exudyn itself makes for
     these bodies' callbacks (see
-    :func:`~exudyn_ancf_tri.multibody.allocations.allocations_of_our_callbacks`)."""
+    :func:`~exudyn_ancf_tri.multibody.allocations.allocations_of_our_callbacks`).
+
+    progress: True (default) prints a line of simulated time, wall time and time to go every
+    :data:`~exudyn_ancf_tri.multibody.progress.PROGRESS_INTERVAL` (5) s of wall time, so a run
+    shorter than that prints nothing; a number: every that many seconds; False: no lines
+    (:mod:`~exudyn_ancf_tri.multibody.progress`). kwargs go to ``mbs.SolveDynamic``.
+
+    initial_accelerations: where GeneralizedAlpha / TrapezoidalIndex2 start, with the settings'
+    ``computeInitialAccelerations`` on (Exudyn's default): "step" (default) the accelerations
+    consistent with the step, exact for the modes it resolves and about zero for the stiff
+    membrane / thickness modes it cannot (these start quasi-static); "exact" Exudyn's own
+    constrained M^-1 f, which throws thin plates off when a load or a damped velocity is
+    present at the start (:mod:`~exudyn_ancf_tri.multibody.initial_accelerations`). With
+    ``computeInitialAccelerations = False`` the run starts from zero accelerations, as Exudyn's.
+    An element inversion comes with what to try: the step used, and the start in the first steps."""
     check_explicit_solver(mbs, settings)
     check_loads(mbs)
-    allocations = AllocationCheck(mbs)
     threshold = xsolver.solverCheckMemoryAllocationsThreshold
-    if allocations.enabled:               # Exudyn's check off for this call: ours runs below
-        xsolver.solverCheckMemoryAllocationsThreshold = float("inf")
+    solver_type, start = kwargs.get("solverType") or settings.timeIntegration.solverType, [None]
+    previous = mbs.sys.get("dynamicSolver")          # Exudyn stores this run's solver there
     try:
-        ok = mbs.SolveDynamic(settings, **kwargs)
+        with start_accelerations(mbs, settings, initial_accelerations, solver_type,
+                                 restore=not kwargs.get("updateInitialValues", False)) as start[0], \
+                progress_lines(mbs, settings, progress):
+            allocations = AllocationCheck(mbs)        # after the start's own solve: the run's alone
+            if allocations.enabled:           # Exudyn's check off for this call: ours runs below
+                xsolver.solverCheckMemoryAllocationsThreshold = float("inf")
+            ok = mbs.SolveDynamic(settings, **kwargs)
     except Exception as exc:          # exudyn wraps callback errors in its ModelError
         cause = _root_cause(exc)
-        if isinstance(cause, (ElementInversionError, FloatingPointError)) and cause is not exc:
+        if isinstance(cause, ElementInversionError):
+            solver = mbs.sys.get("dynamicSolver")
+            advice = _inversion_advice(mbs, settings, start[0], None if solver is previous else solver)
+            raise ElementInversionError(f"{cause}{advice}", cause.element, cause.point, cause.det) from None
+        if isinstance(cause, FloatingPointError) and cause is not exc:
             raise cause from None
         raise
     finally:
@@ -128,6 +158,31 @@ def solve_dynamic(mbs, settings, **kwargs) -> bool:
     if allocations.enabled:
         allocations.warn(mbs, settings, threshold)
     return ok
+
+
+def _inversion_advice(mbs, settings, start, solver) -> str:
+    """What to try after an element inverted in a dynamic run, appended to the error: the
+    step (number, size) it happened in and, in the first three steps, the start it came from
+    (``start``: "step", "exact", "zero" or None, as :func:`solve_dynamic` ran; ``solver``: the
+    run's Exudyn solver, None if it failed before Exudyn's solve began)."""
+    h = nominal_step(settings)
+    k = int(solver.it.currentStepIndex) if solver is not None else 0
+    if k == 0:
+        return (" -- in the initial state, before the first step: check the initial coordinates "
+                "(set_initial_coordinates, start_from_static)")
+    used = float(solver.it.currentStepSize)
+    size = f"h = {used:.3g} s" + (f", reduced from {h:.3g} s" if used < 0.999 * h else "")
+    text = (f" -- in step {k} of the run ({size}, {mbs.systemData.GetTime() - settings.timeIntegration.startTime:.3g} s "
+            f"after its start): the step may be too large for this load or motion; try a smaller one "
+            f"(e.g. h = {h / 4:.3g} s)")
+    if k <= 3:
+        text += {"exact": "; in the first steps, from Exudyn's exact initial accelerations (initial_accelerations="
+                          "'exact'), which throw a thin plate's stiff modes off: try the default 'step'",
+                 "zero": "; in the first steps, from zero initial accelerations (computeInitialAccelerations = "
+                         "False): try it True, for solve_dynamic's step-consistent start",
+                 "step": "; in the first steps, from step-consistent initial accelerations: a load or velocity "
+                         "this sudden needs a smaller step"}.get(start, "; in the first steps: check the start")
+    return text
 
 
 def start_from_static(mbs, settings, **kwargs) -> None:
@@ -140,6 +195,11 @@ def start_from_static(mbs, settings, **kwargs) -> None:
     and velocities are set to it too, so that a later ``mbs.Assemble()`` keeps this start.
     A plate sagging under gravity then stays at rest in SolveDynamic (prestressed start).
     Raises RuntimeError if SolveStatic does not converge (the initial state is then unchanged).
+
+    VTU series (``add_vtu_output``, of the model or a body) see the static solve as a run of its
+    own (its load factor as time): the dynamic solve that follows starts ``name.pvd`` again, from
+    its t = 0, the static equilibrium, in simulated time [s]; the static frames stay in
+    ``name_run0.pvd`` (:mod:`~exudyn_ancf_tri.results.vtu`).
     """
     if not solve_static(mbs, settings, **kwargs):
         raise RuntimeError("SolveStatic did not converge: the initial state is left unchanged")
