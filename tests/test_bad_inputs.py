@@ -2,6 +2,7 @@
 answers (unsupported static models, mixed mesh files, nearly incompressible or locking
 material/element choices, joints off the nodes, constraints under explicit solvers,
 out-of-range coordinate indices), unclear errors, and the checks that were already there."""
+import re
 import warnings
 
 import exudyn as exu
@@ -382,3 +383,26 @@ def test_element_inversion_during_a_run_names_the_element_and_the_time():
     mbs.Assemble()
     with pytest.raises(ElementInversionError, match=r"at t = [0-9.e+-]+ s: FNMC element \d+ inverted \(det F = "):
         solve_dynamic(mbs, default_settings(1e-3, 1e-3))
+
+
+def test_locking_warnings_quote_a_bending_benchmark_not_this_models_error():
+    """Issue 22.7: a coarse curved panel's warning quoted "19 % too stiff" as if it were the model's
+    error, on a membrane-dominated panel within 0.1 % of the membrane solution. The warning stays,
+    and says what its number is: a bending-dominated benchmark's error at this coarseness, which
+    applies where loads bend the wall, not to membrane-dominated response; the advice is kept.
+    The flat elements' and Poisson warnings say the same of their cantilever strip."""
+    from exudyn_ancf_tri import cylindrical_panel
+    mbs = exu.SystemContainer().AddSystem()
+    with pytest.warns(LockingWarning) as record:
+        add_plate(mbs, plate("FNMC", 0.4, 0.3, 0.005, nm=4, reference=cylindrical_panel(0.5)), STEEL)
+    text = str(record[0].message)
+    assert re.search(r"A bending-dominated benchmark of the shell obstacle course .*measured 0\.81 of the reference "
+                     r"at this coarseness \(pinched cylinder 8x8", text)
+    assert "no estimate of this model's" in text and "membrane-dominated response" in text
+    assert "assumed-strain variant (FNMC-AS" in text                         # the advice stays
+    with pytest.warns(LockingWarning) as record:
+        add_plate(mbs, plate("TN1", 10.0, 1.0, 0.1, nm=20, ny=1), STEEL)
+    assert re.search(r"the error of a bending-dominated benchmark \(a cantilever strip\) at this h/a, not an "
+                     r"estimate of this model's.*use TN1Q, FNMC or SNQ", str(record[0].message))
+    with pytest.warns(LockingWarning, match=r"bending-dominated response only, membrane response is not stiffened"):
+        add_plate(mbs, plate("FNMC", 1.0, 1.0, 0.05, nm=1), SaintVenantKirchhoff(2.1e11, 0.3, 7800))

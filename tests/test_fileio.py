@@ -1,5 +1,6 @@
 """Mesh files in (meshio; the gmsh-made plate with a hole), ParaView files out (VTU/PVD)."""
 import dataclasses
+import warnings
 import numpy as np
 import pytest
 from models import common, plate_with_hole
@@ -109,7 +110,9 @@ def test_curved_mesh_file_gets_smooth_nodal_gradients(tmp_path, element, steel):
     errors = []
     for nm in (2, 4):
         pts, tris = _cylinder(nm)
-        mesh = read_mesh(_write(tmp_path, pts, tris, f"cyl{nm}.vtu"), element, 0.02)
+        with warnings.catch_warnings():           # 4 around: cells 39 deg steep, warned (test_steep_surface_...)
+            warnings.filterwarnings("ignore", ".*read as a graph over its best-fit plane, the surface is steep")
+            mesh = read_mesh(_write(tmp_path, pts, tris, f"cyl{nm}.vtu"), element, 0.02)
         kern = MeshKernels(mesh, steel)
         # (F = R at q0 holds by construction, u = q - q0; the radius error between the nodes is the check)
         errors.append(_radius_error(kern))
@@ -269,3 +272,58 @@ def test_midside_directors_of_a_fitted_surface_are_as_good_as_the_fits():
     corner = director_error(np.arange(mesh.n_corner_nodes))
     midside = director_error(np.unique(mesh.connectivity[:, 3:]))
     assert midside < 2.0 * corner, (midside, corner)
+
+
+def _jittered_quarter_cylinder(tmp_path, n=6, R=1.0, L=1.0, angle=np.pi / 2):
+    """A gmsh-like (unstructured) quarter cylinder of axis y: a jittered n x n grid of arc length s and
+    y, Delaunay-triangulated, at X = (R sin(s/R), y, R (cos(s/R) - 1)): the top edge x = 0 lies on the
+    symmetry plane with normal x. Written with point data "uv" = (s, y)."""
+    from scipy.spatial import Delaunay
+    rng = np.random.default_rng(0)
+    S, Y = (a.copy() for a in np.meshgrid(np.linspace(0, angle * R, n + 1), np.linspace(0, L, n + 1), indexing="ij"))
+    S[1:-1, 1:-1] += rng.uniform(-0.25, 0.25, (n - 1, n - 1)) * angle * R / n
+    Y[1:-1, 1:-1] += rng.uniform(-0.25, 0.25, (n - 1, n - 1)) * L / n
+    uv = np.c_[S.ravel(), Y.ravel()]
+    tris = Delaunay(uv).simplices
+    pts = np.c_[R * np.sin(uv[:, 0] / R), uv[:, 1], R * (np.cos(uv[:, 0] / R) - 1)]
+    path = tmp_path / f"quarter{n}.vtu"
+    meshio.write(path, meshio.Mesh(pts, [("triangle", tris)], point_data={"uv": uv}))
+    return path
+
+
+def test_steep_surface_read_as_a_graph_warns_and_symmetry_atol_is_explained(tmp_path, steel):
+    """Issue 22.12: a quarter cylinder read as a graph over its best-fit plane (cells up to 40 deg
+    from it) warns and points to uv=; read with arc-length uv= it does not, and its reference radius
+    is 5 (6 cells along the arc) to 30 (12) times closer. On the symmetry plane x = 0 the fitted
+    r_x is 0.4 % (uv=) or 3.6 % (graph) off the plane's normal: the default atol refuses, naming the
+    angles and atol; atol=1e-2 takes the uv= mesh. A closed cylinder is no graph: refused, uv= named."""
+    from exudyn_ancf_tri.meshes.reading import STEEP_TILT_DEG
+    for n, factor in ((6, 5.0), (12, 25.0)):
+        path = _jittered_quarter_cylinder(tmp_path, n)
+        with pytest.warns(UserWarning, match=rf"surface is steep: cells up to (39|4\d) deg from that plane \(more than "
+                                             rf"{STEEP_TILT_DEG:g}.*read_mesh\(\.\.\., uv=\.\.\.\)"):
+            graph = read_mesh(path, "FNMC", 0.01)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            arc = read_mesh(path, "FNMC", 0.01, uv="uv")
+        errors = [_radius_error(MeshKernels(m, steel)) for m in (graph, arc)]
+        assert errors[0] > factor * errors[1], (n, errors)
+    path = _jittered_quarter_cylinder(tmp_path, 6)
+    with pytest.warns(UserWarning, match="steep"):
+        graph = read_mesh(path, "FNMC", 0.01)
+    arc = read_mesh(path, "FNMC", 0.01, uv="uv")
+    for mesh, off in ((arc, 0.0044), (graph, 0.036)):
+        top = np.flatnonzero(np.abs(mesh.positions(mesh.q0)[:, 0]) < 1e-9)
+        with pytest.raises(ValueError, match=r"r_x = .* is neither in nor normal to the symmetry plane with normal x: "
+                                             r"[\d.]+ deg out of the plane, [\d.]+ deg off its normal \(sine .*; "
+                                             r"atol = 1e-09\)\. A mesh read from a file has fitted gradients"):
+            mesh.symmetry_coordinates(top, "x")
+        with pytest.raises(ValueError, match="neither in nor normal"):
+            mesh.symmetry_coordinates(top, "x", atol=0.5 * off)            # the worst vector: about `off`
+        fixed = mesh.symmetry_coordinates(top, "x", atol=2 * off)
+        assert len(fixed) >= 3 * len(top)                                    # per node: r_x, r_y, r_z, r (x)
+    assert len(arc.symmetry_coordinates(np.flatnonzero(np.abs(arc.positions(arc.q0)[:, 0]) < 1e-9), "x",
+                                        atol=1e-2))
+    ring = _ring_file(tmp_path)                                              # closed, read without uv=
+    with pytest.raises(ValueError, match=r"fold over; a closed cylinder or tube.*uv=\.\.\.\); a closed one lists"):
+        read_mesh(ring, "FNMC", 0.01)

@@ -196,3 +196,26 @@ def test_tied_seam_copies_must_start_alike():
     split[pipe.coordinate_index(a, "r_x", "z")] += 1e-3
     with pytest.raises(ValueError, match="tied mesh coordinates"):
         body.set_initial_coordinates(split)
+
+
+def test_velocity_field_per_point_or_vectorized_and_a_clear_shape_error():
+    """Issue 22.6: a field written for one point, x (3,) -> v (3,) (the issue's
+    ``lambda X: np.array([0, 0, ...])``, which numpy refused on (N, 3) with "setting an array
+    element with a sequence"), gives the same velocities as its vectorized form, gradients
+    included; a constant 3-vector field too; a field of neither shape says both shapes."""
+    mbs, mesh, body = free_plate()
+    w = 2.0
+    vectorized = body.set_initial_velocities(lambda X: np.c_[0 * X[:, 0], 0 * X[:, 0], w * X[:, 0] ** 2])
+    per_point = body.set_initial_velocities(lambda X: np.array([0, 0, w * X[0] ** 2]))
+    np.testing.assert_allclose(per_point, vectorized, rtol=0, atol=1e-9)
+    assert np.abs(vectorized).max() > 1.0                                   # it moves (tip: 2 m/s)
+    grad = lambda X: np.array([[0, 0, 0], [0, 0, 0], [2 * w * X[0], 0, 0]])   # noqa: E731 (3,) -> (3, 3)
+    np.testing.assert_allclose(body.set_initial_velocities(lambda X: np.array([0, 0, w * X[0] ** 2]), gradient=grad),
+                               vectorized, rtol=0, atol=1e-9)
+    v = body.set_initial_velocities(lambda X: np.array([0.0, 0.0, 1.5]))    # one vector for every point
+    np.testing.assert_array_equal(v[mesh.position_indices[:, 2]], 1.5)
+    assert np.abs(np.delete(v, mesh.position_indices[:, 2])).max() == 0.0   # gradients: no rate
+    with pytest.raises(ValueError, match=r"map node positions \(N, 3\) \[m\] to an array \(N, 3\), or one position "
+                                         r"\(3,\) to one value \(3,\): given \(\d+, 3\) it returned shape \(\d+, 2\), "
+                                         r"given \(3,\) it raised IndexError"):
+        body.set_initial_velocities(lambda x: x[:, :2])

@@ -1,5 +1,7 @@
 """Results a shell engineer reads (issue 13): through-thickness stress, resultants, one
 series for several bodies, mode shapes, pictures, Exudyn's solution file and renderer."""
+import re
+
 import numpy as np
 import pytest
 
@@ -429,3 +431,71 @@ def test_seam_nodal_fields_average_over_both_sides(name, steel):
             seam_differs = max(seam_differs, np.abs(one - expect).max())
     if name == "SNQ":                                             # the test can see a one-sided mean
         assert seam_differs > 1e-6 * np.abs(E).max()
+
+
+def test_a_static_start_then_a_dynamic_run_give_a_series_on_simulated_time(tmp_path):
+    """Issue 22.1: add_vtu_output (model and body), start_from_static, solve_dynamic: name.pvd
+    holds the dynamic run from its t = 0, whose first frame is the static sag, on simulated time;
+    the static frames (load factor 0 and 1) stay readable in name_run0.pvd; no file is overwritten."""
+    import meshio
+
+    from exudyn_ancf_tri import add_plate, add_vtu_output, default_settings, solve_dynamic, start_from_static
+    import exudyn as exu
+    mesh, kern, clamp, tip = _strip(nm=2)
+    mbs = exu.SystemContainer().AddSystem()
+    body = add_plate(mbs, mesh, kern.material, gravity=[0, 0, -9.81])
+    body.fix_coordinates(clamp)
+    model = add_vtu_output(mbs, tmp_path, "model")
+    single = body.add_vtu_output(tmp_path, "plate")
+    mbs.Assemble()
+    start_from_static(mbs, default_settings(1.0, 1.0, solution_file=False))
+    sag = mesh.positions(body.coordinates())[:mesh.n_corner_nodes]
+    assert sag[:, 2].min() < -1e-5                                     # it sagged
+    assert solve_dynamic(mbs, default_settings(0.01, 2e-3, solution_file=False), progress=False)
+    times = lambda text: [float(t) for t in re.findall(r'timestep="([^"]+)"', text)]   # noqa: E731
+    for name, sensor in (("model", model), ("plate", single)):
+        pvd = (tmp_path / f"{name}.pvd").read_text()
+        assert times(pvd) == pytest.approx([0.0, 0.002, 0.004, 0.006, 0.008, 0.01])
+        assert int(mbs.GetSensorValues(sensor)) == 6                   # frames in the PVD
+        assert times((tmp_path / f"{name}_run0.pvd").read_text()) == [0.0, 1.0]   # the static solve
+        first = re.findall(r'file="([^"]+)"', pvd)[0]
+        assert first.endswith("_0002.vtu")                             # numbered after the static frames
+        np.testing.assert_allclose(meshio.read(tmp_path / first).points, sag, atol=1e-12)   # t = 0: the sag
+    assert len(list(tmp_path.glob("model_plate0_*.vtu"))) == 8         # 2 static + 6 dynamic frames
+
+
+def test_picture_ticks_are_true_and_the_colour_bar_neither_exaggerates_nor_overlaps():
+    """Issue 22.11: a cantilever drawn with displacements 20x: the z tick labels are true
+    coordinates (the tip's -0.19 mm deflection, not its 20x drawing); a field varying by 0.15 %
+    is coloured within 2 % of the colour map (range at least MIN_RELATIVE_SPAN of its size, said
+    in the label); the colour bar overlaps none of the axes' labels, from any of three views (the
+    bar at a fixed place did, seen from above)."""
+    from exudyn_ancf_tri import mesh_part
+    from exudyn_ancf_tri.results.pictures import MIN_RELATIVE_SPAN, colour_range, picture
+    mesh, kern, clamp, tip = _strip(nm=4)
+    u = solve_linear(kern, clamp, _tip_load(mesh, tip, [0, 0, -1.0]))
+    part = mesh_part(mesh, mesh.q0 + u, kern, "von_mises_top")
+    z_tip = mesh.positions(mesh.q0 + u)[:, 2].min()                      # about -1.9e-4 m
+    rng = np.random.default_rng(1)
+    part["values"] = 3e6 * (1 + 0.0015 * rng.random(len(part["values"])))   # a 0.15 % checkerboard
+    plt, fig = picture(part, scale=20.0)
+    ax, cax = fig.axes
+    fig.canvas.draw()
+    ticks = [float(t.get_text().replace("\u2212", "-")) for t in ax.get_zticklabels() if t.get_text()]
+    assert len(ticks) >= 2 and min(ticks) <= 0.5 * z_tip and min(ticks) > 3 * z_tip   # true metres
+    lo, hi = ax.collections[0].norm.vmin, ax.collections[0].norm.vmax
+    assert hi - lo >= MIN_RELATIVE_SPAN * 3e6 * 0.999                   # the 0.15 % stays 1.5 % of the map
+    assert re.search(r"varies by 0\.1\d %\)\ncolours span", cax.get_xlabel())
+    square = plate("FNMC", 1.0, 1.0, 0.01, nm=2)
+    for view in ((25, -60), (40, -30), (60, -60)):           # the fixed bar overlapped the last two
+        if view != (25, -60):
+            plt.close(fig)
+            plt, fig = picture(mesh_part(square, square.q0 + 0.01 * (square.q0 - square.q0.mean())), view=view)
+            ax, cax = fig.axes
+        renderer = fig.canvas.get_renderer()
+        bar = cax.get_tightbbox(renderer)
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            assert not bar.overlaps(axis.get_tightbbox(renderer)), (view, axis)
+    plt.close(fig)
+    assert colour_range([1.0, 3.0])[:2] == (1.0, 3.0)                   # a real variation: min .. max
+    assert colour_range([0.0, 0.0])[:2] == (-0.5, 0.5)

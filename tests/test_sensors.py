@@ -29,3 +29,22 @@ def test_strain_and_stress_sensors_give_the_analytic_homogeneous_state():
     np.testing.assert_allclose(mbs.GetSensorValues(s_strain, configuration=init), voigt(E), rtol=0, atol=1e-13)
     np.testing.assert_allclose(mbs.GetSensorValues(s_stress, configuration=init), voigt(S), rtol=0,
                                atol=1e-12 * np.abs(S).max())
+
+
+def test_von_mises_sensor_gives_one_value_as_its_docstring_says():
+    """Issue 22.5: quantity="von_mises" gives one value (GetSensorValues: a float, the stored data
+    one column after the time), as the docstring says, not a list; strain gives 6, resultants 8."""
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=1)
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.0, 7860))
+    s_vm = body.add_strain_sensor([0.03, 0.02, 0.0], chi=1.0, quantity="von_mises")
+    s_e = body.add_strain_sensor([0.03, 0.02, 0.0])
+    s_r = body.add_strain_sensor([0.03, 0.02, 0.0], quantity="resultants")
+    mbs.Assemble()
+    init = exu.ConfigurationType.Initial
+    assert np.ndim(mbs.GetSensorValues(s_vm, configuration=init)) == 0
+    assert len(mbs.GetSensorValues(s_e, configuration=init)) == 6
+    assert len(mbs.GetSensorValues(s_r, configuration=init)) == 8
+    doc = " ".join(type(body).add_strain_sensor.__doc__.split())
+    assert "[von Mises stress]" not in doc
+    assert "von Mises stress [Pa] at ``chi``, one value" in doc and "as a float" in doc

@@ -115,25 +115,29 @@ def run_cases(args, cases: dict, fn, store: CaseStore, cost=None) -> dict:
 
     cases: key -> params (picklable dict). Each finished case is saved at once.
     cost:  optional key -> relative cost, for the time-left estimate and the order.
-    Prints a progress line: cases done / total, elapsed, estimated time left.
+    Prints (to stderr) a line first (cases to compute, stored) and one per finished case: its key,
+    its own wall time, cases done / total, elapsed, estimated time left. The workers' solves print
+    no progress lines of their own (:func:`timed_case`).
     """
     todo = [k for k in cases if args.recompute or not store.done(k)]
     cost = cost or {k: 1.0 for k in cases}
     todo.sort(key=lambda k: -cost[k])                    # longest first: better packing
     total_cost = sum(cost[k] for k in todo) or 1.0
     n_done, done_cost, t0 = len(cases) - len(todo), 0.0, time.perf_counter()
-    _progress(n_done, len(cases), 0.0, None)
+    say(f"{args.study}: {len(todo)} of {len(cases)} cases to compute ({n_done} stored)")
     if todo:
         with executor(args) as ex:
-            futures = {ex.submit(fn, cases[k]): k for k in todo}
+            futures = {ex.submit(timed_case, fn, cases[k]): k for k in todo}
             for fut in ex.as_completed(list(futures)):
                 key = futures[fut]
-                store.save(key, fut.result())           # raises here if the case failed
+                seconds, result = fut.result()          # raises here if the case failed
+                store.save(key, result)
                 n_done += 1
                 done_cost += cost[key]
                 el = time.perf_counter() - t0
-                _progress(n_done, len(cases), el, el * (total_cost - done_cost) / max(done_cost, 1e-12))
-    print(file=sys.stderr)
+                left = el * (total_cost - done_cost) / max(done_cost, 1e-12)
+                say(f"  {key}: {seconds:.1f} s  ({n_done}/{len(cases)} cases, {el:.0f} s elapsed, "
+                     f"about {left:.0f} s left)")
     if todo:
         log_run(store.folder.parent, dict(finished=time.strftime("%Y-%m-%d %H:%M:%S"), computed_cases=len(todo),
                                           total_cases=len(cases), elapsed_s=time.perf_counter() - t0,
@@ -156,13 +160,18 @@ def study_wall_time(folder: Path) -> float | None:
     return sum(r["elapsed_s"] for r in read_json(path)["runs"]) if path.exists() else None
 
 
-def _progress(done, total, elapsed, left):
-    width = 30
-    filled = int(width * done / max(total, 1))
-    eta = "?" if left is None else f"{left:6.0f} s"
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} cases, "
-                     f"{elapsed:6.0f} s elapsed, {eta} left ")
-    sys.stderr.flush()
+def timed_case(fn, params) -> tuple[float, dict]:
+    """(wall time [s], fn(params)) in a worker, with the solves' own progress lines off
+    (exudyn_ancf_tri.multibody.progress.PROGRESS_ENV): the study prints one line per case."""
+    os.environ["EXUDYN_ANCF_TRI_PROGRESS"] = "0"
+    t0 = time.perf_counter()
+    result = fn(params)
+    return time.perf_counter() - t0, result
+
+
+def say(line: str) -> None:
+    """A progress line of a study, to stderr (the results go to stdout)."""
+    print(line, file=sys.stderr, flush=True)
 
 
 # ------------------------------------------------------------ pendulum cases

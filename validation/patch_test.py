@@ -12,6 +12,7 @@ rectangle uses an uneven 3 x 3 grid, since it needs parallelograms.
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -61,7 +62,8 @@ def main(argv=None):
     out = results_dir(args)
     mat = SaintVenantKirchhoff(2.1e9, 0.27, 7860)
     rows = []
-    for name in ELEMENTS:
+    for k, name in enumerate(ELEMENTS):
+        t0 = time.perf_counter()
         mesh = patch_mesh(name)
         kern = MeshKernels(mesh, mat)
         free = generalized_eigenvalues(kern)
@@ -74,6 +76,7 @@ def main(argv=None):
                          rigid_mode_hz=hz(free[:6]),
                          patch_residual=pt["residual"], patch_coordinate_error=pt["coordinate_error"],
                          patch_strain_error=pt["strain_error"], patch_strain=pt["strain"].tolist()))
+        _study.say(f"  {name}: {time.perf_counter() - t0:.1f} s  ({k + 1}/{len(ELEMENTS)} cases)")
     summary = dict(study="patch_test", quick=args.quick, rows=rows, figures={"patch": "patch_test.png"},
                    setup=dict(mesh="patch_triangulation (9 nodes, 10 triangles)", solver="dense generalized eigh",
                               zero_threshold_hz=1.0))

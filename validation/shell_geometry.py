@@ -115,6 +115,7 @@ def main(argv=None):
     rows = []
     for name, surface in SHELLS.items():
         for element in ELEMENTS:
+            t0 = time.perf_counter()
             mesh = plate(element, 1.0, 1.0, 0.05, nm=1, pattern="asymmetric", reference=surface)
             kern = MeshKernels(mesh, MAT)
             fine = plate(element, 1.0, 1.0, 0.05, nm=2, pattern="asymmetric", reference=surface)
@@ -125,6 +126,8 @@ def main(argv=None):
             if element == "FNMC":
                 row["dynamic"] = dynamic_run(mesh, T)
             rows.append(row)
+            _study.say(f"  {name} {element}: {time.perf_counter() - t0:.1f} s  "
+                       f"({len(rows)}/{len(SHELLS) * len(ELEMENTS)} cases)")
     summary = dict(study="shell_geometry", quick=args.quick, rows=rows, figures={"shells": "shells.png"},
                    end_time=T, setup=dict(mesh="asymmetric 1x1 (2 triangles), thickness 0.05 m",
                                           solver="GeneralizedAlpha rho_inf 1", step=1e-3, end_time=T))

@@ -5,7 +5,10 @@
   (for the static solvers: a plate without supports has a singular stiffness, and Exudyn's
   SolveStatic then "converges" to a displacement of millions of metres).
 * :func:`locking_warning`: the message for an element/thickness/law combination that locks
-  in bending, with the factor that ``validation/locking.py`` measured, or None.
+  in bending, with the factor that ``validation/locking.py`` measured, or None. The factors
+  quoted are measured errors of bending-dominated benchmarks at this coarseness, not estimates
+  of the user's result: membrane-dominated response (in-plane loads, pressure carried by hoop
+  force) locks far less, and the messages say so.
 * :func:`poisson_stiffening`: how much the 3D Saint Venant-Kirchhoff law stiffens bending when
   the thickness strain is held, (1 - nu)^2 / (1 - 2 nu).
 """
@@ -60,6 +63,8 @@ CURVED_MEASURED = {
 }
 #: remedies with their own row of CURVED_MEASURED (on SNQ): remedy name -> key
 CURVED_MEASURED_REMEDY = {"ansz-rm-s1": "regge"}
+#: what response each obstacle-course case tests (the start of its name in CURVED_MEASURED)
+CURVED_CASE_KIND = {"pinched": "bending-dominated", "roof": "membrane-bending (Scordelis-Lo roof)"}
 
 
 def sagitta_ratio(kernels) -> float:
@@ -104,11 +109,15 @@ def curved_locking_warning(kernels, remedy: bool) -> str | None:
     advice = ("refine the mesh (the sagitta falls with the element size squared)" if remedy else
               "use an assumed-strain variant (FNMC-AS, TN1Q-AS or SNQ-AS) or refine the mesh (the sagitta "
               "falls with the element size squared)")
+    kind = next((v for k, v in CURVED_CASE_KIND.items() if worst[2].startswith(k)), "bending")
     return (f"{kernels.element.name} {what}on a curved shell this coarse: sagitta / thickness = {x:.3g} (median "
-            f"over the elements); where loads bend the shell wall, the shell obstacle course "
+            f"over the elements). A {kind} benchmark of the shell obstacle course "
             f"(validation/obstacle_course.py) measured {worst[1]:.2f} of the reference at this coarseness "
-            f"({worst[2]}, sagitta / thickness {worst[0]:.3g}: {_too_stiff(worst[1])}), while a closed tube bent "
-            f"as a beam locks far less (models/tube_cantilever.py, FNMC at 0.85: f1 1.7 % high); {advice}")
+            f"({worst[2]}, sagitta / thickness {worst[0]:.3g}: {_too_stiff(worst[1])}). That is the error where "
+            f"loads bend the shell wall, no estimate of this model's, which depends on its loads: "
+            f"membrane-dominated response (pressure carried by hoop or membrane force) locks far less, as does "
+            f"a closed tube bent as a beam (models/tube_cantilever.py, FNMC at 0.85: f1 1.7 % high). Where "
+            f"the loads bend the wall: {advice}")
 
 
 def element_size(mesh) -> float:
@@ -143,7 +152,10 @@ def locking_warning(mesh, material, shear_rule=None, element_remedy: bool = Fals
                 out.append(f"{name} locks on thin shells: thickness / element size h/a = {h:.3g}/{a:.3g} = {r:.3g}, "
                            f"where validation/locking.py measured w/w_beam = {w:.2f} in bending "
                            f"({_too_stiff(w)}{', with the shear_rule' if shear_rule is not None else ''}; "
-                           f"safe above h/a = {_safe_ratio(table):.2g}); use {NON_LOCKING}, or refine the mesh"
+                           f"safe above h/a = {_safe_ratio(table):.2g}): the error of a bending-dominated "
+                           f"benchmark (a cantilever strip) at this h/a, not an estimate of this model's, "
+                           f"which is smaller where the response is membrane-dominated; "
+                           f"use {NON_LOCKING}, or refine the mesh"
                            + (", or shear_rule=triangle_prism_rule(1, 2) (exudyn_ancf_tri.core.quadrature)"
                               if name == "TNL" and shear_rule is None else ""))
     if kernels is not None:
@@ -156,7 +168,8 @@ def locking_warning(mesh, material, shear_rule=None, element_remedy: bool = Fals
         out.append(f"SaintVenantKirchhoff with nu = {nu:g} on a shell: Poisson thickness locking stiffens bending "
                    f"(cantilever strip of validation/locking.py at this nu: w/w_beam = {w_svk:.3f}, "
                    f"{_too_stiff(w_svk)}; bound with the thickness strain held: (1-nu)^2/(1-2nu) = "
-                   f"{poisson_stiffening(nu):.3g}); PlaneStressCorrectedSVK(E, nu, rho) gives {w_corr:.3f}")
+                   f"{poisson_stiffening(nu):.3g}; bending-dominated response only, membrane response is not "
+                   f"stiffened); PlaneStressCorrectedSVK(E, nu, rho) gives {w_corr:.3f}")
     if not out:
         return None
     return "; ".join(out) + ". Pass locking_warning=False to add_plate to keep this element and law as they are."

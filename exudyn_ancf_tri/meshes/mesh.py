@@ -137,6 +137,18 @@ class Mesh:
         Fixing these at their reference values is the mirror condition. A gradient that is
         neither in the plane nor normal to it is an error (the plane is not a symmetry
         plane of the reference there).
+
+        atol [-]: how close to the plane, or to its normal, a gradient vector must be, as the
+        sine of its angle to it (its off component over its length). The default 1e-9 suits
+        generated meshes (``plate``, ``tube``: exact). A mesh read from a file has gradients
+        from local surface fits (:func:`~exudyn_ancf_tri.meshes.reading.surface_mesh`), off by
+        the fit error: a quarter cylinder (jittered 6 x 6 grid, 72 triangles) read with
+        arc-length ``uv=`` has r_x 0.4 % off the plane's normal at its symmetry edge (read as a
+        graph over its best-fit plane: 3.6 %, with axes that need not lie along the plane;
+        tests/test_fileio.py). Then pass an
+        ``atol`` above that error (1e-2 there): each vector is held as its reference has it
+        (the small off components at their reference values), so the mirror condition holds
+        to the fit's accuracy. The error message gives each vector's angles.
         """
         if axis not in ("x", "y", "z"):
             raise ValueError(f"axis must be 'x', 'y' or 'z' (the symmetry plane's normal), got {axis!r}")
@@ -155,8 +167,14 @@ class Mesh:
                     elif np.linalg.norm(np.delete(v, k)) <= atol * size:
                         comps = [j for j in range(3) if j != k]      # along the normal
                     else:
+                        off = np.degrees(np.arcsin(min(abs(v[k]) / size, 1.0)))
                         raise ValueError(f"node {node}: {name} = {np.round(v, 6).tolist()} is neither in "
-                                         f"nor normal to the symmetry plane with normal {axis}")
+                                         f"nor normal to the symmetry plane with normal {axis}: {off:.3g} deg "
+                                         f"out of the plane, {90 - off:.3g} deg off its normal (sine "
+                                         f"{abs(v[k]) / size:.3g} and {np.linalg.norm(np.delete(v, k)) / size:.3g}; "
+                                         f"atol = {atol:g}). A mesh read from a file has fitted gradients: read "
+                                         "it with arc-length uv= and pass an atol above the fit error, e.g. "
+                                         "atol=1e-2")
                 out += [self.coordinate_index(node, name, "xyz"[j]) for j in comps]
         return np.array(out, int)
 

@@ -5,6 +5,18 @@
   orientation rejected, a uniformly clockwise planar mesh turned round. A curved surface
   that is a graph over its best-fit plane gets nodal gradients from local surface fits
   (:func:`curved_mesh`).
+
+Which reading suits which file:
+
+* a planar file: ``read_mesh(path, element, h)``, used as it is;
+* a gently curved panel or cap (every cell within :data:`STEEP_TILT_DEG` of the best-fit plane):
+  the same call, read as a graph over that plane; its straight axes are the plane's principal
+  directions and its in-plane coordinates the projection;
+* a steep or closed surface (a quarter cylinder, a half sphere, a tube), or one whose symmetry
+  planes or supports should lie along the straight axes: ``uv=`` with (u, v) arc-length
+  coordinates (a cylinder: u = R times the angle, v along the axis; a closed one lists its seam
+  nodes twice). The graph reading warns on a steep surface and refuses one that folds over;
+* a folded or faceted surface (an L-section, a box): ``faceted=True``.
 """
 from __future__ import annotations
 
@@ -16,15 +28,24 @@ from exudyn_ancf_tri.core.elements import element as element_type
 from exudyn_ancf_tri.meshes.mesh import Mesh, check_cells, coincident_pairs
 from exudyn_ancf_tri.meshes.reference_surfaces import map_reference
 
+#: the graph reading warns when a cell is tilted more than this [deg] from the best-fit plane:
+#: fitted in projected coordinates, a quarter cylinder (cells up to 40-42 deg) comes out with a
+#: radius error between the nodes 5 (6 cells along the arc) to 30 (12 cells) times that of
+#: arc-length (u, v) coordinates (jittered Delaunay meshes, tests/test_fileio.py); a 60 deg arc
+#: (cells up to 28 deg) 6 to 27 times, at a fifth of the quarter cylinder's error
+STEEP_TILT_DEG = 35.0
+
 
 def read_mesh(path, element, thickness, *, reference=None, uv=None, faceted: bool = False) -> Mesh:
     """Read a planar or curved triangle (or quad, for ``"RECT"``) mesh from ``path``.
 
     Planar meshes are used as they are (``reference``: an optional surface map, see
     :func:`~exudyn_ancf_tri.meshes.mesh.map_reference`); a curved surface that is a graph over its
-    best-fit plane is parametrized by the projection (:func:`curved_mesh`); any other
-    surface, closed ones included, needs ``uv``: the name of a point-data array (N, 2) in the
-    file, or such an array, giving (u, v) surface coordinates (:func:`surface_mesh`).
+    best-fit plane is parametrized by the projection (:func:`curved_mesh`; a warning where it is
+    steep, an error where it folds over); any other surface, closed ones included, needs ``uv``:
+    the name of a point-data array (N, 2) in the file, or such an array, giving (u, v) surface
+    coordinates [m], best arc lengths (:func:`surface_mesh`). Which suits which file: the
+    module docstring.
     ``faceted=True``: a folded or faceted surface (an L-section, a box) taken as it is, every
     cell flat, nodes on a fold shared by the cells on both sides: the ANCF nodes' gradients
     are the global axes there, so the fold is welded (one deformation gradient at the node),
@@ -143,8 +164,15 @@ def _use_file_midside_nodes(mesh: Mesh, cells6: np.ndarray, points: np.ndarray, 
 
 def curved_mesh(points, cells, element, thickness, source="mesh") -> Mesh:
     """A curved triangulated surface that is a graph over its best-fit plane: its (u, v)
-    parametrization is the projection onto that plane (see :func:`surface_mesh`)."""
+    parametrization is the projection onto that plane (see :func:`surface_mesh`).
+
+    points (N, 3) [m], cells (E, 3). Raises ValueError where cells fold over in the projection
+    (not a graph: a closed cylinder, more than a half cylinder); warns (UserWarning) where a cell is
+    tilted more than :data:`STEEP_TILT_DEG` from the plane (a quarter cylinder): both point to
+    ``read_mesh(..., uv=...)``."""
+    import warnings
     P = np.asarray(points, float)
+    cells = np.asarray(cells, np.int64)
     c = P.mean(axis=0)
     _, _, Vt = np.linalg.svd(P - c)
     uv = (P - c) @ Vt.T[:, :2]
@@ -154,9 +182,23 @@ def curved_mesh(points, cells, element, thickness, source="mesh") -> Mesh:
         signed = -signed
     if np.any(signed <= 0):
         raise ValueError(f"{source}: the surface is not a graph over its best-fit plane (cells "
-                         f"{np.flatnonzero(signed <= 0)[:10].tolist()} fold over); give (u, v) "
-                         "coordinates for such surfaces (read_mesh(..., uv=...)), or read a folded "
-                         "or faceted surface as it is (read_mesh(..., faceted=True))")
+                         f"{np.flatnonzero(signed <= 0)[:10].tolist()} fold over; a closed cylinder or tube, "
+                         "more than half a cylinder or sphere, is none); give (u, v) arc-length "
+                         "coordinates for such surfaces (read_mesh(..., uv=...); a closed one lists its seam "
+                         "nodes twice), or read a folded or faceted surface as it is (read_mesh(..., faceted=True))")
+    v = P[cells]
+    area = 0.5 * np.linalg.norm(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), axis=1)
+    cos_tilt = np.clip(0.5 * signed / np.maximum(area, 1e-300), 0.0, 1.0)   # projected / true area
+    tilt = float(np.degrees(np.arccos(cos_tilt.min())))
+    if tilt > STEEP_TILT_DEG:
+        warnings.warn(f"{source}: read as a graph over its best-fit plane, the surface is steep: cells up to "
+                      f"{tilt:.0f} deg from that plane (more than {STEEP_TILT_DEG:g}; e.g. a quarter cylinder). The "
+                      "straight mesh is the projection, those cells shrunk to "
+                      f"{cos_tilt.min():.2f} of their size, its axes the plane's principal directions (not "
+                      "your symmetry planes'), and the nodal gradients are fitted in the projected "
+                      "coordinates: a quarter cylinder's reference radius comes out 5 to 30 times less "
+                      "accurate than with arc lengths. Give (u, v) arc-length coordinates: read_mesh(..., "
+                      "uv=...) (a cylinder: u = R times the angle, v along its axis)", stacklevel=3)
     return surface_mesh(P, cells, uv, element, thickness, source=source)
 
 

@@ -32,7 +32,7 @@ class PlateDrawing:
 
     def show_field(self, field: str = "von_mises_top", component: int = 0, limits=None, cmap: str = "viridis") -> None:
         """Colour Exudyn's own drawing of this plate (renderer and ``SolutionViewer``) by a nodal
-        shell field of :func:`~exudyn_ancf_tri.meshes.reading.nodal_fields` (``component`` of a
+        shell field of :func:`~exudyn_ancf_tri.results.vtu.nodal_fields` (``component`` of a
         multi-component one, Voigt 0..5 for strain/stress), at the drawn (Visualization) state:
         a ``graphicsDataUserFunction`` draws the corner-node triangles (those at pinned nodes
         too) with per-node colours of matplotlib's ``cmap`` over ``limits`` (lo, hi) (default:

@@ -64,12 +64,21 @@ def set_rigid_body_velocity(body, v0=(0.0, 0.0, 0.0), omega0=(0.0, 0.0, 0.0), ab
 def set_initial_velocities(body, velocities, gradient=None) -> np.ndarray:
     """Initial coordinate velocities: a full vector (n,) [m/s, 1/s], or a velocity field.
 
-    A field is a callable ``velocities(x) -> v`` taking node positions x (N, 3) of the
-    initial configuration and returning their velocities (N, 3) [m/s]. Gradient coordinates
-    get the field's derivative along them, g_t = (dv/dx) g (central differences, exact for
-    fields up to quadratic in x; ``gradient(x) -> (N, 3, 3)``, dv_i/dx_j, gives it exactly
-    instead). Pinned or fixed coordinates must get zero velocity and tied nodes equal ones
-    (else ValueError). Returns the (n,) velocities set.
+    A field is a callable ``velocities(x) -> v`` of positions x [m] of the initial
+    configuration, in either form:
+
+    - vectorized: x (N, 3), the nodes' positions, -> v (N, 3) [m/s], e.g.
+      ``lambda x: np.c_[0 * x[:, 0], 0 * x[:, 0], 2.0 * x[:, 0]]``;
+    - per point: x (3,), one position, -> v (3,) [m/s], e.g. ``lambda x: np.array([0, 0, 2.0 * x[0]])``
+      (called once per node and gradient vector: slower on large meshes).
+
+    It is called with (N, 3) first; where that fails or returns another shape, or disagrees
+    with the single-point call at the first node, point by point. Gradient coordinates get
+    the field's derivative along them, g_t = (dv/dx) g (central differences, exact for fields
+    up to quadratic in x; ``gradient(x)``, dv_i/dx_j [1/s], (N, 3) -> (N, 3, 3) or (3,) ->
+    (3, 3), gives it exactly instead). A field of neither form raises ValueError saying the
+    shapes it got. Pinned or fixed coordinates must get zero velocity and tied nodes equal
+    ones (else ValueError). Returns the (n,) velocities set.
     """
     if callable(velocities):
         v = _field_velocities(body, velocities, gradient)
@@ -91,26 +100,51 @@ def _field_velocities(body, field_fn, gradient) -> np.ndarray:
     is_pos = np.zeros(len(vec), bool)
     is_pos[mesh.offsets[:-1]] = True
     vel = np.zeros_like(vec)
-    vel[is_pos] = _field_call(field_fn, x, (mesh.n_nodes, 3), "velocity field")
+    vel[is_pos] = _field_call(field_fn, x, (3,), "velocity field")
     g, xg = vec[~is_pos], x[owner[~is_pos]]                         # gradient vectors and their nodes' positions
     if gradient is not None:
-        L = _field_call(gradient, x, (mesh.n_nodes, 3, 3), "velocity gradient")
+        L = _field_call(gradient, x, (3, 3), "velocity gradient")
         vel[~is_pos] = np.einsum("sij,sj->si", L[owner[~is_pos]], g)
     elif len(g):
         h = 1e-4 * max(np.ptp(x, axis=0).max(), 1e-300)             # central differences along each g
         size = np.linalg.norm(g, axis=1, keepdims=True)
         step = h * g / np.where(size > 0, size, 1.0)
-        plus = _field_call(field_fn, xg + step, xg.shape, "velocity field")
-        minus = _field_call(field_fn, xg - step, xg.shape, "velocity field")
+        plus = _field_call(field_fn, xg + step, (3,), "velocity field")
+        minus = _field_call(field_fn, xg - step, (3,), "velocity field")
         vel[~is_pos] = (plus - minus) / (2 * h) * size
     return vel.ravel()
 
 
 def _field_call(fn, x, shape, what) -> np.ndarray:
-    out = np.asarray(fn(x), float)
-    if out.shape != shape or not np.all(np.isfinite(out)):
-        raise ValueError(f"{what} must map positions {x.shape} to finite values of shape {shape}, got {out.shape}")
+    """fn at the positions x (M, 3): vectorized, (M, 3) -> (M, *shape), or point by point,
+    (3,) -> shape (:func:`set_initial_velocities`). Returns (M, *shape); ValueError naming the
+    shapes where fn is neither."""
+    def attempt(arg, want):
+        try:
+            out = np.asarray(fn(arg), float)
+        except Exception as exc:                          # e.g. numpy's "setting an array element with a sequence"
+            return None, f"raised {type(exc).__name__}: {exc}"
+        return (out, "") if out.shape == want else (None, f"returned shape {out.shape}")
+    many, why_many = attempt(x, (len(x),) + shape)
+    one, why_one = attempt(x[0], shape) if len(x) else (None, "")
+    if many is not None and (one is None or np.allclose(one, many[0], rtol=1e-12, atol=1e-12 * np.abs(one).max())):
+        out = many
+    elif one is not None:                                 # a per-point field (vectorized call failed or disagreed)
+        rows = [one]
+        for p in x[1:]:
+            value, why = attempt(p, shape)
+            if value is None:
+                raise ValueError(f"{what}: at the point {np.round(p, 9).tolist()} it {why}, not {shape}")
+            rows.append(value)
+        out = np.array(rows)
+    else:
+        raise ValueError(f"{what} must map node positions (N, 3) [m] to an array (N, {', '.join(map(str, shape))}), "
+                         f"or one position (3,) to one value {shape}: given ({len(x)}, 3) it {why_many}, given (3,) "
+                         f"it {why_one}")
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"{what} must give finite values, got {np.count_nonzero(~np.isfinite(out))} non-finite")
     return out
+
 
 
 def _check_vector(body, values, what) -> np.ndarray:

@@ -37,14 +37,18 @@ def rigid_body_shape(mbs, obj: int, frame_size: float) -> tuple[np.ndarray, np.n
 def add_vtu_output(mbs, folder, name: str = "model", period: float = 0.0, bodies=None, rigid=None,
                    frame_size: float | None = None) -> int:
     """One ParaView series for the whole model: ``folder/name.pvd`` with, per output step, a VTU
-    per plate body (deformed mesh with the shell results of :func:`~exudyn_ancf_tri.meshes.reading.write_vtu`)
+    per plate body (deformed mesh with the shell results of :func:`~exudyn_ancf_tri.results.vtu.write_vtu`)
     and per rigid body (its triangle graphics moved to its current pose, else its frame as three
     axis lines, point data ``axis`` 0 = origin, 1..3 = x, y, z), at the sensor output steps at least
     ``period`` [s] apart (0: every output step).
 
     bodies: PlateBodies (default: all of ``mbs``); rigid: rigid-body / mass-point object numbers
     (default: all; ``[]`` for none); frame_size: length of a frame's axes [m] (default a tenth of
-    the largest plate). Call before ``mbs.Assemble()``. Returns the sensor (value: frames written).
+    the largest plate). Call before ``mbs.Assemble()``. Returns the sensor (value: frames in the
+    PVD). Each solve that starts its time again is a run of its own (``ModelSeries``): after
+    ``start_from_static`` and ``solve_dynamic``, ``name.pvd`` holds the dynamic run from its t = 0
+    (the static equilibrium) on, in simulated time [s], as ParaView plays it; the static solve's
+    frames (its load factor as time) stay in ``name_run0.pvd``.
     (One body alone: :meth:`~exudyn_ancf_tri.multibody.body.PlateBody.add_vtu_output`.)"""
     from exudyn_ancf_tri.results.vtu import ModelSeries, write_shape_vtu, write_vtu
     bodies = plate_bodies(mbs) if bodies is None else list(bodies)
@@ -70,7 +74,7 @@ def add_vtu_output(mbs, folder, name: str = "model", period: float = 0.0, bodies
     def frame(mbs_, t, sensorNumbers, factors, configuration=cur):
         if bodies:
             bodies[0].times.n_sensor += 1                # for solve_dynamic's allocation check
-        if not series.times or t >= series.times[-1] + period - 1e-9 and t > series.times[-1]:
+        if series.due(t, period):
             parts = [(f"plate{k}", plate_writer(b, configuration)) for k, b in enumerate(bodies)]
             parts += [(f"rigid{r}", rigid_writer(r, configuration)) for r in rigid]
             series.write(t, parts)

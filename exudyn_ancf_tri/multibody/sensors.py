@@ -62,10 +62,14 @@ class PlateSensors:
 
         - ``"strain"``: Green-Lagrange strain, ``"stress"``: 2nd Piola-Kirchhoff stress [Pa],
           both as [xx, yy, zz, yz, xz, xy] tensor components, at thickness coordinate ``chi``;
-        - ``"von_mises"``: [von Mises stress] [Pa] at ``chi``;
+        - ``"von_mises"``: the von Mises stress [Pa] at ``chi``, one value: ``mbs.GetSensorValues``
+          returns it as a float, ``GetSensorStoredData`` as one column after the time;
         - ``"resultants"``: [N_xx, N_yy, N_xy, M_xx, M_yy, M_xy, Q_x, Q_y] per unit length
           (N/m, N m/m, N/m), integrated through the thickness (3-point Gauss in chi; ``chi``
           is ignored).
+
+        ``"strain"`` and ``"stress"`` give 6 values, ``"resultants"`` 8 (``GetSensorValues``: an
+        array of that length).
 
         ``chi`` in [-1, 1]: +1 is the top surface (the side the reference normal points to,
         +z for a counter-clockwise mesh in the xy plane), 0 the mid-surface, -1 the bottom;
@@ -113,12 +117,16 @@ class PlateSensors:
     def add_vtu_output(self, folder, name: str = "plate", period: float = 0.0) -> int:
         """Write the deformed mesh with strain and stress fields as a VTU series for ParaView
         (``folder/name.pvd``), at the sensor output steps at least ``period`` [s] apart
-        (0: every output step). Returns the sensor (its value: frames written so far)."""
+        (0: every output step). Returns the sensor (its value: frames in the PVD). A solve that
+        starts its time again starts the series again (a run, :mod:`~exudyn_ancf_tri.results.vtu`):
+        after :func:`~exudyn_ancf_tri.multibody.solve.start_from_static` and ``solve_dynamic``,
+        ``name.pvd`` holds the dynamic run from its t = 0 (the static equilibrium), and the static
+        frames stay in ``name_run0.pvd``."""
         from exudyn_ancf_tri.results.vtu import VTUSeries
         series = VTUSeries(folder, name)
 
         def frame(mbs, t, sensorNumbers, factors, configuration):
-            if not series.frames or t >= series.frames[-1][0] + period - 1e-9 and t > series.frames[-1][0]:
+            if series.due(t, period):
                 series.write(t, self.mesh, self.coordinates(configuration), self.kernels)
             return [float(len(series.frames))]
         self.vtu_series = series

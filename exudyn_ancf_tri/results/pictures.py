@@ -12,9 +12,17 @@ included) and for every frame of Exudyn's solution file
 (:func:`~exudyn_ancf_tri.multibody.model_output.solution_frames`).
 
 Thin plates bend by a fraction of their size: with ``z_scale="auto"`` the z axis of the box is
-drawn stretched (its tick labels stay true metres, the axis label says by how much) when the
-z extent is below a fifth of the in-plane extent; ``scale`` multiplies the displacements
-from the reference (the title says so) for deflections too small even then.
+drawn stretched (the axis label says by how much) when the z extent is below a fifth of the
+in-plane extent; ``scale`` multiplies the displacements from the reference (the title says so)
+for deflections too small even then. The z tick labels are true coordinates [m] either way: a
+tick at z sits where the shape is drawn, z0 + scale (z - z0), for parts whose reference is flat
+at z0 (plates in a plane z = z0); otherwise the axis label says that z is the drawn shape's.
+
+Colours: the colour bar (below the axes and their labels) spans the field's range, widened about
+its middle to at least :data:`MIN_RELATIVE_SPAN` of the field's largest magnitude, so that a
+nearly uniform field (a membrane state varying by 0.15 %, rounding noise) is drawn nearly
+uniform rather than stretched over the whole colour map; its label gives the field's min and max
+(and the colour range when widened).
 """
 from __future__ import annotations
 
@@ -25,6 +33,8 @@ import numpy as np
 from exudyn_ancf_tri.results.files import atomic_path
 
 VOIGT_NAMES = ("xx", "yy", "zz", "yz", "xz", "xy")
+#: the colour range spans at least this fraction of the field's largest magnitude (module doc)
+MIN_RELATIVE_SPAN = 0.1
 _COMPONENTS = {"membrane_force": ("N_xx", "N_yy", "N_xy"), "bending_moment": ("M_xx", "M_yy", "M_xy"),
                "transverse_shear_force": ("Q_x", "Q_y")}
 
@@ -37,7 +47,7 @@ def _unit(field: str) -> str:
 
 def mesh_part(mesh, q, kernels=None, field: str = "pk2_stress", component: int = 0, label: str = "") -> dict:
     """Part of ``mesh`` in configuration ``q`` (n,): the corner-node triangulation (quads split),
-    coloured by the nodal ``field`` of :func:`~exudyn_ancf_tri.meshes.reading.nodal_fields` (component
+    coloured by the nodal ``field`` of :func:`~exudyn_ancf_tri.results.vtu.nodal_fields` (component
     ``component`` of a multi-component field, e.g. Voigt 0..5 = xx, yy, zz, yz, xz, xy) with
     ``kernels``, else by the displacement magnitude [m]."""
     nc = mesh.n_corner_nodes
@@ -97,14 +107,55 @@ def _primary(parts):
     return next((p["field"] for p in parts if p.get("values") is not None), None)
 
 
+def colour_range(values, min_relative_span: float = MIN_RELATIVE_SPAN) -> tuple[float, float, str]:
+    """Colour range (lo, hi) of the nodal values (N,) (in their unit) and a note for the colour
+    bar's label: min .. max, widened symmetrically about its middle to at least
+    ``min_relative_span`` times the largest |value| (a field varying by 0.15 % is then drawn within
+    1.5 % of the colour map, not across all of it); the note gives min and max, and the colour
+    range where it was widened."""
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    if not len(v):
+        return 0.0, 1.0, "no finite values"
+    vmin, vmax = float(v.min()), float(v.max())
+    note = f"min {vmin:.6g}, max {vmax:.6g}"
+    need = min_relative_span * max(abs(vmin), abs(vmax))
+    if vmax - vmin >= need and vmax > vmin:
+        return vmin, vmax, note
+    if need == 0.0:
+        return vmin - 0.5, vmin + 0.5, f"all {vmin:g}"
+    mid = 0.5 * (vmin + vmax)
+    lo, hi = mid - 0.5 * need, mid + 0.5 * need
+    varies = (vmax - vmin) / max(abs(vmin), abs(vmax))
+    return lo, hi, (note + f" (varies by {100 * varies:.2g} %)\ncolours span {lo:.4g} .. {hi:.4g}: "
+                    f"at least {min_relative_span:.0%} of the largest value")
+
+
 def _value_range(frames):
     field = _primary(frames[0])
     vals = [p["values"] for parts in frames for p in parts if p.get("values") is not None and p["field"] == field]
-    if not vals:
-        return None
-    v = np.concatenate(vals)
-    lo, hi = float(v.min()), float(v.max())
-    return (lo, hi if hi > lo else lo + 1e-30)
+    return colour_range(np.concatenate(vals)) if vals else None
+
+
+def _z_ticks(ax, parts, scale) -> str:
+    """z ticks labelled with true coordinates [m] (module doc); returns the z label's note."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, MaxNLocator
+    if scale == 1:
+        ax.zaxis.set_major_locator(MaxNLocator(4))
+        return ""
+    refs = np.concatenate([np.asarray(p["ref"], float)[:, 2] for p in parts])
+    size = max(np.ptp(np.vstack([p["ref"] for p in parts]), axis=0).max(), 1e-300)
+    if np.ptp(refs) > 1e-9 * size:
+        ax.zaxis.set_major_locator(MaxNLocator(4))
+        return f", of the shape drawn: reference + {scale:g} x displacement"
+    z0 = float(refs[0])
+    lo, hi = ax.get_zlim()
+    t_lo, t_hi = sorted((z0 + (lo - z0) / scale, z0 + (hi - z0) / scale))
+    ticks = MaxNLocator(4).tick_values(t_lo, t_hi)
+    ticks = ticks[(ticks >= t_lo - 1e-12 * (t_hi - t_lo)) & (ticks <= t_hi + 1e-12 * (t_hi - t_lo))]
+    ax.zaxis.set_major_locator(FixedLocator(z0 + scale * (ticks - z0)))
+    ax.zaxis.set_major_formatter(FuncFormatter(lambda z, _: f"{z0 + (z - z0) / scale + 0.0:.6g}"))
+    return ""
 
 
 def _draw(ax, parts, scale, lo, hi, zf, norm, cmap, zoom=1.25):
@@ -133,13 +184,35 @@ def _draw(ax, parts, scale, lo, hi, zf, norm, cmap, zoom=1.25):
     ext = hi - lo
     ax.set_box_aspect((ext[0], ext[1], ext[2] * zf), zoom=zoom)
     from matplotlib.ticker import MaxNLocator
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+    for axis in (ax.xaxis, ax.yaxis):
         axis.set_major_locator(MaxNLocator(4))
+    z_note = _z_ticks(ax, parts, scale)
     ax.tick_params(labelsize=8)
     ax.set_xlabel("x [m]", fontsize=10, labelpad=6)
     ax.set_ylabel("y [m]", fontsize=10, labelpad=6)
-    ax.set_zlabel("z [m]" + (f"  (axis drawn {zf:g}x)" if zf != 1 else ""), fontsize=10, labelpad=8)
+    ax.set_zlabel("z [m]" + z_note + (f"  (box stretched {zf:g}x in z)" if zf != 1 else ""), fontsize=10, labelpad=8)
     return mappable
+
+
+def _colour_bar(fig, ax, mappable, label):
+    """A horizontal colour bar centred below the 3D axes' tick and axis labels (so that it
+    overlaps none of them), with self-contained tick labels (no offset or multiplier text, which
+    matplotlib would put above the bar) and ``label``."""
+    from matplotlib.ticker import FuncFormatter, MaxNLocator
+    fig.canvas.draw()                                     # the 3D axes place their labels when drawn
+    renderer = fig.canvas.get_renderer()
+    inv = fig.transFigure.inverted()
+    boxes = [a.get_tightbbox(renderer) for a in (ax.xaxis, ax.yaxis, ax.zaxis)]
+    boxes = [b.transformed(inv) for b in boxes if b is not None]
+    x0, x1 = min(b.x0 for b in boxes), max(b.x1 for b in boxes)
+    bottom = min(b.y0 for b in boxes)
+    width = min(0.6 * (x1 - x0), 0.55)
+    cax = fig.add_axes([0.5 * (x0 + x1) - 0.5 * width, bottom - 0.06, width, 0.025])
+    cbar = fig.colorbar(mappable, cax=cax, orientation="horizontal", label=label)
+    cbar.locator, cbar.formatter = MaxNLocator(5), FuncFormatter(lambda v, _: f"{v + 0.0:.4g}")
+    cbar.update_ticks()
+    cax.tick_params(labelsize=8)
+    return cbar
 
 
 def _figure(frames, scale, z_scale, size):
@@ -153,8 +226,8 @@ def _figure(frames, scale, z_scale, size):
     fig = plt.figure(figsize=size)
     ax = fig.add_subplot(projection="3d")
     fig.subplots_adjust(left=0.0, right=0.95, bottom=0.2, top=0.85)
-    norm = Normalize(*rng) if rng else None
-    return plt, fig, ax, lo, hi, zf, norm
+    norm = Normalize(*rng[:2]) if rng else None
+    return plt, fig, ax, lo, hi, zf, norm, (rng[2] if rng else "")
 
 
 def _title(title, scale, parts):
@@ -166,19 +239,27 @@ def render_parts(path, parts, *, title: str = "", scale: float = 1.0, z_scale="a
                size=(7.5, 5.5), dpi: int = 110, view=(25, -60)) -> Path:
     """A still picture of ``parts`` (a part dict or a list of them; see the module doc).
 
-    scale: displacement scale factor (drawn = ref + scale (points - ref)); z_scale: "auto" or a
-    factor for the box's z axis; view: (elevation, azimuth) [deg]. Returns ``path``."""
-    parts = [parts] if isinstance(parts, dict) else list(parts)
-    plt, fig, ax, lo, hi, zf, norm = _figure([parts], scale, z_scale, size)
-    mappable = _draw(ax, parts, scale, lo, hi, zf, norm, "viridis")
-    ax.view_init(*view)
-    if mappable is not None:
-        fig.colorbar(mappable, cax=fig.add_axes([0.25, 0.11, 0.5, 0.025]), orientation="horizontal", label=_primary(parts))
-    ax.set_title(_title(title, scale, parts), fontsize=11)
+    scale: displacement scale factor (drawn = ref + scale (points - ref); z tick labels: true z
+    [m], module doc); z_scale: "auto" or a factor for the box's z axis; view: (elevation, azimuth)
+    [deg]; colours: :func:`colour_range`, the bar below the axes. Returns ``path``."""
+    plt, fig = picture(parts, title=title, scale=scale, z_scale=z_scale, size=size, view=view)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=dpi, format="png", bbox_inches="tight")
     plt.close(fig)
     return Path(path)
+
+
+def picture(parts, *, title: str = "", scale: float = 1.0, z_scale="auto", size=(7.5, 5.5), view=(25, -60)):
+    """The matplotlib (pyplot, figure) of :func:`render_parts` (arguments as there), unsaved:
+    ``figure.axes`` = [the 3D axes, the colour bar's axes (where a part is coloured)]."""
+    parts = [parts] if isinstance(parts, dict) else list(parts)
+    plt, fig, ax, lo, hi, zf, norm, note = _figure([parts], scale, z_scale, size)
+    mappable = _draw(ax, parts, scale, lo, hi, zf, norm, "viridis")
+    ax.view_init(*view)
+    ax.set_title(_title(title, scale, parts), fontsize=11)
+    if mappable is not None:
+        _colour_bar(fig, ax, mappable, f"{_primary(parts)}\n{note}")
+    return plt, fig
 
 
 def animate(path, frames, times=None, *, title: str = "", scale: float = 1.0, z_scale="auto", fps: int = 15,
@@ -192,7 +273,7 @@ def animate(path, frames, times=None, *, title: str = "", scale: float = 1.0, z_
     if not frames:
         raise ValueError("animate: no frames")
     from matplotlib import animation
-    plt, fig, ax, lo, hi, zf, norm = _figure(frames, scale, z_scale, size)
+    plt, fig, ax, lo, hi, zf, norm, note = _figure(frames, scale, z_scale, size)
     if path.suffix == ".gif":
         writer = animation.PillowWriter(fps=fps)
     elif path.suffix == ".mp4":
@@ -210,8 +291,7 @@ def animate(path, frames, times=None, *, title: str = "", scale: float = 1.0, z_
                 mappable = _draw(ax, parts, scale, lo, hi, zf, norm, "viridis", zoom)
                 ax.view_init(*view)
                 if cbar is None and mappable is not None:
-                    cbar = fig.colorbar(mappable, cax=fig.add_axes([0.25, 0.11, 0.5, 0.025]), orientation="horizontal",
-                                        label=_primary(parts))
+                    cbar = _colour_bar(fig, ax, mappable, f"{_primary(parts)}\n{note}")
                 when = f"t = {times[k]:.3f} s" if times is not None else f"frame {k}"
                 ax.set_title(_title(title, scale, parts) + f"\n{when}", fontsize=10)
                 writer.grab_frame()
@@ -226,9 +306,10 @@ def render_png(path, mesh, q, kernels=None, field: str = "pk2_stress", component
     ``von_mises_top``, ``bending_moment``; ``component`` of a multi-component one, Voigt 0..5 =
     xx, yy, zz, yz, xz, xy; without ``kernels``: the displacement magnitude).
 
-    scale: displacement scale factor (said in the title); z_scale: "auto" (the box's z axis
-    drawn stretched by a round factor when the plate is much flatter than wide, said on the
-    axis; tick labels stay true) or a factor; others: more parts (several bodies), e.g.
+    scale: displacement scale factor (said in the title; the z tick labels stay true coordinates
+    [m] where the reference is flat in z); z_scale: "auto" (the box's z axis drawn stretched by a
+    round factor when the plate is much flatter than wide, said on the axis) or a factor; the
+    colour bar's range: :func:`colour_range`; others: more parts (several bodies), e.g.
     :func:`~exudyn_ancf_tri.results.pictures.mesh_part` of other meshes or
     :func:`~exudyn_ancf_tri.multibody.model_output.model_parts` of a model. See :mod:`exudyn_ancf_tri.results.pictures`."""
     parts = [mesh_part(mesh, q, kernels, field, component)] + list(others)

@@ -7,6 +7,14 @@
 * :class:`ModelSeries`: one PVD for several bodies (a VTU part per body per frame).
 * :class:`VTUSeries`: numbered VTU frames plus a PVD index that is rewritten (atomically)
   after every frame, so a stopped run leaves a readable series.
+
+A series holds the frames of one run (one solve): its PVD lists them on that run's time axis.
+A frame at a time before the last one starts a new run, as a dynamic solve after a static one
+(:func:`~exudyn_ancf_tri.multibody.solve.start_from_static`) does: ``name.pvd`` then lists the
+new run from its t = 0 (for a static start: the static equilibrium, its first frame), and the
+earlier run's rows stay readable in ``name_run0.pvd`` (``_run1`` ... for later ones). Frame
+files are numbered across runs, so none is overwritten. A solve continued in time (start time =
+the last frame's) continues the series.
 """
 from __future__ import annotations
 
@@ -75,27 +83,67 @@ def write_vtu(path, mesh, q, kernels=None) -> Path:
     return Path(path)
 
 
-class VTUSeries:
-    """Frames ``folder/name_0000.vtu`` ... and the index ``folder/name.pvd`` for ParaView."""
+def write_pvd(path, rows) -> Path:
+    """The ParaView index ``path`` (atomically): rows of (t [s], part, label or None, file)."""
+    lines = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="{k}"'
+                       + (f' name="{escape(lab)}"' if lab is not None else "") + f' file="{escape(f)}"/>'
+                       for t, k, lab, f in rows)
+    write_text(path, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+               f"  <Collection>\n{lines}\n  </Collection>\n</VTKFile>\n")
+    return Path(path)
 
-    def __init__(self, folder, name: str = "plate"):
+
+class SeriesRuns:
+    """The run bookkeeping of a series (module docstring): ``times`` of this run's frames [s],
+    ``rows`` (t, part, label, file) of its PVD, ``runs`` the PVDs of the earlier runs."""
+
+    def __init__(self, folder, name: str):
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.name = name
-        self.frames: list[tuple[float, str]] = []
+        self.times: list[float] = []
+        self.rows: list[tuple[float, int, str | None, str]] = []
+        self.runs: list[Path] = []
+        self.n_files = 0                                      # frames written, all runs
 
     @property
     def pvd(self) -> Path:
         return self.folder / f"{self.name}.pvd"
 
+    def due(self, t: float, period: float = 0.0) -> bool:
+        """Whether a frame at time ``t`` [s] belongs in the series: the first one, one at least
+        ``period`` [s] after the last frame, or one before it (a new run)."""
+        if not self.times or t < self.times[-1] - 1e-12:
+            return True
+        return t >= self.times[-1] + period - 1e-9 and t > self.times[-1]
+
+    def start_frame(self, t: float) -> int:
+        """Begin a frame at ``t`` [s] (a new run if ``t`` lies before the last frame); its file number."""
+        if self.times and t < self.times[-1] - 1e-12:
+            self.runs.append(write_pvd(self.folder / f"{self.name}_run{len(self.runs)}.pvd", self.rows))
+            self.times, self.rows = [], []
+        self.times.append(float(t))
+        self.n_files += 1
+        return self.n_files - 1
+
+
+class VTUSeries(SeriesRuns):
+    """Frames ``folder/name_0000.vtu`` ... and the index ``folder/name.pvd`` for ParaView;
+    ``frames``: (t [s], file) of this run (runs: module docstring)."""
+
+    def __init__(self, folder, name: str = "plate"):
+        super().__init__(folder, name)
+
+    @property
+    def frames(self) -> list[tuple[float, str]]:
+        return [(t, f) for t, _, _, f in self.rows]
+
     def write(self, t: float, mesh, q, kernels=None) -> Path:
-        file = f"{self.name}_{len(self.frames):04d}.vtu"
+        """Write configuration ``q`` (n,) at time ``t`` [s] as the next frame; returns its file."""
+        file = f"{self.name}_{self.start_frame(t):04d}.vtu"
         write_vtu(self.folder / file, mesh, q, kernels)
-        self.frames.append((float(t), file))
-        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{escape(f)}"/>'
-                         for t, f in self.frames)
-        write_text(self.pvd, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
-                   f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
+        self.rows.append((float(t), 0, None, file))
+        write_pvd(self.pvd, self.rows)
         return self.folder / file
 
 
@@ -111,36 +159,25 @@ def write_shape_vtu(path, points, triangles=None, lines=None, point_data=None) -
     return Path(path)
 
 
-class ModelSeries:
+class ModelSeries(SeriesRuns):
     """One ParaView time series for a whole model: every frame holds one VTU per part (each
     plate body, each rigid body), all listed in one ``folder/name.pvd`` (``part`` = the part's
     number, ``name`` its label; ParaView shows them as one multiblock), rewritten atomically
-    after every frame. Files: ``folder/name_<part label>_0000.vtu`` ..."""
+    after every frame. Files: ``folder/name_<part label>_0000.vtu`` ...; ``times``: this run's
+    frame times [s] (runs: module docstring)."""
 
     def __init__(self, folder, name: str = "model"):
-        self.folder = Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.name = name
-        self.times: list[float] = []
-        self.rows: list[tuple[float, int, str, str]] = []      # (t, part, label, file)
-
-    @property
-    def pvd(self) -> Path:
-        return self.folder / f"{self.name}.pvd"
+        super().__init__(folder, name)
 
     def write(self, t: float, parts) -> list[Path]:
         """Write one frame at time ``t`` [s]: ``parts`` is a list of (label, writer), writer(path)
         writing that part's VTU to ``path``. Returns the files."""
-        frame = len(self.times)
+        frame = self.start_frame(t)
         files = []
         for k, (label, writer) in enumerate(parts):
             file = f"{self.name}_{label}_{frame:04d}.vtu"
             writer(self.folder / file)
             self.rows.append((float(t), k, label, file))
             files.append(self.folder / file)
-        self.times.append(float(t))
-        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="{k}" name="{escape(lab)}" file="{escape(f)}"/>'
-                         for t, k, lab, f in self.rows)
-        write_text(self.pvd, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
-                   f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
+        write_pvd(self.pvd, self.rows)
         return files
