@@ -182,3 +182,27 @@ def test_dotted_references_in_the_docs_resolve():
     bad = sorted({(m.group(0), f.name) for f in files for m in pattern.finditer(f.read_text())
                   if not m.group(0).endswith(".py") and not _resolves(m.group(0))})
     assert not bad, bad
+
+
+def test_no_module_reads_private_attributes_defined_elsewhere():
+    """``other._x`` (not self / cls) is read only in the module that defines ``_x`` (assigns it or
+    defines a method of that name): the compiled plans and the results read the kernels' public
+    surface (law, csr_pattern, element_vectors, ...), not their private tables."""
+    bad = []
+    for n, f in MODULES.items():
+        tree = ast.parse(f.read_text())
+        own = set()
+        for node in ast.walk(tree):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                own.add(node.name)
+            elif isinstance(node, ast.Attribute) and isinstance(node.ctx, ast.Store):
+                own.add(node.attr)
+            elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+                own.add(node.id)
+        for node in ast.walk(tree):
+            if (isinstance(node, ast.Attribute) and isinstance(node.ctx, ast.Load) and node.attr.startswith("_")
+                    and not node.attr.startswith("__") and node.attr not in own
+                    and not (isinstance(node.value, ast.Name) and node.value.id in ("self", "cls"))
+                    and not (isinstance(node.value, ast.Call) and getattr(node.value.func, "id", "") == "super")):
+                bad.append(f"{n}:{node.lineno}: .{node.attr}")
+    assert not bad, "\n".join(bad)

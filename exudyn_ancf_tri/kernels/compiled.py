@@ -68,7 +68,7 @@ class _Part:
     """Tabulated arrays and the law of one MeshKernels (the main rule or its shear sub-kernel)."""
 
     def __init__(self, kern):
-        law = kern._law
+        law = kern.law
         C = np.asarray(law.tangent_voigt(np.zeros((3, 3))), float)
         if C.shape != (6, 6):
             raise TypeError(f"compiled kernels need a law with a constant 6 x 6 Voigt tangent; "
@@ -94,7 +94,7 @@ class _Part:
         self.G = np.ascontiguousarray(GT, dtype=float)
         self.F0 = np.ascontiguousarray(kern.F0, dtype=float)      # (E, Q, 3, 3)
         self.dV = np.ascontiguousarray(kern.dV, dtype=float)      # (E, Q)
-        self.flat = bool(kern._flat)
+        self.flat = bool(kern.flat)
 
 
 class _Plan:
@@ -106,16 +106,16 @@ class _Plan:
         self.nnz = kern.nnz
         m = 3 * self.nA
         self.parts = [_Part(kern)]
-        if kern._shear is not None:
-            sh = kern._shear
-            if not (np.array_equal(sh.dofs, kern.dofs) and np.array_equal(sh._indptr, kern._indptr)
-                    and np.array_equal(sh._indices, kern._indices)):
+        if kern.shear_kernels is not None:
+            sh = kern.shear_kernels
+            if not (np.array_equal(sh.dofs, kern.dofs) and np.array_equal(sh.csr_pattern[0], kern.csr_pattern[0])
+                    and np.array_equal(sh.csr_pattern[1], kern.csr_pattern[1])):
                 raise ValueError("shear sub-kernel has another sparsity pattern")   # cannot happen today
             self.parts.append(_Part(sh))
         self.dofs = np.ascontiguousarray(kern.dofs, dtype=np.int64)               # (E, 3A)
-        self.indices, self.indptr = kern._indices, kern._indptr
+        self.indptr, self.indices = kern.csr_pattern[:2]
         itype = np.int32 if self.nnz < 2**31 else np.int64
-        self.csr_map = np.ascontiguousarray(kern._csr_map.reshape(self.nE, m, m), dtype=itype)
+        self.csr_map = np.ascontiguousarray(kern.csr_pattern[2].reshape(self.nE, m, m), dtype=itype)
         colour = greedy_colouring(self.dofs, self.n)
         self.n_colours = int(colour.max()) + 1 if self.nE else 0
         self.order = np.argsort(colour, kind="stable").astype(np.int64)
@@ -165,7 +165,7 @@ class _Plan:
         if one:
             numba.set_num_threads(1)
         try:
-            for part, pk in zip(self.parts, (kern, kern._shear)):
+            for part, pk in zip(self.parts, (kern, kern.shear_kernels)):
                 args = (u, self.dofs, part.G, part.F0, part.dV, part.flat, part.C, part.Cw, part.Cv, part.Cc,
                         tangent)
                 out = (self.csr_map, force, data, self.nbad, self.first, self.det, self.energy_e)
@@ -195,8 +195,8 @@ class _Plan:
             E = E + E.T
             Ev = voigt_strain(E)
             self.energy_ok = all(
-                np.isclose(float(pk._law.energy_density(E)), 0.5 * Ev @ part.C @ Ev, rtol=1e-12, atol=0.0)
-                for part, pk in zip(self.parts, (kern, kern._shear)))
+                np.isclose(float(pk.law.energy_density(E)), 0.5 * Ev @ part.C @ Ev, rtol=1e-12, atol=0.0)
+                for part, pk in zip(self.parts, (kern, kern.shear_kernels)))
             nchunk = CHUNKS_PER_THREAD * numba.config.NUMBA_NUM_THREADS
             self.energy_partial = np.zeros(nchunk)
             self.energy_x = np.zeros((nchunk, self.nA, 3))
@@ -205,11 +205,11 @@ class _Plan:
         if np.array_equal(u, self.last_u):                  # the last force pass was at this state
             return self.last_energy
         total = 0.0
-        for part, pk in zip(self.parts, (kern, kern._shear)):
+        for part, pk in zip(self.parts, (kern, kern.shear_kernels)):
             energy_pass(u, self.dofs, part.G, part.F0, part.dV, part.flat, part.C,
                          len(self.energy_partial), self.energy_partial, self.nbad, self.energy_x)
             if self.nbad.any():
-                pk._check(pk.deformation_gradient(u=u, check=False))       # the numpy path's error
+                pk.check_deformation(pk.deformation_gradient(u=u, check=False))       # the numpy path's error
             total += float(self.energy_partial.sum())
         return total
 
@@ -218,7 +218,7 @@ def _raise_inversion(kern, u, nbad, first, det):
     """Raise the numpy path's own ElementInversionError (same message, element and point):
     its check runs on the reference F. Should its det disagree in the last bit at det F ~ 0,
     the compiled path's own finding is raised in the same words."""
-    kern._check(kern.deformation_gradient(u=u, check=False))
+    kern.check_deformation(kern.deformation_gradient(u=u, check=False))
     bad = np.flatnonzero(nbad)
     e, p, d = int(bad[0]), int(first[bad[0]]), float(det[bad[0]])
     what = "non-finite state" if not np.isfinite(d) else f"det F = {d:.3g}"

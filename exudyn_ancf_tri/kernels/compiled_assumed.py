@@ -363,7 +363,7 @@ class _AssumedPlan:
         if self.Ke_all is None:                                 # made on the first tangent
             m = 3 * self.nA
             itype = np.int32 if kern.nnz < 2**31 else np.int64
-            self.csr_map = np.ascontiguousarray(kern._csr_map.reshape(self.nE, m, m), dtype=itype)
+            self.csr_map = np.ascontiguousarray(kern.csr_pattern[2].reshape(self.nE, m, m), dtype=itype)
             T, nK = self.slots, self.GT.shape[1]
             self.tangent_work = (np.empty((T, nK, 6, m)), np.empty((T, 6, m)), np.empty((T, 6, m)),
                                  np.empty((T, self.nA, self.nA)))
@@ -437,4 +437,4 @@ def assumed_force_and_tangent(kern, u):
     if u.shape != (kern.n,):
         raise ValueError(f"coordinate vector must have shape ({kern.n},), got {u.shape}")
     force, data = plan(kern).run_tangent(kern, u)
-    return force, sp.csr_matrix((data, kern._indices.copy(), kern._indptr.copy()), shape=(kern.n, kern.n))
+    return force, sp.csr_matrix((data, kern.csr_pattern[1].copy(), kern.csr_pattern[0].copy()), shape=(kern.n, kern.n))

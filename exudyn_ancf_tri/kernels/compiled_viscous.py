@@ -15,7 +15,7 @@ coordinate velocities:
     D  += eta B^T dV C B                                             -df/dv, symmetric
 
 with B = dE_v/du = B(F) and Bdot = dEdot_v/du = B(Fdot) (6, 3A) as in
-:meth:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels._strain_operator`. The elements run colour
+:meth:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels.strain_operator`. The elements run colour
 by colour (the plan's colouring, :func:`~exudyn_ancf_tri.kernels.compiled_passes.greedy_colouring`),
 threads taking chunks of a colour and scattering straight into the global arrays (race-free);
 the element matrices are full (K is not symmetric), and only D's upper block triangle is
@@ -308,7 +308,7 @@ def _run(kernels, u, v, eta: float, tangent: bool, out=None):
     nchunk = min(CHUNKS_PER_THREAD * threads, p.slots)
     previous = numba.set_parallel_chunksize(1)
     try:
-        for part, pk in zip(p.parts, (kernels, kernels._shear)):
+        for part, pk in zip(p.parts, (kernels, kernels.shear_kernels)):
             args = (u, v, p.dofs, part.G, part.F0, part.dV, part.flat, part.C, part.Cw, part.Cv, part.Cc,
                     float(eta), tangent)
             out = (p.csr_map, force, data_K, data_D, p.nbad, p.first, p.det)

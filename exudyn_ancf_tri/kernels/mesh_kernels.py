@@ -131,6 +131,25 @@ class MeshKernels(InertiaMixin, KelvinVoigtMixin, PointOutputMixin):
         self._GJ = np.ascontiguousarray(self._Gt[..., VOIGT_J])
         self._pattern()
 
+    # -------------- what the compiled plans and the results read (the private tables stay private)
+    law = property(lambda self: self._law, doc="The law on ``rule`` (with a shear rule: all but the shear).")
+    shear_kernels = property(lambda self: self._shear, doc="Kernels of the shear part on ``shear_rule``, or None.")
+    flat = property(lambda self: self._flat, doc="True where the local shell frame is the global axes (F0 = I).")
+    csr_pattern = property(lambda self: (self._indptr, self._indices, self._csr_map),
+                           doc="(indptr (n + 1,), indices (nnz,), element-entry -> data map): the fixed csr pattern.")
+
+    def element_vectors(self, q) -> np.ndarray:
+        """Nodal 3-vectors of every element (E, A, 3) from global coordinates q (n,)."""
+        return self._element_vectors(q)
+
+    def check_deformation(self, F) -> None:
+        """Raise ElementInversionError (naming element and point) where det F <= 0 or F is not finite."""
+        self._check(F)
+
+    def strain_operator(self, F) -> np.ndarray:
+        """dE_voigt/dx (E, 3A, Q, 6) at deformation gradients F (E, Q, 3, 3)."""
+        return self._strain_operator(F)
+
     # ------------------------------------------------------------ helpers
     def _element_vectors(self, q) -> np.ndarray:
         """Global q (n,) -> element nodal vectors (E, A, 3)."""

@@ -99,8 +99,8 @@ def strain_at_layers(kernels, q, points, chis) -> np.ndarray:
         E = kernels.strain_at(q, np.repeat(np.arange(nE), C * P), np.tile(layered.reshape(C * P, -1), (nE, 1)))
         return np.asarray(E).reshape(nE, C, P, 3, 3)
     _, Gx = shape_gradients(kernels.element, layered.reshape(C * P, -1), kernels.D, kernels.T)
-    G = reference_metric(kernels._element_vectors(kernels.mesh.q0), Gx, kernels.director)[2]   # (E, CP, A, 3)
-    F = np.matmul(kernels._element_vectors(q).transpose(0, 2, 1)[:, None], G)                   # (E, CP, 3, 3)
+    G = reference_metric(kernels.element_vectors(kernels.mesh.q0), Gx, kernels.director)[2]   # (E, CP, A, 3)
+    F = np.matmul(kernels.element_vectors(q).transpose(0, 2, 1)[:, None], G)                   # (E, CP, 3, 3)
     return green_lagrange(F).reshape(len(F), C, P, 3, 3)
 
 
