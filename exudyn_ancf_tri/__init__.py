@@ -38,7 +38,7 @@ _MULTIBODY = ("PlateBody", "add_plate", "add_vtu_output", "default_settings", "m
               "solution_frames", "solve_dynamic", "solve_static", "start_from_static", "add_clamp", "add_hinge",
               "add_prescribed_motion", "add_weld", "constraint_reaction", "reaction", "add_reaction_sensor",
               "KelvinVoigtDamping", "RayleighDamping",
-              "add_line_load", "add_point_load", "add_pressure", "add_traction", "load_vector", "plate_modes",
+              "add_line_load", "add_point_load", "add_pressure", "add_traction", "load_vector", "Modes", "plate_modes",
               "clamped_coordinates", "nodes_on_segment", "nodes_where", "rigid_diaphragm_coordinates",
               "simply_supported_coordinates")
 

@@ -43,7 +43,8 @@ def _check_coefficient(name: str, value: float) -> float:
 class RayleighDamping:
     """Rayleigh damping alpha M + beta K: f_d = -alpha M q_t (constant) plus the Kelvin-Voigt
     stress with eta = beta (beta K(q0) q_t at the reference; frame indifferent: no force from
-    rigid rotations).
+    rigid rotations). So ``RayleighDamping(0, beta)`` is ``KelvinVoigtDamping(beta)``; for a ratio
+    zeta at frequency f: beta = zeta / (pi f).
 
     alpha: mass-proportional coefficient [1/s] >= 0 (damps rigid motion too)
     beta:  stiffness-proportional coefficient [s] >= 0

@@ -41,7 +41,9 @@ def default_settings(end_time: float, step: float, *, spectral_radius: float = 1
                      solution_period: float | None = None) -> exu.SimulationSettings:
     """Simulation settings that suit these bodies: sparse linear solver, sensors stored every
     ``write_period`` (default: every step), Exudyn's solution file for its ``SolutionViewer``
-    (below), and this Newton policy for the implicit solvers:
+    (below), Exudyn's one static load step (``staticSolver.numberOfLoadSteps = 1``: ``step`` does
+    not set it; set it for load stepping with loads such as ``lambda t: p * t``), and this
+    Newton policy for the implicit solvers:
 
     - modified Newton (``modified_newton``): the jacobian is kept across iterations and steps;
     - it is renewed when an iteration from the third on shrinks the residual by less than a
