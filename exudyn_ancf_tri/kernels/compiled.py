@@ -43,8 +43,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
-from exudyn_ancf_tri.kernels.compiled_passes import (available, energy_pass, greedy_colouring, numba,
-                                                     pass_coloured, pass_serial)
+from exudyn_ancf_tri.kernels.compiled_passes import (available, energy_pass, force_buffer, greedy_colouring,
+                                                     numba, pass_coloured, pass_serial)
 from exudyn_ancf_tri.core.materials.voigt import voigt_strain
 
 #: how element results reach the global arrays (benchmarks/kernels.py measures both):
@@ -141,14 +141,7 @@ class _Plan:
         ``out``: a float64 (n,) array to write the force into (overwritten), else a new one."""
         if scatter not in SCATTERS:
             raise ValueError(f"scatter must be one of {SCATTERS}, got {scatter!r}")
-        if out is None:
-            force = np.zeros(self.n)
-        else:
-            if not (isinstance(out, np.ndarray) and out.shape == (self.n,) and out.dtype == np.float64
-                    and out.flags.c_contiguous and out.flags.writeable):
-                raise ValueError(f"out must be a writeable contiguous float64 array of shape ({self.n},)")
-            force = out
-            force.fill(0.0)
+        force = force_buffer(out, self.n)
         data = np.zeros(self.nnz if tangent else 0)
         threads = numba.get_num_threads()
         one = threads > 1 and self.nE * self.nQ < SERIAL_BELOW          # see SERIAL_BELOW

@@ -29,7 +29,7 @@ import numpy as np
 
 from exudyn_ancf_tri.kernels import compiled
 from exudyn_ancf_tri.kernels.compiled import CHUNKS_PER_THREAD
-from exudyn_ancf_tri.kernels.compiled_passes import njit, numba, prange, scatter_element
+from exudyn_ancf_tri.kernels.compiled_passes import force_buffer, njit, numba, prange, scatter_element
 
 
 
@@ -415,9 +415,8 @@ def assumed_elastic_force(kern, u, out=None) -> np.ndarray:
     u = np.ascontiguousarray(u, dtype=float)
     if u.shape != (kern.n,):
         raise ValueError(f"coordinate vector must have shape ({kern.n},), got {u.shape}")
-    if out is not None and not (isinstance(out, np.ndarray) and out.shape == (kern.n,) and out.dtype == np.float64
-                                and out.flags.c_contiguous and out.flags.writeable):
-        raise ValueError(f"out must be a writeable contiguous float64 array of shape ({kern.n},)")
+    if out is not None:
+        force_buffer(out, kern.n, zero=False)                   # checked here; the pass writes it
     return plan(kern).run(kern, u, out)
 
 

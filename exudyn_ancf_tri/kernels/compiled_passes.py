@@ -30,6 +30,19 @@ def available() -> bool:
     return numba is not None
 
 
+def force_buffer(out, n: int, zero: bool = True) -> np.ndarray:
+    """The (n,) float64 force vector a compiled call writes: ``out`` checked (writeable, contiguous,
+    float64, shape (n,)) and zeroed, or a new zero vector when ``out`` is None."""
+    if out is None:
+        return np.zeros(n)
+    if not (isinstance(out, np.ndarray) and out.shape == (n,) and out.dtype == np.float64
+            and out.flags.c_contiguous and out.flags.writeable):
+        raise ValueError(f"out must be a writeable contiguous float64 array of shape ({n},)")
+    if zero:
+        out.fill(0.0)
+    return out
+
+
 def njit(**options):
     """numba.njit with the project's settings; the plain function where numba is missing
     (never called then: the public functions check :func:`available` first)."""

@@ -31,7 +31,7 @@ import scipy.sparse as sp
 
 from exudyn_ancf_tri.kernels import compiled
 from exudyn_ancf_tri.kernels.compiled import CHUNKS_PER_THREAD
-from exudyn_ancf_tri.kernels.compiled_passes import njit, numba, prange
+from exudyn_ancf_tri.kernels.compiled_passes import force_buffer, njit, numba, prange
 from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
 
 @njit(fastmath={"reassoc", "contract"})
@@ -293,14 +293,7 @@ def _run(kernels, u, v, eta: float, tangent: bool, out=None):
     buffers = _BUFFERS.get(kernels)
     if buffers is None:
         buffers = _BUFFERS[kernels] = _Buffers(p)
-    if out is None:
-        force = np.zeros(p.n)
-    else:
-        if not (isinstance(out, np.ndarray) and out.shape == (p.n,) and out.dtype == np.float64
-                and out.flags.c_contiguous and out.flags.writeable):
-            raise ValueError(f"out must be a writeable contiguous float64 array of shape ({p.n},)")
-        force = out
-        force.fill(0.0)
+    force = force_buffer(out, p.n)
     size = p.nnz if tangent else 0
     data_K, data_D = np.zeros(size), np.zeros(size)
     threads = numba.get_num_threads()
