@@ -4,6 +4,8 @@ docstring), force and tangent its exact derivatives, numpy here and compiled in
 :mod:`~exudyn_ancf_tri.kernels.compiled_assumed`."""
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -43,8 +45,8 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
             raise ValueError(f"backend must be 'auto', 'numpy' or 'compiled', got {backend!r}")
         super().__init__(mesh, material, rule, backend="numpy")
         #: force, strain energy and tangent: "auto" / "compiled" (numba; "auto" falls back to numpy
-        #: where numba is missing) or "numpy"
-        self.assumed_backend = backend or "auto"
+        #: where numba is missing) or "numpy"; default the environment's EXUDYN_ANCF_TRI_BACKEND, as MeshKernels
+        self.assumed_backend = backend or os.environ.get("EXUDYN_ANCF_TRI_BACKEND", "auto")
         if self.assumed_backend == "compiled":
             from exudyn_ancf_tri.kernels import compiled
             if not compiled.available():
