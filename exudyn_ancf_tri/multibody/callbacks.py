@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
+from exudyn_ancf_tri.kernels.sparse_products import subtract_product
 
 
 @dataclass
@@ -63,7 +64,7 @@ class PlateCallbacks:
         scales with the mesh (list -> buffer by item assignment, the kernel writes into the
         force buffer, gravity added in place, the finite check on a scalar sum)."""
         t0 = time.perf_counter()
-        b = self._buffers or self._make_buffers()
+        b = self._buffers if "u" in self._buffers else self._make_buffers()
         damped = bool(self.viscosity) or self.damping_matrix is not None
         if self.all_active:
             u = b["u"]
@@ -91,20 +92,48 @@ class PlateCallbacks:
         except ElementInversionError as e:
             raise ElementInversionError(f"at t = {t:.6g} s: {e}", e.element, e.point, e.det) from None
         f += self.gravity_force
-        if self.damping_matrix is not None:                 # Rayleigh's alpha M: f_d = -D q_t (active coordinates)
-            if self.all_active:
-                f -= self.damping_matrix @ v
-            else:
-                f[self.active] -= self.damping_matrix @ v
         if not np.isfinite(f.sum()):                          # NaN/inf anywhere makes the sum so
             bad = np.flatnonzero(~np.isfinite(f))
             where = f"at mesh coordinate {int(bad[0])}" if bad.size else "(its sum overflows)"
             raise FloatingPointError(f"at t = {t:.6g} s: non-finite generalized force {where}")
         if not self.all_active:
             f = np.take(f, self.active, out=b["fa"], mode="clip")     # "raise" would buffer a copy
+        if self.damping_matrix is not None:                 # Rayleigh's alpha M: f_d = -D q_t (active coordinates)
+            subtract_product(self.damping_matrix, v, f)       # in place, no temporary
         self.times.force += time.perf_counter() - t0
         self.times.n_force += 1
         return f
+
+    def _combined(self, K, D, fODE2: float, fODE2_t: float):
+        """fODE2 K + fODE2_t (D + alpha M) on the active coordinates, csr (n_active, n_active). K and D
+        come in the kernels' fixed pattern: the active sub-pattern is found once
+        (:class:`~exudyn_ancf_tri.kernels.sparse_products.SubPattern`) and a call gathers and adds data
+        arrays; a matrix in another pattern takes scipy's slicing and sums."""
+        sub = self._buffers.get("pattern")
+        if sub is None:
+            from exudyn_ancf_tri.kernels.sparse_products import SubPattern
+            sub = self._buffers["pattern"] = SubPattern(*self.kernels.csr_pattern[:2], self.active)
+            alpha_m = None if self.damping_matrix is None else sub.aligned(self.damping_matrix)
+            self._buffers["alpha_m"] = alpha_m
+        if sub.matches(K) and (D is None or not fODE2_t or sub.matches(D)) and \
+                (self.damping_matrix is None or not fODE2_t or self._buffers["alpha_m"] is not None):
+            data = sub.take(K.data) * fODE2
+            if fODE2_t:
+                if D is not None:
+                    data += fODE2_t * sub.take(D.data)
+                if self.damping_matrix is not None:
+                    data += fODE2_t * self._buffers["alpha_m"]
+            return sub.matrix(data)
+        if not self.all_active:                               # another pattern: slice and sum
+            K = K[self.active][:, self.active]
+            D = None if D is None else D[self.active][:, self.active]
+        J = K * fODE2
+        if fODE2_t:
+            if D is not None:
+                J = J + D * fODE2_t
+            if self.damping_matrix is not None:
+                J = J + self.damping_matrix * fODE2_t
+        return J
 
     def _make_buffers(self) -> dict:
         """Work arrays of the force callback, sized once (mesh coordinates n, active ones)."""
@@ -140,15 +169,7 @@ class PlateCallbacks:
                                                                    v=self.full_velocity(v), eta=self.viscosity)
         else:
             K = self.kernels.tangent_stiffness(u=self.full_displacement(q))
-        if not self.all_active:
-            K = K[self.active][:, self.active]
-            D = None if D is None else D[self.active][:, self.active]
-        J = K * fODE2
-        if fODE2_t:
-            if D is not None:
-                J = J + D * fODE2_t
-            if self.damping_matrix is not None:
-                J = J + self.damping_matrix * fODE2_t
+        J = self._combined(K, D, fODE2, fODE2_t)
         self.times.jacobian += time.perf_counter() - t0
         self.times.n_jacobian += 1
         return J
