@@ -110,7 +110,7 @@ def test_kelvin_voigt_on_the_assumed_strain_rate():
     q = mesh.q0 + 1e-3 * rng.standard_normal(mesh.n_coordinates)
     v = rng.standard_normal(mesh.n_coordinates)
     Q, K, D = kern.viscoelastic_force_and_tangents(q, v=v, eta=eta)
-    # the elastic force is compiled, the viscoelastic one numpy: equal to round-off
+    # eta = 0: the elastic force to round-off (both compiled where numba is, numpy without)
     np.testing.assert_allclose(kern.viscoelastic_force(q, v=v, eta=0.0), kern.elastic_force(q), rtol=0,
                                atol=1e-12 * np.abs(Q).max())
     assert np.abs(Q - kern.elastic_force(q)).max() > 1e-3 * np.abs(Q).max()          # the viscous part is there
@@ -315,3 +315,48 @@ def check_compiled_tangent(mesh, remedy):
     np.testing.assert_allclose(Kc.data, K.data, rtol=0, atol=1e-12 * np.abs(K.data).max())
     Kd = Kc.toarray()
     np.testing.assert_array_equal(Kd, Kd.T)
+
+
+@pytest.mark.parametrize("variant", ["FNMC-AS", "TN1Q-AS", "SNQ-AS", "SNQ-RM", "SNQ-ST"])
+def test_compiled_kelvin_voigt_equals_the_numpy_path(variant):
+    """compiled_assumed_viscous against the numpy path to 1e-12 on a curved mesh at a finite state
+    with random velocities, element 0 at rest (its rate terms skipped): force (also into out=),
+    K = -dQ/du (not symmetric) and D = -dQ/dv (exactly symmetric) in the kernels' csr pattern."""
+    pytest.importorskip("numba")
+    from exudyn_ancf_tri import VARIANTS
+    assert set(VARIANTS) == {"FNMC-AS", "TN1Q-AS", "SNQ-AS", "SNQ-RM", "SNQ-ST"}     # all of them here
+    mesh = _curved(variant, nm=2)
+    fast, ref = MeshKernels(mesh, MAT), MeshKernels(mesh, MAT, backend="numpy")
+    assert fast._compiled_force() and not ref._compiled_force()
+    rng, eta = np.random.default_rng(21), 1e-3
+    u, v = 1e-3 * rng.standard_normal(fast.n), rng.standard_normal(fast.n)
+    v[fast.dofs[0]] = 0.0
+    Q, K, D = ref.viscoelastic_force_and_tangents(u=u, v=v, eta=eta)
+    assert np.abs(Q - ref.elastic_force(u=u)).max() > 1e-2 * np.abs(Q).max()          # the viscous part is there
+    out = np.full(fast.n, np.nan)
+    assert fast.viscoelastic_force(u=u, v=v, eta=eta, out=out) is out
+    np.testing.assert_allclose(out, Q, rtol=0, atol=1e-12 * np.abs(Q).max())
+    Qc, Kc, Dc = fast.viscoelastic_force_and_tangents(u=u, v=v, eta=eta)
+    np.testing.assert_allclose(Qc, Q, rtol=0, atol=1e-12 * np.abs(Q).max())
+    for got, want in ((Kc, K), (Dc, D)):
+        np.testing.assert_array_equal(got.indptr, K.indptr)
+        np.testing.assert_array_equal(got.indices, K.indices)
+        np.testing.assert_allclose(got.data, want.data, rtol=0, atol=1e-12 * np.abs(want.data).max())
+    Dd = Dc.toarray()
+    np.testing.assert_array_equal(Dd, Dd.T)
+    np.testing.assert_allclose(ref.viscoelastic_force(u=u, v=v, eta=eta, out=out), Q, rtol=0, atol=0)   # numpy out=
+
+
+def test_compiled_kelvin_voigt_names_an_inverted_element_as_numpy_does():
+    pytest.importorskip("numba")
+    mesh = _curved("SNQ-RM")
+    fast, ref = MeshKernels(mesh, MAT), MeshKernels(mesh, MAT, backend="numpy")
+    u = np.zeros(fast.n)
+    u[fast.dofs[1]] = -3.0 * (mesh.q0[fast.dofs[1]] - mesh.q0[fast.dofs[1]].mean())   # turn element 1 inside out
+    v = np.ones(fast.n)
+    with pytest.raises(ElementInversionError) as want:
+        ref.viscoelastic_force(u=u, v=v, eta=1e-3)
+    for fn in (fast.viscoelastic_force, fast.viscoelastic_force_and_tangents):
+        with pytest.raises(ElementInversionError) as got:
+            fn(u=u, v=v, eta=1e-3)
+        assert str(got.value) == str(want.value)

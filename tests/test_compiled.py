@@ -219,6 +219,8 @@ def test_compiled_kelvin_voigt_equals_numpy(name, reference, shear):
     kern = _kernels(name, reference, "PSC", shear)
     u = _displacement(kern.mesh)
     v = np.random.default_rng(7).standard_normal(kern.n)
+    if kern.nE > 1:
+        v[kern.dofs[0]] = 0.0                               # element 0 at rest: its rate terms skipped
     eta = 1e-3
     Q, K, D = kern.viscoelastic_force_and_tangents(u=u, v=v, eta=eta)
     assert np.abs(Q - kern.elastic_force(u=u)).max() > 1e-3 * np.abs(Q).max()     # the viscous part is there

@@ -17,9 +17,10 @@ coordinate velocities:
 with B = dE_v/du = B(F) and Bdot = dEdot_v/du = B(Fdot) (6, 3A) as in
 :meth:`~exudyn_ancf_tri.kernels.mesh_kernels.MeshKernels.strain_operator`. The elements run colour
 by colour (the plan's colouring, :func:`~exudyn_ancf_tri.kernels.compiled_passes.greedy_colouring`),
-threads taking chunks of a colour and scattering straight into the global arrays (race-free);
-the element matrices are full (K is not symmetric), and only D's upper block triangle is
-computed and mirrored. The plan of :func:`~exudyn_ancf_tri.kernels.compiled.plan` (dofs, laws,
+threads taking chunks of a colour and scattering straight into the global arrays (race-free).
+The tangents use B[:, 3b+j] . Dm[:, r] = F_j . S_r G_b (Dm = dV C B, its column r as the symmetric
+tensor S_r): three products an entry where B^T Dm takes six; Km on the upper block triangle
+(mirrored: D exactly symmetric), Kv full, skipped on elements at rest (v = 0). The plan of :func:`~exudyn_ancf_tri.kernels.compiled.plan` (dofs, laws,
 colouring, csr map) is shared with the elastic kernels; this module keeps its own work buffers.
 """
 from __future__ import annotations
@@ -36,28 +37,32 @@ from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
 
 @njit(fastmath={"reassoc", "contract"})
 def element_viscous(e, u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent,
-                    x, xd, F, Fd, Bt, Bd, Dm, SG, kg, fe, Km, Kv):
+                    x, xd, Bt, Dm, SG, kg, fe, Km, Kv):
     """Element e: force fe (3, A) (fe[i, a] belongs to coordinate 3a+i) and, with ``tangent``,
-    Kv (3A, 3A) = eta int B^T C Bdot dV (full), Km (3A, 3A) = int B^T C B dV and kg (A, A) =
-    int G_a . S G_b dV (upper block triangles), all overwritten; :func:`scatter_viscous` makes
+    Km = int B^T C B dV (its upper block triangle), Kv = eta int B^T C Bdot dV (full) and kg (A, A)
+    = int G_a . S G_b dV (upper triangle), all overwritten; the matrices in the layout
+    K[r, j, b] = K[r, 3b+j] (3A, 3, A), b >= a on Km's row block a; :func:`scatter_tensor` makes
     K = Km + Kv + kg I3 and D = eta Km of them. G: the kernels' G transposed (E, Q, 3, A);
     F0 (E, Q, 3, 3); dV (E, Q); C (6, 6) and its nonzeros (Cw, Cv, Cc); eta [s].
-    Work buffers: x, xd (A, 3) nodal displacements / velocities, F, Fd (3, 3), Bt, Bd, Dm (6, 3A),
-    SG (3, A). Returns (points with det F <= 0 or non-finite, the first such point, its det F)."""
+    Work buffers: x, xd (A, 3) nodal displacements / velocities, Bt, Dm (6, 3A), SG (3, A).
+    Returns (points with det F <= 0 or non-finite, the first such point, its det F)."""
     nQ, nA = G.shape[1], G.shape[3]
     m = 3 * nA
+    moving = False                                             # v == 0 on the element: Kv = 0
     for a in range(nA):
         for i in range(3):
             x[a, i] = u[dofs[e, 3 * a + i]]
             xd[a, i] = v[dofs[e, 3 * a + i]]
+            moving = moving or xd[a, i] != 0.0
     for i in range(3):
         for a in range(nA):
             fe[i, a] = 0.0
     if tangent:
         for r in range(m):
-            for c in range(m):
-                Km[r, c] = 0.0
-                Kv[r, c] = 0.0
+            for j in range(3):
+                for b in range(nA):
+                    Km[r, j, b] = 0.0
+                    Kv[r, j, b] = 0.0
         for a in range(nA):
             for b in range(nA):
                 kg[a, b] = 0.0
@@ -149,30 +154,23 @@ def element_viscous(e, u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent,
             fa2[a] -= p20 * g0 + p21 * g1 + p22 * g2
         if not tangent:
             continue
-        F[0, 0], F[0, 1], F[0, 2], F[1, 0], F[1, 1], F[1, 2], F[2, 0], F[2, 1], F[2, 2] = (
-            f00, f01, f02, f10, f11, f12, f20, f21, f22)
-        Fd[0, 0], Fd[0, 1], Fd[0, 2], Fd[1, 0], Fd[1, 1], Fd[1, 2], Fd[2, 0], Fd[2, 1], Fd[2, 2] = (
-            d00, d01, d02, d10, d11, d12, d20, d21, d22)
-        # B^T, Bdot^T (6, 3A): B[v, 3a+i] = (F_iI G_aJ + F_iJ G_aI) (1/2 on normals); Bdot: Fdot for F
+        # B^T (6, 3A): B[v, 3a+i] = (F_iI G_aJ + F_iJ G_aI) (1/2 on normals); Dm = dV C B^T
         for a in range(nA):
             g0, g1, g2 = g[0, a], g[1, a], g[2, a]
             for i in range(3):
                 c = 3 * a + i
-                b0, b1, b2 = F[i, 0], F[i, 1], F[i, 2]
+                if i == 0:
+                    b0, b1, b2 = f00, f01, f02
+                elif i == 1:
+                    b0, b1, b2 = f10, f11, f12
+                else:
+                    b0, b1, b2 = f20, f21, f22
                 Bt[0, c] = b0 * g0
                 Bt[1, c] = b1 * g1
                 Bt[2, c] = b2 * g2
                 Bt[3, c] = b1 * g2 + b2 * g1
                 Bt[4, c] = b0 * g2 + b2 * g0
                 Bt[5, c] = b0 * g1 + b1 * g0
-                b0, b1, b2 = Fd[i, 0], Fd[i, 1], Fd[i, 2]
-                Bd[0, c] = b0 * g0
-                Bd[1, c] = b1 * g1
-                Bd[2, c] = b2 * g2
-                Bd[3, c] = b1 * g2 + b2 * g1
-                Bd[4, c] = b0 * g2 + b2 * g0
-                Bd[5, c] = b0 * g1 + b1 * g0
-        # Dm = dV C B^T (6, 3A), over the nonzeros of C only
         for k in range(6):
             for c in range(m):
                 Dm[k, c] = 0.0
@@ -180,21 +178,35 @@ def element_viscous(e, u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent,
             cw, cv, cc = Cw[k], Cv[k], w * Cc[k]
             for c in range(m):
                 Dm[cw, c] += cc * Bt[cv, c]
-        # Km (upper block triangle) += B_(r) . Dm[:, c]; Kv (full) += eta Dm[:, r] . Bdot[:, c]:
-        # rows as views so that the column loops vectorize
-        for r in range(m):
-            a3 = 3 * (r // 3)
-            b0, b1, b2, b3, b4, b5 = Bt[0, r], Bt[1, r], Bt[2, r], Bt[3, r], Bt[4, r], Bt[5, r]
-            e0, e1, e2 = eta * Dm[0, r], eta * Dm[1, r], eta * Dm[2, r]
-            e3, e4, e5 = eta * Dm[3, r], eta * Dm[4, r], eta * Dm[5, r]
-            km = Km[r, a3:]
-            m0, m1, m2, m3, m4, m5 = Dm[0, a3:], Dm[1, a3:], Dm[2, a3:], Dm[3, a3:], Dm[4, a3:], Dm[5, a3:]
-            for c in range(m - a3):
-                km[c] += b0 * m0[c] + b1 * m1[c] + b2 * m2[c] + b3 * m3[c] + b4 * m4[c] + b5 * m5[c]
-            kv = Kv[r]
-            n0, n1, n2, n3, n4, n5 = Bd[0], Bd[1], Bd[2], Bd[3], Bd[4], Bd[5]
-            for c in range(m):
-                kv[c] += e0 * n0[c] + e1 * n1[c] + e2 * n2[c] + e3 * n3[c] + e4 * n4[c] + e5 * n5[c]
+        # Dm[:, r] as the symmetric tensor S_r: B[:, 3b+j] . Dm[:, r] = F_j . S_r G_b, so that
+        # Km[r, j, b] += (F S_r)_j . G_b and Kv[r, j, b] += eta (Fdot S_r)_j . G_b: 3 products an
+        # entry (B^T Dm: 6), the loops along b contiguous
+        for a in range(nA):
+            ga0, ga1, ga2 = g[0, a:], g[1, a:], g[2, a:]
+            for i in range(3):
+                r = 3 * a + i
+                z0, z1, z2, z3, z4, z5 = Dm[0, r], Dm[1, r], Dm[2, r], Dm[3, r], Dm[4, r], Dm[5, r]
+                w00, w01, w02 = f00 * z0 + f01 * z5 + f02 * z4, f00 * z5 + f01 * z1 + f02 * z3, f00 * z4 + f01 * z3 + f02 * z2
+                w10, w11, w12 = f10 * z0 + f11 * z5 + f12 * z4, f10 * z5 + f11 * z1 + f12 * z3, f10 * z4 + f11 * z3 + f12 * z2
+                w20, w21, w22 = f20 * z0 + f21 * z5 + f22 * z4, f20 * z5 + f21 * z1 + f22 * z3, f20 * z4 + f21 * z3 + f22 * z2
+                k0, k1, k2 = Km[r, 0, a:], Km[r, 1, a:], Km[r, 2, a:]
+                for b in range(nA - a):
+                    h0, h1, h2 = ga0[b], ga1[b], ga2[b]
+                    k0[b] += w00 * h0 + w01 * h1 + w02 * h2
+                    k1[b] += w10 * h0 + w11 * h1 + w12 * h2
+                    k2[b] += w20 * h0 + w21 * h1 + w22 * h2
+                if not moving:
+                    continue
+                z0, z1, z2, z3, z4, z5 = eta * z0, eta * z1, eta * z2, eta * z3, eta * z4, eta * z5
+                w00, w01, w02 = d00 * z0 + d01 * z5 + d02 * z4, d00 * z5 + d01 * z1 + d02 * z3, d00 * z4 + d01 * z3 + d02 * z2
+                w10, w11, w12 = d10 * z0 + d11 * z5 + d12 * z4, d10 * z5 + d11 * z1 + d12 * z3, d10 * z4 + d11 * z3 + d12 * z2
+                w20, w21, w22 = d20 * z0 + d21 * z5 + d22 * z4, d20 * z5 + d21 * z1 + d22 * z3, d20 * z4 + d21 * z3 + d22 * z2
+                k0, k1, k2, gb0, gb1, gb2 = Kv[r, 0], Kv[r, 1], Kv[r, 2], g[0], g[1], g[2]
+                for b in range(nA):
+                    h0, h1, h2 = gb0[b], gb1[b], gb2[b]
+                    k0[b] += w00 * h0 + w01 * h1 + w02 * h2
+                    k1[b] += w10 * h0 + w11 * h1 + w12 * h2
+                    k2[b] += w20 * h0 + w21 * h1 + w22 * h2
         # geometric part with the total stress (scalar, A x A, b >= a): kg_ab += G_a . (S dV) G_b
         for b in range(nA):
             g0, g1, g2 = g[0, b], g[1, b], g[2, b]
@@ -231,10 +243,51 @@ def scatter_viscous(e, dofs, csr_map, fe, Km, Kv, kg, eta, tangent, force, data_
                 data_D[row[c]] += eta * km
 
 
+@njit()
+def scatter_tensor(e, dofs, csr_map, fe, Km, Kv, kg, eta, tangent, force, data_K, data_D):
+    """Add element e's force, K = Km + Kv + kg I3 and D = eta Km (layout of :func:`element_viscous`;
+    Km, kg: their upper triangles mirrored, so that D is exactly symmetric) to the global arrays."""
+    m = dofs.shape[1]
+    for a in range(m // 3):
+        for i in range(3):
+            force[dofs[e, 3 * a + i]] += fe[i, a]
+    if not tangent:
+        return
+    nA = m // 3
+    for ar in range(nA):
+        for ir in range(3):
+            r = 3 * ar + ir
+            row = csr_map[e, r]
+            for b in range(ar):                                # blocks left of the diagonal: Km mirrored
+                kmb, kvr = Km[3 * b:3 * b + 3, ir, ar], Kv[r]
+                for j in range(3):
+                    c = 3 * b + j
+                    data_K[row[c]] += kvr[j, b] + kmb[j]
+                    data_D[row[c]] += eta * kmb[j]
+            for j in range(ir):                                # the diagonal block, below the diagonal
+                c = 3 * ar + j
+                km = Km[c, ir, ar]
+                data_K[row[c]] += Kv[r, j, ar] + km
+                data_D[row[c]] += eta * km
+            for j in range(ir, 3):
+                c = 3 * ar + j
+                km = Km[r, j, ar]
+                data_K[row[c]] += Kv[r, j, ar] + km
+                data_D[row[c]] += eta * km
+            kr, kvr = Km[r], Kv[r]
+            for b in range(ar + 1, nA):                        # right of the diagonal block
+                for j in range(3):
+                    c = 3 * b + j
+                    data_K[row[c]] += kvr[j, b] + kr[j, b]
+                    data_D[row[c]] += eta * kr[j, b]
+            for b in range(nA):                                # kg I3
+                data_K[row[3 * b + ir]] += kg[ar, b] if b >= ar else kg[b, ar]
+
+
 @njit(parallel=True)
 def viscous_pass(u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent, order, colour_ptr, nchunk,
                  csr_map, force, data_K, data_D, nbad, first, det_first,
-                 x, xd, F, Fd, Bt, Bd, Dm, SG, kg, fe, Km, Kv):
+                 x, xd, Bt, Dm, SG, kg, fe, Km, Kv):
     """All elements, one colour at a time, nchunk chunks per colour (work buffers: leading chunk
     axis). Returns the number of points with det F <= 0 or non-finite."""
     for col in range(colour_ptr.shape[0] - 1):
@@ -245,8 +298,8 @@ def viscous_pass(u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent, order
                 e = order[k]
                 nbad[e], first[e], det_first[e] = element_viscous(
                     e, u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent,
-                    x[t], xd[t], F[t], Fd[t], Bt[t], Bd[t], Dm[t], SG[t], kg[t], fe[t], Km[t], Kv[t])
-                scatter_viscous(e, dofs, csr_map, fe[t], Km[t], Kv[t], kg[t], eta, tangent, force, data_K, data_D)
+                    x[t], xd[t], Bt[t], Dm[t], SG[t], kg[t], fe[t], Km[t], Kv[t])
+                scatter_tensor(e, dofs, csr_map, fe[t], Km[t], Kv[t], kg[t], eta, tangent, force, data_K, data_D)
     bad = 0
     for e in range(nbad.shape[0]):
         bad += nbad[e]
@@ -255,15 +308,15 @@ def viscous_pass(u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent, order
 
 @njit()
 def viscous_pass_one_thread(u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent, csr_map, force, data_K,
-                            data_D, nbad, first, det_first, x, xd, F, Fd, Bt, Bd, Dm, SG, kg, fe, Km, Kv):
+                            data_D, nbad, first, det_first, x, xd, Bt, Dm, SG, kg, fe, Km, Kv):
     """:func:`viscous_pass` on one thread, elements in order (no parallel region to start: on
     small meshes that start costs more than the pass, :data:`~exudyn_ancf_tri.kernels.compiled.SERIAL_BELOW`)."""
     bad = 0
     for e in range(dofs.shape[0]):
         nbad[e], first[e], det_first[e] = element_viscous(
             e, u, v, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, eta, tangent,
-            x[0], xd[0], F[0], Fd[0], Bt[0], Bd[0], Dm[0], SG[0], kg[0], fe[0], Km[0], Kv[0])
-        scatter_viscous(e, dofs, csr_map, fe[0], Km[0], Kv[0], kg[0], eta, tangent, force, data_K, data_D)
+            x[0], xd[0], Bt[0], Dm[0], SG[0], kg[0], fe[0], Km[0], Kv[0])
+        scatter_tensor(e, dofs, csr_map, fe[0], Km[0], Kv[0], kg[0], eta, tangent, force, data_K, data_D)
         bad += nbad[e]
     return bad
 
@@ -274,9 +327,9 @@ class _Buffers:
     def __init__(self, p):
         T, nA = p.slots, p.nA
         m = 3 * nA
-        self.arrays = (np.empty((T, nA, 3)), np.empty((T, nA, 3)), np.empty((T, 3, 3)), np.empty((T, 3, 3)),
-                       np.empty((T, 6, m)), np.empty((T, 6, m)), np.empty((T, 6, m)), np.empty((T, 3, nA)),
-                       np.empty((T, nA, nA)), np.empty((T, 3, nA)), np.empty((T, m, m)), np.empty((T, m, m)))
+        self.arrays = (np.empty((T, nA, 3)), np.empty((T, nA, 3)), np.empty((T, 6, m)), np.empty((T, 6, m)),
+                       np.empty((T, 3, nA)), np.empty((T, nA, nA)), np.empty((T, 3, nA)), np.empty((T, m, 3, nA)),
+                       np.empty((T, m, 3, nA)))
 
 
 _BUFFERS = weakref.WeakKeyDictionary()            # MeshKernels -> _Buffers

@@ -28,16 +28,21 @@ Everything is vectorized over elements (and points): :func:`shell_fields` return
 """
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from exudyn_ancf_tri.kernels.kinematics import reference_metric, shape_gradients, green_lagrange
 from exudyn_ancf_tri.core.materials.voigt import to_voigt
+from exudyn_ancf_tri.kernels.assumed.strain_output import PointsCache
 
 #: surface name -> chi
 SURFACES = {"top": 1.0, "mid": 0.0, "bottom": -1.0}
 #: names of the resultant components, in the order of :func:`resultants`' columns
 RESULTANT_COMPONENTS = ("N_xx", "N_yy", "N_xy", "M_xx", "M_yy", "M_xy", "Q_x", "Q_y")
 _IN_PLANE = ((0, 0), (1, 1), (0, 1))
+#: kernels -> PointsCache of the reference gradients G (E, P, A, 3) at the points results ask for
+_GRADIENTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
 def gauss_chi(n_gauss: int = 3) -> tuple[np.ndarray, np.ndarray]:
@@ -87,7 +92,9 @@ def strain_at_layers(kernels, q, points, chis) -> np.ndarray:
 
     Kernels with a strain output of their own (a ``strain_at`` other than MeshKernels', e.g. the
     assumed-strain variants, whose compatible strain is not the one their energy uses) are asked
-    for it at every point (a per-point tabulation: slower, for output only)."""
+    for it at every point (their material points are tabulated once and kept by the kernels);
+    for the others the reference gradients at the points are tabulated once per kernels and
+    points (:func:`reference_gradients`)."""
     from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
     pts = np.asarray(points, float)
     chis = np.atleast_1d(np.asarray(chis, float))
@@ -98,10 +105,26 @@ def strain_at_layers(kernels, q, points, chis) -> np.ndarray:
         nE = kernels.nE
         E = kernels.strain_at(q, np.repeat(np.arange(nE), C * P), np.tile(layered.reshape(C * P, -1), (nE, 1)))
         return np.asarray(E).reshape(nE, C, P, 3, 3)
-    _, Gx = shape_gradients(kernels.element, layered.reshape(C * P, -1), kernels.D, kernels.T)
-    G = reference_metric(kernels.element_vectors(kernels.mesh.q0), Gx, kernels.director)[2]   # (E, CP, A, 3)
+    G = reference_gradients(kernels, layered.reshape(C * P, -1))                            # (E, CP, A, 3)
     F = np.matmul(kernels.element_vectors(q).transpose(0, 2, 1)[:, None], G)                   # (E, CP, 3, 3)
     return green_lagrange(F).reshape(len(F), C, P, 3, 3)
+
+
+def reference_gradients(kernels, points) -> np.ndarray:
+    """The reference gradients G (E, P, A, 3) [1/m] in the local shell frame of every element at
+    parametric ``points`` (P, nvars), tabulated once per kernels and points (read-only, kept
+    for the last few point sets while the kernels live)."""
+    pts = np.ascontiguousarray(points, dtype=float)
+
+    def build():
+        _, Gx = shape_gradients(kernels.element, pts, kernels.D, kernels.T)
+        G = reference_metric(kernels.element_vectors(kernels.mesh.q0), Gx, kernels.director)[2]
+        G.flags.writeable = False
+        return G
+    cache = _GRADIENTS.get(kernels)
+    if cache is None:
+        cache = _GRADIENTS[kernels] = PointsCache()
+    return cache.get(np.zeros(0, int), pts, build)
 
 
 def shell_fields(kernels, q, where: str = "nodes", n_gauss: int = 3) -> dict:

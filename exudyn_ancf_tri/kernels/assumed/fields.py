@@ -82,7 +82,8 @@ class PointStrains:
     components; Ep, Em (P, 6): compatible at the same in-plane points on the layers +c, -c;
     points (P, 4) parametric (the last chi); elements (P,); Eall (e, K, 6): strains (exact small
     strains from the displacement) at the extended points of the points' elements ``els`` (e,),
-    ``inv`` (P,) maps each point to its row there; nQ: the rule's points."""
+    ``inv`` (P,) maps each point to its row there; nQ: the rule's points; tables: the points'
+    tabulations kept between calls (:meth:`table`; None: none kept)."""
     E: np.ndarray
     Ep: np.ndarray
     Em: np.ndarray
@@ -93,10 +94,24 @@ class PointStrains:
     els: np.ndarray
     inv: np.ndarray
     nQ: int
+    tables: dict | None = None
 
-    def bending(self, v: int) -> np.ndarray:
-        """(P,): the compatible bending part chi / c (E(+c) - E(-c)) / 2 of component v."""
-        return self.points[:, -1] / self.c * (self.Ep[:, v] - self.Em[:, v]) / 2
+    def table(self, key, build) -> np.ndarray:
+        """A tabulation at these points that depends on the mesh only: ``build()`` on first use,
+        then kept with the material points under ``key`` (a strategy's name and its data's id)."""
+        if self.tables is None:
+            return build()
+        if key not in self.tables:
+            self.tables[key] = build()
+        return self.tables[key]
+
+    def bending(self, v) -> np.ndarray:
+        """(P,): the compatible bending part chi / c (E(+c) - E(-c)) / 2 of component v; (P, k)
+        for a list of k components."""
+        scale = self.points[:, -1] / self.c
+        if np.ndim(v):
+            scale = scale[:, None]
+        return scale * (self.Ep[:, v] - self.Em[:, v]) / 2
 
     def mean(self) -> np.ndarray:
         """(e, Qp, 6): the thickness mean of Eall at the rule's in-plane points."""
@@ -210,11 +225,11 @@ class Projection(Strategy):
         return ProjectionData(degree, fit, beta)
 
     def strain(self, kern, data: ProjectionData, ps: PointStrains) -> None:
-        mean = ps.mean()
-        for v in self.components:
-            coef = np.einsum("emp,ep->em", data.fit[ps.els], mean[..., v])
-            fitted = np.einsum("pm,pm->p", monomials(ps.points, data.degree), coef[ps.inv])
-            ps.E[:, v] = fitted + ps.bending(v)
+        v = list(self.components)
+        coef = np.einsum("emp,epv->emv", data.fit[ps.els], ps.mean()[..., v])     # (e, m, k) per element
+        phi = ps.table(("monomials", data.degree), lambda: monomials(ps.points, data.degree))   # (P, m)
+        fitted = np.einsum("pm,pmv->pv", phi, coef[ps.inv])
+        ps.E[:, v] = fitted + ps.bending(v)
 
 
 # ------------------------------------------------------------ the straight triangle's frame

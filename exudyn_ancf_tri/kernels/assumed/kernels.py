@@ -4,6 +4,7 @@ docstring), force and tangent its exact derivatives, numpy here and compiled in
 :mod:`~exudyn_ancf_tri.kernels.compiled_assumed`."""
 from __future__ import annotations
 
+import functools
 import os
 
 import numpy as np
@@ -12,7 +13,8 @@ import scipy.sparse as sp
 from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress, voigt_strain
 from exudyn_ancf_tri.kernels.assumed.fields import FixedMap
 from exudyn_ancf_tri.kernels.assumed.remedies import Remedy, resolve_remedy
-from exudyn_ancf_tri.kernels.assumed.strain_output import AssumedMaterialPoints, layer_points, point_strains
+from exudyn_ancf_tri.kernels.assumed.strain_output import (AssumedMaterialPoints, PointsCache, assumed_material_points,
+                                                           point_strains)
 from exudyn_ancf_tri.kernels.kinematics import VOIGT_HALF, VOIGT_I, VOIGT_J
 from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
 
@@ -89,12 +91,20 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
 
     # ------------------------------------------------------------ strain output
     def material_points(self, elements, points) -> AssumedMaterialPoints:
-        """As MeshKernels', plus the points' parametric coordinates and the same in-plane points on
-        the rule's two layers chi = +-c (for the bending part of :meth:`strain_at`)."""
-        mp = super().material_points(elements, points)
+        """As MeshKernels', plus the points' parametric coordinates and their in-plane points on
+        the rule's two layers chi = +-c (for the bending part of :meth:`strain_at`). Tabulated once
+        per (elements, points): the last few are kept (:attr:`points_cache`), read-only."""
+        el = np.atleast_1d(np.asarray(elements, int))
         pts = np.atleast_2d(np.asarray(points, float))
-        lay = super().material_points(np.r_[mp.elements, mp.elements], layer_points(pts, self.rule.points[0, -1]))
-        return AssumedMaterialPoints(mp.elements, mp.N, mp.G, pts, lay)
+        tabulate = super().material_points
+        return self.points_cache.get(el, pts, lambda: assumed_material_points(self, tabulate(el, pts), pts.copy(),
+                                                                             tabulate))
+
+    @functools.cached_property
+    def points_cache(self) -> PointsCache:
+        """The material points :meth:`material_points` tabulated last (the results layer asks for
+        the same points every frame)."""
+        return PointsCache()
 
     def strain_at(self, q, elements, points=None) -> np.ndarray:
         """The assumed Green-Lagrange strain (P, 3, 3) at material points (``(elements, points)`` or
@@ -102,8 +112,7 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
         and shear fit plus the compatible bending part chi / c (E(+c) - E(-c)) / 2, E_zz from the
         tied corners); equal to :meth:`assumed_strain` at the rule's points."""
         mp = elements if isinstance(elements, AssumedMaterialPoints) else self.material_points(elements, points)
-        els = np.unique(mp.elements)
-        ps = point_strains(self, mp, self._element_vectors(q), self._element_vectors(self._displacement(q, None))[els])
+        ps = point_strains(self, mp, self._element_vectors(q), self._element_vectors(self._displacement(q, None)))
         for part, data in self.parts:
             part.strain(self, data, ps)
         return from_voigt_stress(ps.E * np.array([1, 1, 1, 0.5, 0.5, 0.5]))
@@ -207,14 +216,27 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
         FtFd = F.swapaxes(-1, -2) @ Fd
         return Fd, voigt_strain(0.5 * (FtFd + FtFd.swapaxes(-1, -2)))
 
-    def viscoelastic_force(self, q=None, *, u=None, v, eta: float) -> np.ndarray:
-        """Elastic plus Kelvin-Voigt force with the assumed strain rate Edot* = M Edot (the same
-        fixed map as E*): S* = C E* + eta C0 Edot*, zero for any rigid velocity field."""
+    def viscoelastic_force(self, q=None, *, u=None, v, eta: float, out=None) -> np.ndarray:
+        """Elastic plus Kelvin-Voigt force (n,) [N] with the assumed strain rate Edot* = M Edot (the
+        same fixed map as E*): S* = C E* + eta C0 Edot*, zero for any rigid velocity field; v (n,)
+        coordinate velocities, eta [s]. ``out``: a float64 (n,) array written into and returned.
+        Compiled (:mod:`~exudyn_ancf_tri.kernels.compiled_assumed_viscous`) where the force is."""
+        if self._compiled_force():
+            from exudyn_ancf_tri.kernels.compiled_assumed_viscous import assumed_viscoelastic_force
+            return assumed_viscoelastic_force(self, self._displacement(q, u), v, eta, out=out)
         F, Ev = self.state_all(q, u)
-        return self._scatter(self._force(F, Ev, self._rates(F, v)[1], eta)[0])
+        Q = self._scatter(self._force(F, Ev, self._rates(F, v)[1], eta)[0])
+        if out is not None:
+            out[...] = Q
+            return out
+        return Q
 
     def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float):
-        """(Q, K = -dQ/dq, D = -dQ/dv) of :meth:`viscoelastic_force`, the kernels' fixed pattern."""
+        """(Q (n,), K = -dQ/dq, D = -dQ/dv csr (n, n)) of :meth:`viscoelastic_force`, the kernels'
+        fixed pattern; compiled where the force is."""
+        if self._compiled_force():
+            from exudyn_ancf_tri.kernels.compiled_assumed_viscous import assumed_viscoelastic_force_and_tangents
+            return assumed_viscoelastic_force_and_tangents(self, self._displacement(q, u), v, eta)
         F, Ev = self.state_all(q, u)
         Fd, Edot = self._rates(F, v)
         force, St, B = self._force(F, Ev, Edot, eta)

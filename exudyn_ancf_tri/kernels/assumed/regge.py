@@ -120,10 +120,11 @@ class ReggeMembrane(Strategy):
 
     def strain(self, kern, data: ReggeData, ps: PointStrains) -> None:
         k, coef, E2, S, inv, els = data.degree, data.coef, data.E2, _voigt_basis(), ps.inv, ps.els
-        Ecov = np.einsum("pm,bij,pmbsk,pks->pij", monomials(ps.points, k), S, coef[els][inv],
-                         ps.Eall[inv][..., list(MEMBRANE)])
-        Ti = np.linalg.inv(point_T(kern, ps.elements, ps.points, E2))
-        Eloc = np.einsum("pia,pij,pjb->pab", Ti, Ecov, Ti)
-        for o, v in enumerate(MEMBRANE):
-            a, b = ((0, 0), (1, 1), (0, 1))[o]
-            ps.E[:, v] = (2 if o == 2 else 1) * Eloc[:, a, b] + ps.bending(v)
+        # the field's coefficients per element first (e, m, 3 basis), then its values at the points
+        Y = np.einsum("embsk,eks->emb", coef[els], ps.Eall[..., list(MEMBRANE)], optimize=True)
+        phi = ps.table(("monomials", k), lambda: monomials(ps.points, k))                  # (P, m)
+        Ecov = np.einsum("pm,bij,pmb->pij", phi, S, Y[inv], optimize=True)
+        Ti = ps.table(("regge-T-inverse", id(data)), lambda: np.linalg.inv(point_T(kern, ps.elements, ps.points, E2)))
+        Eloc = Ti.swapaxes(-1, -2) @ Ecov @ Ti                                               # T^-T E_cov T^-1
+        v = list(MEMBRANE)
+        ps.E[:, v] = np.stack([Eloc[:, 0, 0], Eloc[:, 1, 1], 2 * Eloc[:, 0, 1]], axis=1) + ps.bending(v)
