@@ -16,6 +16,9 @@ h = 1e-3 s, ``default_settings``, one thread per process. Each feature changes o
     hub clamp         the root clamped to a rigid hub on a revolute joint (add_clamp(to=hub))
                       instead of fixed coordinates
 
+Start-up: a new process per backend and feature of STARTUP, its first one-step model against
+the same model again in that process (the on-disk numba cache filled by the rows' run).
+
 A row is one process per backend (``EXUDYN_ANCF_TRI_BACKEND=compiled`` / ``numpy``), a warm-up
 run of the same model first (numba's compilation, Exudyn's first call), then a timed
 ``solve_dynamic`` of ``--steps`` steps: wall time per step, force and jacobian callbacks per
@@ -38,7 +41,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-#: feature -> (element, damping, extras); extras: "pressure", "point", "sensors", "hub"
+#: feature -> (element, damping, extras); extras: "pressure", "point", "line", "traction", "sensors",
+#: "resultants", "hub"
 FEATURES = {
     "none": ("FNMC", None, ()),
     "Rayleigh": ("FNMC", "rayleigh", ()),
@@ -53,8 +57,13 @@ FEATURES = {
     "point load (t)": ("FNMC", None, ("point",)),
     "4 stress sensors": ("FNMC", None, ("sensors",)),
     "pressure + 4 sensors": ("FNMC", None, ("pressure", "sensors")),
+    "resultants sensor": ("FNMC", None, ("resultants",)),
+    "line load (t)": ("FNMC", None, ("line",)),
+    "traction (t)": ("FNMC", None, ("traction",)),
     "hub clamp": ("FNMC", None, ("hub",)),
 }
+#: features whose start-up (first model of a new process) is measured
+STARTUP = ("none", "FNMC-AS + Kelvin-Voigt", "pressure + 4 sensors")
 SIZES = {64: (4, 2), 512: (16, 4)}                       # triangles -> symmetric macro-elements nm x ny
 L, W, H = 0.5, 0.2, 0.002
 
@@ -63,7 +72,8 @@ def build(feature: str, triangles: int, steps: int, h: float = 1e-3):
     """(mbs, settings, body) of one row's model."""
     import exudyn as exu
     from exudyn_ancf_tri import (KelvinVoigtDamping, PlaneStressCorrectedSVK, RayleighDamping, add_clamp,
-                                 add_plate, add_point_load, add_pressure, clamped_coordinates,
+                                 add_line_load, add_plate, add_point_load, add_pressure, add_traction,
+                                 clamped_coordinates,
                                  default_settings, nodes_on_segment, plate)
     element, damping, extras = FEATURES[feature]
     nm, ny = SIZES[triangles]
@@ -86,6 +96,12 @@ def build(feature: str, triangles: int, steps: int, h: float = 1e-3):
         add_pressure(body, lambda t: 200.0 * t, follower=True)
     if "point" in extras:
         add_point_load(body, [L, W / 2, 0], lambda t: [0.0, 0.0, -2.0 * t])
+    if "line" in extras:
+        add_line_load(body, [[L, 0.0, 0.0], [L, W, 0.0]], lambda t: [0.0, 0.0, -10.0 * t])
+    if "traction" in extras:
+        add_traction(body, lambda t: [0.0, 0.0, -100.0 * t])
+    if "resultants" in extras:
+        body.add_strain_sensor([0.2, 0.1, 0], quantity="resultants")
     if "sensors" in extras:
         for p in ([0.1, 0.05, 0], [0.2, 0.1, 0], [0.3, 0.15, 0]):
             body.add_strain_sensor(p, chi=1.0, quantity="stress")
@@ -118,6 +134,23 @@ def worker(features, sizes, steps) -> list[dict]:
     return rows
 
 
+def startup(feature: str) -> dict:
+    """Start-up of a new process: the import, then the first one-step model (build + solve) against
+    the same model built and solved again in that process [s]."""
+    t0 = time.perf_counter()
+    import numba
+    numba.set_num_threads(1)
+    from exudyn_ancf_tri import solve_dynamic
+    imported = time.perf_counter() - t0
+    walls = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        mbs, settings, body = build(feature, 64, 1)
+        solve_dynamic(mbs, settings, progress=False)
+        walls.append(time.perf_counter() - t0)
+    return dict(feature=feature, imported=imported, first=walls[0], warm=walls[1])
+
+
 def table(rows, machine: str, steps: int) -> str:
     out = [f"Per-step cost of each feature (`python benchmarks/feature_costs.py --steps {steps}`), one process "
            f"per backend, one thread, after a warm-up run of the same model. Machine: {machine}.",
@@ -126,8 +159,8 @@ def table(rows, machine: str, steps: int) -> str:
            "size and backend; f / J: force and jacobian callbacks per step; cb ms: time in them.", "",
            "| triangles | feature | compiled ms | x | f / J | cb ms | numpy ms | x | numpy / compiled |",
            "|---|---|---|---|---|---|---|---|---|"]
-    by = {(r["backend"], r["triangles"], r["feature"]): r for r in rows}
-    for triangles in sorted({r["triangles"] for r in rows}):
+    by = {(r["backend"], r["triangles"], r["feature"]): r for r in rows if "triangles" in r}
+    for triangles in sorted({r["triangles"] for r in rows if "triangles" in r}):
         for feature in FEATURES:
             c, n = by.get(("compiled", triangles, feature)), by.get(("numpy", triangles, feature))
             if c is None and n is None:
@@ -143,6 +176,15 @@ def table(rows, machine: str, steps: int) -> str:
             cells += [f"{n['ms']:.2f}", ratio(n, "numpy")] if n else ["-"] * 2
             cells += [f"{n['ms'] / c['ms']:.1f}" if c and n else "-"]
             out.append("| " + " | ".join(cells) + " |")
+    starts = [r for r in rows if "first" in r]
+    if starts:
+        out += ["", "Start-up of a new process (numba's on-disk cache already filled by an earlier run): the "
+                "first one-step model of the process (build + solve_dynamic, 64 triangles) against the same "
+                "model again in that process [s].", "",
+                "| backend | feature | import [s] | first model [s] | again [s] | first - again [s] |",
+                "|---|---|---|---|---|---|"]
+        out += [f"| {r['backend']} | {r['feature']} | {r['imported']:.2f} | {r['first']:.3f} | {r['warm']:.3f} | "
+                f"{r['first'] - r['warm']:.3f} |" for r in starts]
     return "\n".join(out)
 
 
@@ -154,18 +196,23 @@ def main(argv=None):
     ap.add_argument("--features", nargs="+", default=list(FEATURES), choices=list(FEATURES))
     ap.add_argument("--no-write", action="store_true")
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--startup", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:
         print(json.dumps(worker(args.features, args.sizes, args.steps)))
+        return
+    if args.startup:
+        print(json.dumps([startup(args.startup)]))
         return
     rows = []
     for backend in args.backends:
         env = dict(os.environ, EXUDYN_ANCF_TRI_BACKEND=backend, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1")
         cmd = [sys.executable, __file__, "--worker", "--steps", str(args.steps), "--sizes", *map(str, args.sizes),
                "--features", *args.features]
-        res = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, text=True, check=True)
-        for r in json.loads(res.stdout.strip().splitlines()[-1]):
-            rows.append(dict(r, backend=backend))
+        for c in [cmd] + [[sys.executable, __file__, "--startup", f] for f in STARTUP if f in args.features]:
+            res = subprocess.run(c, env=env, stdout=subprocess.PIPE, text=True, check=True)
+            for r in json.loads(res.stdout.strip().splitlines()[-1]):
+                rows.append(dict(r, backend=backend))
     from _results import machine, write_section
     text = table(rows, machine(), args.steps)
     print(text)

@@ -213,6 +213,101 @@ def test_follower_stiffness_matches_central_differences(element_name):
     np.testing.assert_allclose(f, fp.force(q))
 
 
+def test_follower_compiled_passes_equal_the_numpy_reference(element_name):
+    """The compiled follower passes (one loop, scattered into the output / csr data) against the
+    numpy reference, to 1e-12: absolute calls on all coordinates, and the displacement calls of
+    the Exudyn callback on a subset of coordinates (the others held at a reference), with a
+    scale and an out buffer; the pattern has no block diagonals (a skew block is zero there)."""
+    from exudyn_ancf_tri.kernels import follower_passes
+    if not follower_passes.available():
+        pytest.skip("numba not installed")
+    mesh = plate(element_name, 0.1, 0.1, 0.01, nm=2)
+    q = transform_coordinates(mesh, mesh.q0, *large_deformation(0.1))
+    ref = lv.FollowerPressure(mesh, backend="numpy")
+    fast = lv.FollowerPressure(mesh, backend="compiled")
+    assert (ref.backend, fast.backend) == ("numpy", "compiled")
+    f0, K0 = ref.force_and_stiffness(q)
+    f1, K1 = fast.force_and_stiffness(q)
+    np.testing.assert_allclose(f1, f0, rtol=0, atol=1e-12 * np.abs(f0).max())
+    assert np.array_equal(K1.indptr, K0.indptr) and np.array_equal(K1.indices, K0.indices)
+    np.testing.assert_allclose(K1.data, K0.data, rtol=0, atol=1e-12 * np.abs(K0.data).max())
+    # subset of coordinates, reference shifted, scaled, into out
+    rng = np.random.default_rng(3)
+    coords = np.sort(rng.choice(mesh.n_coordinates, mesh.n_coordinates - 11, replace=False))
+    base = q + 1e-3 * rng.standard_normal(len(q))
+    els = [0, 2, 3]
+    a = lv.FollowerPressure(mesh, els, coordinates=coords, reference=base, backend="numpy")
+    b = lv.FollowerPressure(mesh, els, coordinates=coords, reference=base, backend="compiled")
+    u = 1e-2 * rng.standard_normal(len(coords))
+    x = base.copy()
+    x[coords] += u
+    out = np.full(len(coords), np.nan)
+    fb = b.force_displacement(u, -2.5, out=out)
+    assert fb is out
+    fa = a.force_displacement(u.tolist(), -2.5)
+    np.testing.assert_allclose(fa, -2.5 * a.force(x), rtol=0, atol=1e-12 * np.abs(fa).max())
+    np.testing.assert_allclose(fb, fa, rtol=0, atol=1e-12 * np.abs(fa).max())
+    Ka, Kb = a.stiffness_displacement(u, -2.5), b.stiffness_displacement(u, -2.5)
+    np.testing.assert_allclose(Kb.toarray(), Ka.toarray(), rtol=0, atol=1e-12 * abs(Ka).max())
+    np.testing.assert_allclose(Ka.toarray(), -2.5 * a.stiffness(x).toarray(), rtol=0, atol=1e-12 * abs(Ka).max())
+    with pytest.raises(ValueError, match="out must be"):
+        b.force_displacement(u, 1.0, out=np.zeros(3))
+
+
+def test_follower_stiffness_pattern_leaves_out_the_zero_block_diagonals():
+    """K_ac = [s_ac]x: a skew 3 x 3 block, so the pattern holds no (a, i; c, i) entries
+    (a third fewer triplets for Exudyn), yet K equals the dense reference built from the
+    blocks with their diagonals."""
+    mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=1)
+    fp = lv.FollowerPressure(mesh, backend="numpy")
+    q = transform_coordinates(mesh, mesh.q0, *large_deformation(0.1))
+    K = fp.stiffness(q).tocoo()
+    assert K.nnz and np.all(K.row % 3 != K.col % 3)          # coordinate 3 v + i: component i of vector v
+    eps = 1e-6
+    d = np.random.default_rng(1).standard_normal(len(q)) * 1e-2
+    fd = (fp.force(q + eps * d) - fp.force(q - eps * d)) / (2 * eps)
+    assert np.linalg.norm(K @ d - fd) <= 1e-6 * np.linalg.norm(fd)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "compiled"])
+def test_follower_callbacks_take_exudyn_lists_and_allocate_nothing_that_scales(backend):
+    """The follower pressure's force callback (Exudyn's list of displacements in, a memoryview of
+    a reused buffer out) equals p(t) f(q_ref + u); on the compiled path one call allocates far
+    below one coordinate vector; the jacobian is fODE2 (-p K)."""
+    import tracemalloc
+    from exudyn_ancf_tri.kernels import follower_passes
+    from exudyn_ancf_tri.multibody import loads
+    if backend == "compiled" and not follower_passes.available():
+        pytest.skip("numba not installed")
+    mbs = exu.SystemContainer().AddSystem()
+    mesh = plate("FNMC", LX, LY, H, nm=6)
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e8, 0.0, 1000.0), pinned=[[0, 0, 0], [0, LY, 0]])
+    body.kernels.backend = backend
+    item = add_pressure(body, lambda t: 3e3 * t, follower=True)
+    mbs.Assemble()
+    fn = mbs.GetObject(item)["forceUserFunction"]
+    cb = (fn.get("function") if isinstance(fn, dict) else fn).__self__
+    assert isinstance(cb, loads._FollowerCallbacks)
+    u = (1e-3 * np.random.default_rng(0).standard_normal(cb.m)).tolist()
+    x = body.q_ref.copy()
+    x[cb.coordinates] += np.asarray(u)
+    f = np.asarray(cb.force(mbs, 0.5, item, u, u))
+    np.testing.assert_allclose(f, 1.5e3 * cb.fp.force(x), rtol=0, atol=1e-12 * np.abs(f).max())
+    np.testing.assert_allclose(load_vector(body, item, 0.5, x)[cb.coordinates], f, rtol=0, atol=1e-12 * np.abs(f).max())
+    J = cb.jacobian(mbs, 0.5, item, u, u, 0.7, 0.1)
+    np.testing.assert_allclose(J.toarray(), -0.7 * 1.5e3 * cb.fp.stiffness(x).toarray(), rtol=0,
+                               atol=1e-12 * abs(J).max())
+    if backend == "compiled":
+        cb.force(mbs, 0.5, item, u, u)
+        tracemalloc.start()
+        tracemalloc.reset_peak()
+        base = tracemalloc.get_traced_memory()[0]
+        cb.force(mbs, 0.5, item, u, u)
+        peak = tracemalloc.get_traced_memory()[1] - base
+        tracemalloc.stop()
+        assert cb.m > 2000 and peak < 8 * cb.m / 4, f"{peak} bytes for {cb.m} coordinates"
+
+
 # ================================================================ Exudyn
 def cantilever(element="FNMC", length=LX, width=LY, thickness=H, E=2.1e9, nm=2, ny=1, pattern="symmetric",
                density=1000.0):

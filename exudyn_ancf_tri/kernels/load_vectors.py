@@ -1,4 +1,5 @@
-"""Consistent generalized load vectors of a mesh: f = int N^T t (virtual work). Pure numpy.
+"""Consistent generalized load vectors of a mesh: f = int N^T t (virtual work). numpy (the
+follower pressure's per-call passes also compiled, :mod:`~exudyn_ancf_tri.kernels.follower_passes`).
 
 A load t acting on the material points of a mesh does the virtual work
 ``delta W = int t . delta r = f . delta q`` through the element shape functions
@@ -33,8 +34,9 @@ boundaries it crosses and integrate each piece with 5-point Gauss (degree 9).
 
 Every operator for a vector value is a csr matrix W (n, 3) with f = W @ value; the
 pressure vectors are for p = 1 Pa (scale by p). Setup may loop over segments; the follower
-pressure's force and stiffness, called per time step, are batched array operations over
-(element, point). Units: SI (m, N, Pa).
+pressure's force and stiffness, called per time step, run on tables and a sparse pattern
+set up once: batched array operations over (element, point) in numpy, one loop in numba.
+Units: SI (m, N, Pa).
 
 Example::
 
@@ -52,6 +54,7 @@ import scipy.sparse as sp
 
 from exudyn_ancf_tri.meshes.mesh import Mesh
 from exudyn_ancf_tri.core.quadrature import gauss_legendre, triangle_rule
+from exudyn_ancf_tri.kernels import follower_passes
 
 #: tolerances of the point search, as in MeshKernels.locate: barycentric (or unit-square)
 #: coordinates may be this far outside [0, 1], the normalized thickness coordinate this far off 0
@@ -386,80 +389,71 @@ class FollowerPressure:
 
     coordinates: optional ordered mesh coordinate indices (m,) that the output uses (e.g. an
     Exudyn object's coordinates); element coordinates not listed are held at the state given
-    (pinned) and get no rows or columns. Default: all n mesh coordinates.
-    Per call: batched products over (element, point); the sparse pattern is fixed at setup.
+    (pinned) and get no rows or columns. Default: all n mesh coordinates. reference: the
+    coordinates (n,) that :meth:`force_displacement` / :meth:`stiffness_displacement` add their
+    displacements u (n_out,) of the output coordinates to (pinned ones held there); default
+    mesh.q0. backend: "auto" (default: the kernels' backend or EXUDYN_ANCF_TRI_BACKEND),
+    "compiled" or "numpy" (the reference), see :mod:`~exudyn_ancf_tri.kernels.follower_passes`.
+    Tables and the sparse pattern are set up once; a call allocates its result only.
     """
 
-    def __init__(self, mesh_or_kernels, elements=None, degree: int | None = None, coordinates=None):
+    def __init__(self, mesh_or_kernels, elements=None, degree: int | None = None, coordinates=None,
+                 reference=None, backend: str | None = None):
         sq = self.quadrature = SurfaceQuadrature(mesh_or_kernels, elements, degree)
-        geo = sq.geo
-        n = geo.n
+        n = sq.geo.n
         self.coordinates = np.arange(n) if coordinates is None else np.asarray(coordinates, np.int64)
         local = np.full(n, -1, np.int64)
         local[self.coordinates] = np.arange(len(self.coordinates))
         self.n_out = m = len(self.coordinates)
         S, Q, A = sq.N.shape
-        self._S, self._A = S, A
-        # constant halves of the stiffness: (w N_a G_c) per point, (S, A*A, Q)
-        wN = sq.wA[..., None] * sq.N                                          # (S, Q, A)
-        self._NG1 = np.einsum("eqa,eqc->eacq", wN, sq.G1).reshape(S, A * A, Q)
-        self._NG2 = np.einsum("eqa,eqc->eacq", wN, sq.G2).reshape(S, A * A, Q)
-        # force scatter (rows of the element vector) and the fixed stiffness pattern,
-        # element blocks laid out (S, A, C, i, k): row dof(a, i), column dof(c, k)
-        ld = local[sq.dofs].reshape(S, A, 3)
-        self._frow = ld.ravel()
-        self._fkeep = self._frow >= 0
-        rows = np.broadcast_to(ld[:, :, None, :, None], (S, A, A, 3, 3)).ravel()
-        cols = np.broadcast_to(ld[:, None, :, None, :], (S, A, A, 3, 3)).ravel()
-        self._kkeep = (rows >= 0) & (cols >= 0)
-        key = rows[self._kkeep] * m + cols[self._kkeep]
-        uniq, self._kmap = np.unique(key, return_inverse=True)
-        r, c = np.divmod(uniq, m)
-        self._indptr = np.r_[0, np.cumsum(np.bincount(r, minlength=m))]
-        self._indices = c.astype(np.int32)
-        self.nnz = len(uniq)
-
-    def _tangents(self, q):
-        q = np.asarray(q, float)
-        geo = self.quadrature.geo
-        if q.shape != (geo.n,):
-            raise ValueError(f"coordinate vector must have shape ({geo.n},), got {q.shape}")
-        x = q[self.quadrature.dofs].reshape(self._S, self._A, 3)
-        r1 = np.einsum("eqa,eai->eqi", self.quadrature.G1, x)
-        r2 = np.einsum("eqa,eai->eqi", self.quadrature.G2, x)
-        return r1, r2
-
-    def _force(self, r1, r2) -> np.ndarray:
-        sq = self.quadrature
-        fe = -np.einsum("eq,eqa,eqi->eai", sq.wA, sq.N, np.cross(r1, r2))
-        return np.bincount(self._frow[self._fkeep], fe.ravel()[self._fkeep], minlength=self.n_out)
+        ref = sq.geo.mesh.q0 if reference is None else np.asarray(reference, float)
+        if ref.shape != (n,):
+            raise ValueError(f"reference must have shape ({n},), got {ref.shape}")
+        rows = local[sq.dofs].reshape(S, A, 3)
+        self.passes = follower_passes.FollowerPasses(sq.G1, sq.G2, sq.wA[..., None] * sq.N, rows, m,
+                                                     follower_passes.follower_backend(mesh_or_kernels, backend))
+        self.backend, self.nnz = self.passes.backend, self.passes.nnz
+        # gathers: absolute q (n,) through the element dofs onto zero; displacements u (m,),
+        # extended by one zero (index m: pinned), onto the reference nodal vectors
+        self._dofs, self._zero = np.ascontiguousarray(sq.dofs.reshape(S, A, 3)), np.zeros((S, A, 3))
+        self._xref, self._ulocal = ref[sq.dofs].reshape(S, A, 3), np.where(rows >= 0, rows, m)
+        self._ue = np.zeros(m + 1)
 
     def force(self, q) -> np.ndarray:
         """f(q) (n_out,) [N per Pa] at absolute mesh coordinates q (n,)."""
-        return self._force(*self._tangents(q))
+        return self.passes.force(self._zero, self._absolute(q), self._dofs, 1.0, np.empty(self.n_out))
 
     def stiffness(self, q) -> sp.csr_matrix:
         """K = df/dq (n_out, n_out) [N/m per Pa] at q (n,); fixed pattern."""
-        return self._stiffness(*self._tangents(q))
+        return self.passes.stiffness(self._zero, self._absolute(q), self._dofs, 1.0)
 
     def force_and_stiffness(self, q) -> tuple[np.ndarray, sp.csr_matrix]:
-        r1, r2 = self._tangents(q)
-        return self._force(r1, r2), self._stiffness(r1, r2)
+        """(f(q), K(q)) as :meth:`force` and :meth:`stiffness`."""
+        return self.force(q), self.stiffness(q)
 
-    def _stiffness(self, r1, r2) -> sp.csr_matrix:
-        # d(r1 x r2)/dx_c = -[r2]x G1_c + [r1]x G2_c;  f_a = -sum_q w N_a (r1 x r2)
-        S, Q = r1.shape[:2]
-        Ke = self._NG1 @ _skew(r2).reshape(S, Q, 9) - self._NG2 @ _skew(r1).reshape(S, Q, 9)   # (S, A*A, 9)
-        data = np.bincount(self._kmap, Ke.ravel()[self._kkeep], minlength=self.nnz)
-        return sp.csr_matrix((data, self._indices.copy(), self._indptr.copy()), shape=(self.n_out, self.n_out))
+    def force_displacement(self, u, scale: float = 1.0, out=None) -> np.ndarray:
+        """scale f (n_out,) [N per Pa times scale] at reference + u, u (n_out,) the displacements
+        of the output coordinates (an array or a list: copied into a reused buffer), written into
+        ``out`` (n_out,) float64 if given (Exudyn's force callback: then nothing that scales with
+        the mesh is allocated on the compiled path)."""
+        if out is None:
+            out = np.empty(self.n_out)
+        elif not (isinstance(out, np.ndarray) and out.shape == (self.n_out,) and out.dtype == np.float64
+                  and out.flags.c_contiguous and out.flags.writeable):
+            raise ValueError(f"out must be a writeable contiguous float64 array of shape ({self.n_out},)")
+        self._ue[:-1] = u                                           # checks the length
+        return self.passes.force(self._xref, self._ue, self._ulocal, scale, out)
 
+    def stiffness_displacement(self, u, scale: float = 1.0) -> sp.csr_matrix:
+        """scale K (n_out, n_out) [N/m per Pa times scale] at reference + u (see :meth:`force_displacement`)."""
+        self._ue[:-1] = u
+        return self.passes.stiffness(self._xref, self._ue, self._ulocal, scale)
 
-def _skew(v: np.ndarray) -> np.ndarray:
-    """[v]x (..., 3, 3) with [v]x w = v x w."""
-    z = np.zeros(v.shape[:-1])
-    return np.stack([np.stack([z, -v[..., 2], v[..., 1]], -1),
-                     np.stack([v[..., 2], z, -v[..., 0]], -1),
-                     np.stack([-v[..., 1], v[..., 0], z], -1)], -2)
+    def _absolute(self, q) -> np.ndarray:
+        q = np.asarray(q, float)
+        if q.shape != (self.quadrature.geo.n,):
+            raise ValueError(f"coordinate vector must have shape ({self.quadrature.geo.n},), got {q.shape}")
+        return q
 
 
 # ------------------------------------------------------------------ resultants

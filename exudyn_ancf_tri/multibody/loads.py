@@ -92,7 +92,7 @@ def add_pressure(body, pressure, elements=None, *, follower: bool = False, degre
     nodes, coords = _object_coordinates(body, np.unique(body.mesh.connectivity[els]))
     if not len(coords):
         raise ValueError(f"{name}: every node of the loaded elements is pinned; the load would act on ground only")
-    fp = lv.FollowerPressure(body.kernels, els, degree, coordinates=coords)
+    fp = lv.FollowerPressure(body.kernels, els, degree, coordinates=coords, reference=body.q_ref)
     cb = _FollowerCallbacks(body, name, fp, value)
     return _add_object(body, name, nodes, len(coords), cb)
 
@@ -213,14 +213,15 @@ def _add_object(body, name, nodes, m, cb):
 
 class _LoadCallbacks:
     """Shared by the load objects: the mesh coordinates (m,) of the object's Exudyn
-    coordinates, in order, and the conversion from Exudyn's displacements."""
-
-    _constant_state = True          # dead loads: the force does not depend on q
+    coordinates, in order, and the conversion from Exudyn's displacements. The force callback
+    returns a memoryview of a reused buffer (Exudyn copies it at once; it reads a memoryview's
+    items as plain floats, an ndarray's as numpy scalars: see multibody/callbacks.py)."""
 
     def __init__(self, body, name: str, coordinates: np.ndarray):
         self.body, self.name, self.coordinates = body, name, coordinates
         self.m = len(coordinates)
         self.n_force = self.n_jacobian = 0
+        self._f = np.zeros(self.m)                    # the force callback's output buffer
 
     def state(self, q) -> np.ndarray:
         """Absolute mesh coordinates (n,) from the object's displacements (m,)."""
@@ -229,11 +230,8 @@ class _LoadCallbacks:
         return x
 
     def evaluate(self, t, x) -> np.ndarray:
+        """The load (m,) [N] at time t [s] and absolute mesh coordinates x (n,), a new array."""
         raise NotImplementedError
-
-    def force(self, mbs, t, itemNumber, q, q_t):
-        self.n_force += 1
-        return self.evaluate(t, None if self._constant_state else self.state(q))
 
 
 class _DeadCallbacks(_LoadCallbacks):
@@ -241,11 +239,15 @@ class _DeadCallbacks(_LoadCallbacks):
 
     def __init__(self, body, name, coordinates, W: np.ndarray, value):
         super().__init__(body, name, coordinates)
-        self.W, self.value = W, value
+        self.W, self.value = np.ascontiguousarray(W, float), value
         self._zero = sp.csr_matrix((self.m, self.m))
 
     def evaluate(self, t, x=None) -> np.ndarray:
         return self.W @ self.value(t)
+
+    def force(self, mbs, t, itemNumber, q, q_t):
+        self.n_force += 1
+        return memoryview(np.dot(self.W, self.value(t), out=self._f))
 
     def jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.n_jacobian += 1
@@ -253,9 +255,10 @@ class _DeadCallbacks(_LoadCallbacks):
 
 
 class _FollowerCallbacks(_LoadCallbacks):
-    """f = p(t) f1(q) along the current normal; jacobian fODE2 * (-p K1(q))."""
-
-    _constant_state = False
+    """f = p(t) f1(q) along the current normal; jacobian fODE2 * (-p K1(q)). The calls hand
+    Exudyn's displacements (a list (m,)) to the pressure's displacement passes (reference: the
+    body's q_ref), which copy it into a reused buffer, so a call allocates nothing that scales
+    with the mesh but the jacobian's csr."""
 
     def __init__(self, body, name, fp: lv.FollowerPressure, value):
         super().__init__(body, name, fp.coordinates)
@@ -267,6 +270,13 @@ class _FollowerCallbacks(_LoadCallbacks):
             raise FloatingPointError(f"{self.name}: non-finite follower pressure load at t = {t:.6g} s")
         return f
 
+    def force(self, mbs, t, itemNumber, q, q_t):
+        self.n_force += 1
+        f = self.fp.force_displacement(q, float(self.value(t)), out=self._f)     # q: copied into a buffer
+        if not np.isfinite(f.sum()):                  # NaN/inf anywhere makes the sum so
+            raise FloatingPointError(f"{self.name}: non-finite follower pressure load at t = {t:.6g} s")
+        return memoryview(f)
+
     def jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.n_jacobian += 1
-        return self.fp.stiffness(self.state(q)) * (-float(self.value(t)) * fODE2)
+        return self.fp.stiffness_displacement(q, -float(self.value(t)) * fODE2)

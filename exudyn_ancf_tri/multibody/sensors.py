@@ -8,7 +8,13 @@ and stresses as [xx, yy, zz, yz, xz, xy] [-, Pa], resultants [N/m, N m/m, N/m], 
 A node on the mid-surface uses Exudyn's ``SensorNode``; everything else is a
 ``SensorUserFunction`` that evaluates the element field exactly and counts its calls in the
 body's ``times.n_sensor`` (for :func:`~exudyn_ancf_tri.multibody.solve.solve_dynamic`'s
-allocation check).
+allocation check). Exudyn calls a sensor once per output step (and at the start); the
+position, strain, stress, von Mises and resultant sensors have their points tabulated at setup
+and read only their elements' coordinates from Exudyn's ODE2 vector (:class:`SensorGather`,
+:class:`~exudyn_ancf_tri.kernels.point_output.PointStrains`; resultants: one precomputed linear
+map of the stresses), so a call costs a few small array operations, whatever the mesh size.
+Kernels with their own strain output (assumed strains) go through ``kernels.strain_at`` on the
+whole state instead.
 
 :class:`PlateSensors` is a mixin of :class:`~exudyn_ancf_tri.multibody.body.PlateBody`.
 """
@@ -19,12 +25,14 @@ import exudyn.itemInterface as ei
 import numpy as np
 
 from exudyn_ancf_tri.core.materials.voigt import to_voigt
+from exudyn_ancf_tri.kernels.point_output import point_strains
 from exudyn_ancf_tri.multibody.arguments import as_point
 
 
 class PlateSensors:
     """Sensors of a PlateBody (a mixin; it uses the body's ``mesh``, ``kernels``, ``mbs``,
-    ``point_nodes``, ``times`` and :meth:`coordinates` / :meth:`energies`)."""
+    ``point_nodes``, ``times``, ``active``, ``q_ref`` and :meth:`coordinates` / :meth:`energies` /
+    :meth:`ode2_indices`)."""
 
     def _locate_points(self, point, chi, average, element=None):
         point = as_point(point, "sensor point")
@@ -50,9 +58,13 @@ class PlateSensors:
             except ValueError:
                 pass
         mp = self.kernels.material_points(*self._locate_points(point, chi, average=False))
-
-        def position(mbs, t, sensorNumbers, factors, configuration):
-            return list(self.kernels.position_at(self.coordinates(configuration), mp)[0])
+        gather = SensorGather(self, mp)
+        if gather.probe is not None:
+            def position(mbs, t, sensorNumbers, factors, configuration):
+                return gather.probe.position(gather.vectors(configuration))[0].tolist()
+        else:
+            def position(mbs, t, sensorNumbers, factors, configuration):
+                return list(self.kernels.position_at(self.coordinates(configuration), mp)[0])
         return self.add_user_sensor(position)
 
     def add_strain_sensor(self, point, chi: float = 0.0, quantity: str = "strain", average: bool = True,
@@ -81,30 +93,51 @@ class PlateSensors:
             raise ValueError(f"quantity must be one of {quantities}, got {quantity!r}")
         if not -1.0 <= float(chi) <= 1.0:
             raise ValueError(f"chi must lie in [-1, 1] (+1 top, -1 bottom surface), got {chi!r}")
+        el = gp = gw = None
         if quantity == "resultants":
-            from exudyn_ancf_tri.results.through_thickness import (point_resultant_points,
-                                                                   resultants_from_stress)
+            from exudyn_ancf_tri.results.through_thickness import point_resultant_points
             el, pts = self._locate_points(point, 0.0, average, element)
             el_g, pts_g, gp, gw = point_resultant_points(el, pts)
             mp = self.kernels.material_points(el_g, pts_g)
+        else:
+            mp = self.kernels.material_points(*self._locate_points(point, chi, average, element))
+        gather = SensorGather(self, mp)
+        if gather.probe is None:                     # kernels with their own strain_at (assumed strains)
+            return self.add_user_sensor(self._plain_sensor(quantity, mp, el, gp, gw))
+        probe = gather.probe
+        stress = quantity != "strain"
+        if quantity in ("strain", "stress"):
+            def sensor(mbs, t, sensorNumbers, factors, configuration):
+                return np.mean(gather.voigt(stress, configuration), axis=0).tolist()
+        elif quantity == "von_mises":
+            def sensor(mbs, t, sensorNumbers, factors, configuration):
+                return [float(np.mean(von_mises_voigt(gather.voigt(True, configuration))))]
+        else:
+            W = resultant_map(gp, gw, self.mesh.thickness[el])     # (points x 6, 8), the mean over el
+
+            def sensor(mbs, t, sensorNumbers, factors, configuration):
+                return (gather.voigt(True, configuration).reshape(-1) @ W).tolist()
+        return self.add_user_sensor(sensor)
+
+    def _plain_sensor(self, quantity, mp, el=None, gp=None, gw=None):
+        """The sensor function through ``kernels.stress_at`` / ``strain_at`` on the whole state
+        (kernels with their own strain output; the reference of the gathered path)."""
+        from exudyn_ancf_tri.results.through_thickness import resultants_from_stress, von_mises
+        if quantity == "resultants":
             h = self.mesh.thickness[el]
 
             def sensor(mbs, t, sensorNumbers, factors, configuration):
                 S = self.kernels.stress_at(self.coordinates(configuration), mp).reshape(len(el), len(gp), 3, 3)
                 return list(resultants_from_stress(S, gp, gw, h).mean(axis=0))
-            return self.add_user_sensor(sensor)
-        mp = self.kernels.material_points(*self._locate_points(point, chi, average, element))
-        if quantity == "von_mises":
-            from exudyn_ancf_tri.results.through_thickness import von_mises
-
+        elif quantity == "von_mises":
             def sensor(mbs, t, sensorNumbers, factors, configuration):
                 return [float(von_mises(self.kernels.stress_at(self.coordinates(configuration), mp)).mean())]
-            return self.add_user_sensor(sensor)
-        fn = self.kernels.strain_at if quantity == "strain" else self.kernels.stress_at
+        else:
+            fn = self.kernels.strain_at if quantity == "strain" else self.kernels.stress_at
 
-        def sensor(mbs, t, sensorNumbers, factors, configuration):
-            return list(to_voigt(fn(self.coordinates(configuration), mp)).mean(axis=0))
-        return self.add_user_sensor(sensor)
+            def sensor(mbs, t, sensorNumbers, factors, configuration):
+                return list(to_voigt(fn(self.coordinates(configuration), mp)).mean(axis=0))
+        return sensor
 
     def elements_at(self, point) -> list[int]:
         """Elements of the straight mesh that contain ``point``."""
@@ -144,3 +177,63 @@ class PlateSensors:
             return fn(mbs, t, sensorNumbers, factors, configuration)
         return self.mbs.AddSensor(ei.SensorUserFunction(sensorNumbers=[], factors=[], sensorUserFunction=counted,
                                                         storeInternal=True, writeToFile=False))
+
+
+class SensorGather:
+    """The nodal vectors (P, A, 3) of a sensor's points' elements, read straight from Exudyn's
+    ODE2 coordinates (x = q_ref + displacement on active coordinates, q_ref on pinned ones: the
+    numbers of :meth:`PlateBody.coordinates`, without forming the whole state). ``probe``: the
+    kernels' :class:`~exudyn_ancf_tri.kernels.point_output.PointStrains` of the points, None for
+    kernels with their own strain output (then the sensors use the whole state). The ODE2
+    indices are taken from the body on first use (after Assemble) and again when they change."""
+
+    def __init__(self, body, mp):
+        self.body, self.probe = body, point_strains(body.kernels, mp)
+        self._ltg = None
+
+    def _setup(self, ltg):
+        body, dofs = self.body, self.probe.dofs
+        act = np.full(body.mesh.n_coordinates, -1, np.int64)
+        act[body.active] = np.arange(len(body.active))
+        a = act[dofs]                                              # (P, A, 3), -1: pinned
+        #: Exudyn's ODE2 index of each coordinate (P, A, 3), -1 where pinned (held at q_ref)
+        self._gidx = np.where(a >= 0, np.asarray(ltg, np.int64)[np.maximum(a, 0)], -1)
+        self._xref = body.q_ref[dofs]                              # (P, A, 3)
+        self._ltg = ltg
+
+    def _coordinates(self, configuration) -> np.ndarray:
+        ltg = self.body.ode2_indices()
+        if ltg is not self._ltg:
+            self._setup(ltg)
+        return self.body.mbs.systemData.GetODE2Coordinates(configuration, copy=False)     # read at once
+
+    def vectors(self, configuration) -> np.ndarray:
+        """x (P, A, 3) [m, -] in ``configuration`` (an exu.ConfigurationType)."""
+        c = np.asarray(self._coordinates(configuration))
+        return self._xref + np.where(self._gidx >= 0, c[np.maximum(self._gidx, 0)], 0.0)
+
+    def voigt(self, stress: bool, configuration) -> np.ndarray:
+        """Stress (``stress``) or strain components (P, 6) in ``configuration``: one
+        :meth:`~exudyn_ancf_tri.kernels.point_output.PointStrains.voigt` call on the gather."""
+        c = self._coordinates(configuration)
+        return self.probe.voigt(stress, self._xref, c, self._gidx)
+
+
+def von_mises_voigt(Sv: np.ndarray) -> np.ndarray:
+    """Von Mises stress (...) [Pa] of Voigt stress components Sv (..., 6) (xx, yy, zz, yz, xz, xy),
+    as :func:`~exudyn_ancf_tri.results.through_thickness.von_mises` of the tensors."""
+    s = Sv
+    return np.sqrt(0.5 * ((s[..., 0] - s[..., 1]) ** 2 + (s[..., 1] - s[..., 2]) ** 2 + (s[..., 2] - s[..., 0]) ** 2)
+                   + 3.0 * (s[..., 5] ** 2 + s[..., 3] ** 2 + s[..., 4] ** 2))
+
+
+def resultant_map(gp, gw, thickness) -> np.ndarray:
+    """W (H G 6, 8): the mean over H points of their stress resultants
+    (:func:`~exudyn_ancf_tri.results.through_thickness.resultants_from_stress`, linear in the
+    stress) from the Voigt stress (H, G, 6) [Pa] at the G Gauss points ``gp`` (weights ``gw``)
+    of each point, thickness (H,) [m], flattened: resultants = Sv.reshape(-1) @ W."""
+    from exudyn_ancf_tri.results.through_thickness import resultants_from_stress
+    H, G = len(thickness), len(gp)
+    unit = np.eye(H * G * 6).reshape(H * G * 6, H, G, 6)
+    S = unit[..., [0, 5, 4, 5, 1, 3, 4, 3, 2]].reshape(H * G * 6, H, G, 3, 3)   # symmetric tensors
+    return resultants_from_stress(S, gp, gw, np.broadcast_to(thickness, (H * G * 6, H))).mean(axis=1)
