@@ -6,7 +6,10 @@ triangles, 16 x 4 = 512), PlaneStressCorrectedSVK(2.1e11, 0.3, 7800), in the ben
 benchmarks/kernels.py (``bent_state``: bent about y with curvature 1 / m and stretched in y, so
 every strain and stress component is non-zero). For each element of ``ELEMENTS`` and each variant
 of ``VARIANTS`` (``MeshKernels(mesh, law)``: AssumedStrainKernels for a variant), best wall time of
-``--repeat`` calls after one first call (the first frame's one-off tabulation is its own column):
+at least ``--repeat`` calls after one first call, more for a cheap column (as many as fit in
+``--window`` seconds, at most 100: on a shared machine a few-millisecond call needs many tries to
+meet a quiet moment); the first frame's one-off tabulation is its own column. Every call takes
+the same state, and nothing caches a result by the state (each call computes its strains):
 
     write_vtu      results.vtu.write_vtu: one VTU file, nodal fields and centroid cell data
     series frame   VTUSeries.write: one frame of a series and its PVD, the work of one
@@ -21,8 +24,8 @@ of ``VARIANTS`` (``MeshKernels(mesh, law)``: AssumedStrainKernels for a variant)
 fresh kernels object (caches filled then). Writes the "output_costs" section of
 benchmarks/RESULTS.md with the machine and its load (``os.getloadavg``).
 
-    python benchmarks/output_costs.py [--sizes 128 512] [--repeat 5] [--elements FNMC SNQ-RM ...]
-                                      [--no-png] [--no-write]
+    python benchmarks/output_costs.py [--sizes 128 512] [--repeat 5] [--window 0.3]
+                                      [--elements FNMC SNQ-RM ...] [--no-png] [--no-write]
 """
 from __future__ import annotations
 
@@ -54,7 +57,15 @@ MATERIAL = PlaneStressCorrectedSVK(2.1e11, 0.3, 7800.0)
 COLUMNS = ("write_vtu", "series frame", "nodal fields", "shell nodes", "shell centroid", "render_png")
 
 
-def measure(name: str, triangles: int, repeat: int, folder: Path, png: bool) -> dict:
+def calls(fn, repeat: int, window: float) -> int:
+    """How many timed calls: ``repeat``, or as many as fit in ``window`` [s] by one call's time
+    (at most 100)."""
+    t = time.perf_counter()
+    fn()
+    return max(int(repeat), min(100, int(window / max(time.perf_counter() - t, 1e-6))))
+
+
+def measure(name: str, triangles: int, repeat: int, folder: Path, png: bool, window: float = 0.0) -> dict:
     """Times [s] of one element / variant on one mesh size: COLUMNS and ``first``."""
     from exudyn_ancf_tri.results.pictures import render_png
     from exudyn_ancf_tri.results.through_thickness import shell_fields
@@ -79,15 +90,17 @@ def measure(name: str, triangles: int, repeat: int, folder: Path, png: bool) -> 
                                                field="von_mises_top")
     for col, fn in fns.items():
         fn()
-        row[col] = best_of(fn, repeat)
+        row[col] = best_of(fn, calls(fn, repeat, window))
     return row
 
 
-def table(rows, repeat: int) -> str:
+def table(rows, repeat: int, window: float) -> str:
     load = " / ".join(f"{x:.2f}" for x in os.getloadavg())
     cols = [c for c in COLUMNS if any(c in r for r in rows)]
-    out = [f"Per-frame output cost (`python benchmarks/output_costs.py --repeat {repeat}`): best of {repeat} calls "
-           f"after a first one, one process. Machine: {machine()}; load average (1 / 5 / 15 min) at the end: {load}.",
+    out = [f"Per-frame output cost (`python benchmarks/output_costs.py --repeat {repeat} --window {window:g}`): "
+           f"best of at least {repeat} calls (as many as fit in {window:g} s, at most 100) after a first one, the same "
+           f"state each call (no result is cached by the state), one process. Machine: {machine()}; load average "
+           f"(1 / 5 / 15 min) at the end: {load}.",
            "Plate 0.5 x 0.2 x 0.002 m, symmetric macro-elements, the bent state of benchmarks/kernels.py. "
            "ms per call; x: over plain FNMC's of the same column and size (goal: every variant within 3x); "
            "first: the first write_vtu of a fresh kernels object (one-off tabulation included).", "",
@@ -111,7 +124,9 @@ def table(rows, repeat: int) -> str:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=sorted(SIZES), choices=sorted(SIZES))
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=5, help="timed calls at least")
+    ap.add_argument("--window", type=float, default=0.3,
+                    help="seconds a cheap column's timed calls may take (more calls, at most 100)")
     ap.add_argument("--elements", nargs="+", default=list(ELEMENTS) + list(VARIANTS),
                     choices=list(ELEMENTS) + list(VARIANTS))
     ap.add_argument("--no-png", action="store_true", help="skip render_png (matplotlib)")
@@ -125,10 +140,10 @@ def main(argv=None):
         measure("FNMC", min(args.sizes), 1, Path(tmp), not args.no_png)     # warm-up: imports, first calls
         for triangles in args.sizes:
             for name in names:
-                rows.append(measure(name, triangles, args.repeat, Path(tmp), not args.no_png))
+                rows.append(measure(name, triangles, args.repeat, Path(tmp), not args.no_png, args.window))
                 print(f"  {triangles} {name}: write_vtu {1e3 * rows[-1]['write_vtu']:.1f} ms", file=sys.stderr,
                       flush=True)
-    text = table(rows, args.repeat)
+    text = table(rows, args.repeat, args.window)
     print(text)
     if not args.no_write:
         write_section("output_costs", text)

@@ -89,3 +89,56 @@ def test_shell_fields_of_a_second_state_equal_fresh_kernels():
         got, ref = shell_fields(kern, q2, "nodes"), shell_fields(_kernels(element), q2, "nodes")
         for name, v in ref.items():
             np.testing.assert_allclose(got[name], v, rtol=0, atol=1e-12 * np.abs(v).max(), err_msg=name)
+
+
+@pytest.mark.parametrize("element", list(VARIANTS))
+def test_compiled_strain_output_equals_the_numpy_path(element):
+    """The compiled passes of the strain output (the strains at the extended points, the
+    compatible strains on the two layers) = their numpy reference, directly for all elements and
+    a subset, and through strain_at / shell_fields against kernels on backend="numpy"."""
+    from exudyn_ancf_tri.kernels.assumed import strain_output as so
+    from exudyn_ancf_tri.kernels.compiled_passes import available
+    if not available():
+        pytest.skip("numba not installed")
+    kern = _kernels(element)
+    numpy_kern = MeshKernels(kern.mesh, MAT, backend="numpy")
+    assert so.compiled_output(kern) and not so.compiled_output(numpy_kern)
+    q = _states(kern)[0]
+    xu = kern.element_vectors(q - kern.mesh.q0)
+    for rows in (np.arange(kern.nE), np.array([1])):
+        ref = so.extended_strains_numpy(xu[rows], kern.G_all[rows], kern.F0_all[rows])
+        got = np.empty_like(ref)
+        so.extended_strains(xu, kern.G_all, kern.F0_all, rows, got)
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+    rng = np.random.default_rng(5)
+    el = rng.integers(0, kern.nE, 9)
+    pts = np.c_[rng.dirichlet(np.ones(3), 9), rng.uniform(-1, 1, 9)]
+    mp = kern.material_points(el, pts)
+    ref = so.compatible_strain(kern.element_vectors(q), mp.layers, 0)
+    got = np.empty_like(ref)
+    so.layer_strains(kern.element_vectors(q), np.ascontiguousarray(mp.layers.G), mp.layers.elements, got)
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+    ref = numpy_kern.strain_at(q, el, pts)
+    np.testing.assert_allclose(kern.strain_at(q, el, pts), ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    for where in ("nodes", "centroid"):
+        got, ref = shell_fields(kern, q, where), shell_fields(numpy_kern, q, where)
+        for name, v in ref.items():
+            np.testing.assert_allclose(got[name], v, rtol=0, atol=1e-11 * np.abs(v).max(), err_msg=name)
+
+
+@pytest.mark.parametrize("element", list(VARIANTS))
+def test_points_sharing_in_plane_points_in_any_order_equal_the_point_by_point_output(element):
+    """Material points that share (element, in-plane point) pairs on several layers, shuffled
+    (the fields are evaluated once per pair and expanded over chi) = each point asked for alone."""
+    kern = _kernels(element)
+    rng = np.random.default_rng(11)
+    el = rng.integers(0, kern.nE, 4)
+    bary = rng.dirichlet(np.ones(3), 4)
+    chis = np.array([-1.0, -0.4, 0.0, 0.6, 1.0])
+    pairs = np.repeat(np.arange(4), len(chis))
+    order = rng.permutation(len(pairs))
+    E_, P_ = el[pairs][order], np.c_[bary[pairs], np.tile(chis, 4)][order]
+    for q in _states(kern):
+        got = kern.strain_at(q, E_, P_)
+        ref = np.array([kern.strain_at(q, [e], p[None])[0] for e, p in zip(E_, P_)])
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())

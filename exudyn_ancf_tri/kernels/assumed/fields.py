@@ -79,11 +79,14 @@ class PointStrains:
     """The strain output's working set at P material points, which the strategies complete in place.
 
     E (P, 6): Voigt strain (engineering shears), the compatible one until a strategy sets its
-    components; Ep, Em (P, 6): compatible at the same in-plane points on the layers +c, -c;
-    points (P, 4) parametric (the last chi); elements (P,); Eall (e, K, 6): strains (exact small
-    strains from the displacement) at the extended points of the points' elements ``els`` (e,),
-    ``inv`` (P,) maps each point to its row there; nQ: the rule's points; tables: the points'
-    tabulations kept between calls (:meth:`table`; None: none kept)."""
+    components; the points' distinct (element, in-plane point) pairs: ``pairs`` (U, 4) parametric
+    (chi = 0), ``index`` (P,) each point's pair, ``pair_inv`` (U,) each pair's row of ``els``;
+    Ep, Em (U, 6): the compatible strain at the pairs on the layers +c, -c; points (P, 4)
+    parametric (the last chi); elements (P,); Eall (e, K, 6): strains (exact small strains from
+    the displacement) at the extended points of the points' elements ``els`` (e,), ``inv`` (P,)
+    maps each point to its row there; nQ: the rule's points; tables: the points' tabulations kept
+    between calls (:meth:`table`; None: none kept). A field that does not depend on chi is
+    evaluated at the pairs and expanded (:meth:`expand`)."""
     E: np.ndarray
     Ep: np.ndarray
     Em: np.ndarray
@@ -95,6 +98,9 @@ class PointStrains:
     inv: np.ndarray
     nQ: int
     tables: dict | None = None
+    index: np.ndarray = None
+    pairs: np.ndarray = None
+    pair_inv: np.ndarray = None
 
     def table(self, key, build) -> np.ndarray:
         """A tabulation at these points that depends on the mesh only: ``build()`` on first use,
@@ -105,13 +111,21 @@ class PointStrains:
             self.tables[key] = build()
         return self.tables[key]
 
+    def expand(self, mid, slope=None) -> np.ndarray:
+        """(P, ...): a field of the pairs (U, ...) at the points, plus chi / c times ``slope`` (U, ...)."""
+        out = mid[self.index]
+        if slope is not None:
+            scale = self.points[:, -1] / self.c
+            out += scale.reshape(-1, *(1,) * (out.ndim - 1)) * slope[self.index]
+        return out
+
     def bending(self, v) -> np.ndarray:
         """(P,): the compatible bending part chi / c (E(+c) - E(-c)) / 2 of component v; (P, k)
         for a list of k components."""
         scale = self.points[:, -1] / self.c
         if np.ndim(v):
             scale = scale[:, None]
-        return scale * (self.Ep[:, v] - self.Em[:, v]) / 2
+        return scale * ((self.Ep[:, v] - self.Em[:, v]) / 2)[self.index]
 
     def mean(self) -> np.ndarray:
         """(e, Qp, 6): the thickness mean of Eall at the rule's in-plane points."""
@@ -155,10 +169,10 @@ class ThicknessTying(Strategy):
         return K0
 
     def strain(self, kern, K0: int, ps: PointStrains) -> None:
-        L, chi = ps.points[:, :3], ps.points[:, -1]
-        zp = np.einsum("pa,pa->p", L, ps.Eall[ps.inv, K0:K0 + 3, THICKNESS])
-        zm = np.einsum("pa,pa->p", L, ps.Eall[ps.inv, K0 + 3:K0 + 6, THICKNESS])
-        ps.E[:, THICKNESS] = (zp + zm) / 2 + chi / ps.c * (zp - zm) / 2
+        L = ps.pairs[:, :3]                                                   # once per in-plane point
+        zp = np.einsum("ua,ua->u", L, ps.Eall[ps.pair_inv, K0:K0 + 3, THICKNESS])
+        zm = np.einsum("ua,ua->u", L, ps.Eall[ps.pair_inv, K0 + 3:K0 + 6, THICKNESS])
+        ps.E[:, THICKNESS] = ps.expand((zp + zm) / 2, (zp - zm) / 2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -227,9 +241,9 @@ class Projection(Strategy):
     def strain(self, kern, data: ProjectionData, ps: PointStrains) -> None:
         v = list(self.components)
         coef = np.einsum("emp,epv->emv", data.fit[ps.els], ps.mean()[..., v])     # (e, m, k) per element
-        phi = ps.table(("monomials", data.degree), lambda: monomials(ps.points, data.degree))   # (P, m)
-        fitted = np.einsum("pm,pmv->pv", phi, coef[ps.inv])
-        ps.E[:, v] = fitted + ps.bending(v)
+        phi = ps.table(("pair monomials", data.degree), lambda: monomials(ps.pairs, data.degree))   # (U, m)
+        fitted = np.einsum("um,umv->uv", phi, coef[ps.pair_inv])
+        ps.E[:, v] = ps.expand(fitted, (ps.Ep[:, v] - ps.Em[:, v]) / 2)
 
 
 # ------------------------------------------------------------ the straight triangle's frame

@@ -12,6 +12,7 @@ P1's 9). On FNMC / TN1Q it has spurious zero-energy modes (validation/assumed_ca
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,6 +46,13 @@ class ReggeData:
     degree: int
     coef: np.ndarray
     E2: np.ndarray
+
+    @functools.cached_property
+    def flat(self) -> np.ndarray:
+        """coef as (E, m 3 basis, 3 source K): the field's coefficients from the membrane strains
+        (source-major) by one matrix product per element."""
+        E, m, b, s, K = self.coef.shape
+        return np.ascontiguousarray(self.coef.reshape(E, m * b, s * K))
 
 
 @dataclass(frozen=True)
@@ -119,12 +127,23 @@ class ReggeMembrane(Strategy):
         return ReggeData(k, coef, E2)
 
     def strain(self, kern, data: ReggeData, ps: PointStrains) -> None:
-        k, coef, E2, S, inv, els = data.degree, data.coef, data.E2, _voigt_basis(), ps.inv, ps.els
-        # the field's coefficients per element first (e, m, 3 basis), then its values at the points
-        Y = np.einsum("embsk,eks->emb", coef[els], ps.Eall[..., list(MEMBRANE)], optimize=True)
-        phi = ps.table(("monomials", k), lambda: monomials(ps.points, k))                  # (P, m)
-        Ecov = np.einsum("pm,bij,pmb->pij", phi, S, Y[inv], optimize=True)
-        Ti = ps.table(("regge-T-inverse", id(data)), lambda: np.linalg.inv(point_T(kern, ps.elements, ps.points, E2)))
-        Eloc = Ti.swapaxes(-1, -2) @ Ecov @ Ti                                               # T^-T E_cov T^-1
+        inv, els = ps.pair_inv, ps.els
+        # the field's coefficients per element first (e, m 3 basis), then its values at the pairs
+        flat = data.flat if len(els) == len(data.flat) else data.flat[els]
+        src = np.ascontiguousarray(ps.Eall[..., list(MEMBRANE)].swapaxes(1, 2)).reshape(len(els), -1, 1)
+        Y = (flat @ src)[..., 0]                                                           # (e, m 3)
+        V = ps.table(("regge-map", id(data)), lambda: self.output_map(kern, data, ps))      # (U, 3, m 3)
+        Eloc = np.einsum("uoj,uj->uo", V, Y[inv])                                          # (U, 3) xx, yy, 2 xy
         v = list(MEMBRANE)
-        ps.E[:, v] = np.stack([Eloc[:, 0, 0], Eloc[:, 1, 1], 2 * Eloc[:, 0, 1]], axis=1) + ps.bending(v)
+        ps.E[:, v] = ps.expand(Eloc, (ps.Ep[:, v] - ps.Em[:, v]) / 2)
+
+    @staticmethod
+    def output_map(kern, data: ReggeData, ps: PointStrains) -> np.ndarray:
+        """(U, 3, m 3): the local Voigt membrane strain (xx, yy, 2 xy) at the in-plane pairs from
+        the field's coefficients Y (m, 3 basis) of their element: T^-T (sum phi_m S_b Y_mb) T^-1."""
+        S = _voigt_basis()
+        phi = monomials(ps.pairs, data.degree)                                              # (U, m)
+        Ti = np.linalg.inv(point_T(kern, ps.els[ps.pair_inv], ps.pairs, data.E2))           # (U, 2, 2)
+        TST = np.einsum("uia,bij,ujc->ubac", Ti, S, Ti)                                     # (U, 3 b, 2, 2)
+        V = np.stack([TST[..., 0, 0], TST[..., 1, 1], 2 * TST[..., 0, 1]], axis=1)          # (U, 3 out, 3 b)
+        return np.einsum("um,uob->uomb", phi, V).reshape(len(phi), 3, -1)
