@@ -163,6 +163,38 @@ def test_laws_outside_s_equals_c_e_are_refused():
         compiled.compiled_elastic_force(_kernels("TNL", "flat", "SVK", False), np.zeros(3))
 
 
+@needs_numba
+@pytest.mark.parametrize("which", ["indefinite", "rank-deficient"])
+def test_tangent_factor_covers_indefinite_and_singular_laws(which):
+    """The compiled tangent factors C = Lt^T diag(+-1) Lt over its nonzero eigenvalues: a constant
+    law with a negative eigenvalue (the subtracted rows) and one with zero rows (shorter rows)
+    still equal numpy to 1e-12, exactly symmetric."""
+    from exudyn_ancf_tri.core.materials.svk import ConstantVoigtLaw
+    base = SaintVenantKirchhoff(**STEEL_91).tangent_voigt()
+    C = base.copy()
+    if which == "indefinite":
+        C[0, 1] = C[1, 0] = 1.5 * C[0, 0]                   # eigenvalue C00 - C01 < 0
+    else:
+        C[3:, :] = C[:, 3:] = 0.0                            # no shear stiffness: rank 3
+
+    class Law(ConstantVoigtLaw, SaintVenantKirchhoff):
+        def tangent_voigt(self, strain=None):
+            return C
+
+    lam = np.linalg.eigvalsh(C)
+    assert (lam.min() < -1e-3 * lam.max()) == (which == "indefinite")
+    kern = MeshKernels(plate("TN2", **PLATE_91, nm=1, reference=cylindrical_panel(0.2)), Law(**STEEL_91),
+                       backend="numpy")
+    u = _displacement(kern.mesh)
+    Q, K = kern.force_and_tangent(u=u)
+    Qc, Kc = compiled.compiled_force_and_tangent(kern, u)
+    _close(Qc, Q)
+    _close(Kc.data, K.data)
+    Kd = Kc.toarray()
+    np.testing.assert_array_equal(Kd, Kd.T)
+    assert len(compiled.plan(kern).parts[0].Lt) == (6 if which == "indefinite" else 3)
+
+
 def test_without_numba_the_numpy_path_still_works(tmp_path):
     """numba made unimportable: available() is False, the compiled calls say why, numpy runs."""
     script = (

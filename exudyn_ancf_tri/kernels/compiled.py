@@ -15,13 +15,19 @@ temporaries:
     K_ab += dV [ (G_a . S G_b) I3  +  B_a^T C B_b ]                   upper block triangle only
 
 with B_a[v, i] = dE_v / dx_(a,i) (6, 3). The element matrix is symmetric, so only the
-blocks b >= a are computed and each is scattered to (a, b) and (b, a).
+blocks b >= a are computed (and mirrored in the element buffer: K comes out exactly symmetric).
+The tangent runs as Gram products of rows along the points (compiled_passes.element_tangent):
+with C = Lt^T diag(+-1) Lt (its eigenvalues, :func:`compiled_passes.voigt_factor`), the material
+part is Bh Bh^T, Bh[(a,i), (v,q)] = sqrt(dV_q) (Lt B_q)_v: each 3 x 3 block is nine sums along
+R x Q (<= 6 x Q) in registers, vectorized, with no stores in the loop. Measured on the shared
+2-core AVX2 EPYC (benchmarks/kernels.py, 1152 FNMC): 31 -> 18 us/element force + tangent; the
+earlier rank-6 update per point ran its short row loops mostly scalar.
 
 Threads: numba's prange over chunks of elements, taken dynamically. The scatter into the
 global vector and csr data is race-free either way (:data:`SCATTERS`): element results into
-per-element buffers and one serial scatter (the force's default), or a greedy element
+per-element buffers and one serial scatter (the default), or a greedy element
 colouring (no two elements of one colour share a coordinate) with each thread scattering
-straight from its small work buffer (the tangent's default). Work buffers live on a plan object cached per MeshKernels instance
+straight from its small work buffer. Work buffers live on a plan object cached per MeshKernels instance
 (weakly keyed), so a call allocates only its outputs. One plan is not meant for concurrent
 calls from several Python threads.
 
@@ -44,17 +50,22 @@ import scipy.sparse as sp
 
 from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
 from exudyn_ancf_tri.kernels.compiled_passes import (available, energy_pass, force_buffer, greedy_colouring,
-                                                     numba, pass_coloured, pass_serial)
+                                                     numba, pass_coloured, pass_serial, segment_starts,
+                                                     voigt_factor)
 from exudyn_ancf_tri.core.materials.voigt import voigt_strain
 
 #: how element results reach the global arrays (benchmarks/kernels.py measures both):
 #: "serial": all elements in parallel into per-element buffers, then one serial scatter (one
 #: parallel region per call); "colour": colour by colour, each thread scattering its elements
 #: straight from its work buffer (one parallel region per colour, 8 on the benchmark mesh,
-#: but no (E, 3A, 3A) buffer: 14 MB less memory traffic and peak memory on 1152 FNMC).
+#: but no (E, 3A, 3A) buffer: 14 MB less peak memory on 1152 FNMC).
 SCATTERS = ("serial", "colour")
-#: defaults (scatter=None): the force's element buffers are small, the tangent's are not
-DEFAULT_SCATTER = {"force": "serial", "tangent": "colour"}
+#: defaults (scatter=None): "serial" for the tangent too, at the price of the (E, 3A, 3A) buffer. With
+#: the Gram-product tangent (benchmarks/kernels.py, 1152 elements, 2 threads): colour by colour is
+#: at best a little faster (FNMC, second core free: 9.4-9.8 against 10.4-10.8 us/element), but
+#: 8-50 % slower with the second core busy (FNMC 20.0 / 18.4) or once other plans came and went in
+#: the process (TNL after FNMC: 4.8-5.2 / 3.0-3.2: its colours take elements all over the arrays)
+DEFAULT_SCATTER = {"force": "serial", "tangent": "serial"}
 CHUNKS_PER_THREAD = 8
 #: passes over meshes with fewer elements x quadrature points than this run on one thread:
 #: between two of Exudyn's callbacks numba's idle threads sleep (OMP_WAIT_POLICY=PASSIVE), and
@@ -95,6 +106,19 @@ class _Part:
         self.F0 = np.ascontiguousarray(kern.F0, dtype=float)      # (E, Q, 3, 3)
         self.dV = np.ascontiguousarray(kern.dV, dtype=float)      # (E, Q)
         self.flat = bool(kern.flat)
+        factor = voigt_factor(C)                                   # the tangent's C = Lt^T diag(+-1) Lt
+        if factor is None:
+            raise TypeError(f"{type(law).__name__}: its Voigt tangent is not symmetric; the compiled kernels "
+                            "need a symmetric one")
+        self.Lt, self.npos = factor
+        self.off, self.width = segment_starts(len(self.Lt), self.npos, self.G.shape[1])
+
+    def buffers(self, T: int, nA: int) -> tuple:
+        """Per-slot tangent work buffers of this part: Phi, Sq, Gq, Bq, SG (compiled_passes)."""
+        nQ = self.G.shape[1]
+        k3 = -(-3 * nQ // 4) * 4
+        return (np.empty((T, 3, len(self.Lt), 3, nQ)), np.empty((T, 6, nQ)), np.zeros((T, nA, k3)),
+                np.empty((T, 3 * nA, self.width)), np.zeros((T, nA, k3)))
 
 
 class _Plan:
@@ -124,7 +148,8 @@ class _Plan:
         # puts aside then holds up only a small chunk); get_num_threads() <= NUMBA_NUM_THREADS
         T = self.slots = CHUNKS_PER_THREAD * numba.config.NUMBA_NUM_THREADS
         nA = self.nA
-        self.work = (np.empty((T, nA, 3)), np.empty((T, 3, 3)), np.empty((T, 6, m)), np.empty((T, 6, m)), np.empty((T, 3, nA)), np.empty((T, nA, nA)))
+        self.work = (np.empty((T, nA, 3)), np.empty((T, 3, 3)))
+        self.part_work = [part.buffers(T, nA) for part in self.parts]
         self.fe = np.empty((T, 3, nA))
         self.Ke = np.empty((T, m, m))
         self.fe_all = self.Ke_all = None                           # "serial" scatter only, on first use
@@ -158,15 +183,15 @@ class _Plan:
         if one:
             numba.set_num_threads(1)
         try:
-            for part, pk in zip(self.parts, (kern, kern.shear_kernels)):
-                args = (u, self.dofs, part.G, part.F0, part.dV, part.flat, part.C, part.Cw, part.Cv, part.Cc,
+            for part, pk, work in zip(self.parts, (kern, kern.shear_kernels), self.part_work):
+                args = (u, self.dofs, part.G, part.F0, part.dV, part.flat, part.C, part.Lt, part.off, part.npos,
                         tangent)
                 out = (self.csr_map, force, data, self.nbad, self.first, self.det, self.energy_e)
                 if scatter == "colour":
-                    nbad, e = pass_coloured(*args, self.order, self.colour_ptr, nchunk, *out, *self.work,
-                                             self.fe, self.Ke)
+                    nbad, e = pass_coloured(*args, self.order, self.colour_ptr, nchunk, *out, *self.work, *work,
+                                            self.fe, self.Ke)
                 else:
-                    nbad, e = pass_serial(*args, nchunk, *out, *self.work, self.fe_all, self.Ke_all)
+                    nbad, e = pass_serial(*args, nchunk, *out, *self.work, *work, self.fe_all, self.Ke_all)
                 if nbad:
                     _raise_inversion(pk, u, self.nbad, self.first, self.det)
                 energy += e

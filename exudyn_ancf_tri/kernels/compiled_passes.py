@@ -56,34 +56,26 @@ def njit(**options):
 # reassociation and contraction (FMA) let LLVM vectorize the sums; no "nnan"/"ninf": the
 # inversion check ``not det > 0`` must still see a NaN
 @njit(fastmath={"reassoc", "contract"})
-def element_force_tangent(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
-             x, F, Bt, D, SG, kg, fe, Ke):
+def element_force_tangent(e, u, dofs, G, F0, dV, flat, C, Lt, off, npos, tangent,
+                          x, F, Phi, Sq, Gq, Bq, SG, fe, Ke):
     """Element e: force fe (3, A) (fe[i, a] belongs to coordinate 3a+i) and, with ``tangent``,
-    the upper block triangle of the element matrix Ke (3A, 3A) (rows 3a..3a+2, columns >= 3a),
-    both overwritten. G: the kernels' G transposed, (E, Q, 3, A).
+    the element matrix Ke (3A, 3A) (its upper block triangle computed, mirrored: exactly
+    symmetric), both overwritten. G: the kernels' G transposed, (E, Q, 3, A).
 
-    x (A, 3), F (3, 3), Bt/D (6, 3A), SG (3, A), kg (A, A): work buffers.
-    C (6, 6) Voigt tangent; (Cw, Cv, Cc) its nonzeros (row, column, value).
+    C (6, 6) Voigt tangent, C = Lt^T diag(+1 (npos rows), -1) Lt (:func:`voigt_factor`);
+    off (R,): where factor row v's segment starts in a row of Bq. Work buffers: x (A, 3), F (3, 3),
+    Phi (3, R, 3, Q), Sq (6, Q), Gq / SG (A, 3Q rounded up to 4, zeros after 3Q), Bq (3A, width of
+    :func:`segment_starts`): see :func:`element_tangent`.
     Returns (points with det F <= 0 or non-finite, the first such point, its det F, the
     element's strain energy sum_q dV E_v . C E_v / 2 [J]: free here, S = C E_v is at hand).
     """
     nQ, nA = G.shape[1], G.shape[3]
-    m = 3 * nA
     for a in range(nA):
         for i in range(3):
             x[a, i] = u[dofs[e, 3 * a + i]]
     for i in range(3):
         for a in range(nA):
             fe[i, a] = 0.0
-    if tangent:                                                # the upper block triangle only
-        for a in range(nA):
-            for i in range(3):
-                row = Ke[3 * a + i, 3 * a:]
-                for c in range(m - 3 * a):
-                    row[c] = 0.0
-            ka = kg[a, a:]
-            for b in range(nA - a):
-                ka[b] = 0.0
     nbad, first, det_first, energy = 0, -1, 0.0, 0.0
     for q in range(nQ):
         g = G[e, q]                                            # (3, A): G_a^T
@@ -167,60 +159,132 @@ def element_force_tangent(e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
             f2[a] -= p20 * g0 + p21 * g1 + p22 * g2
         if not tangent:
             continue
-        # B^T (6, 3A): B[v, 3a+i] = dE_v/dx_(a,i) = (F_iI G_aJ + F_iJ G_aI) (1/2 on normals)
-        for a in range(nA):
-            g0, g1, g2 = g[0, a], g[1, a], g[2, a]
+        # what the tangent needs of this point: Phi[i, v, J] = sqrt(dV) sum_I F_iI Lt[v, (IJ)],
+        # S dV, G_a^T (by point, so that element_tangent runs along q)
+        sw = np.sqrt(w)
+        for v in range(Lt.shape[0]):
+            l0, l1, l2, l3, l4, l5 = Lt[v, 0], Lt[v, 1], Lt[v, 2], Lt[v, 3], Lt[v, 4], Lt[v, 5]
             for i in range(3):
                 f0, f1, f2 = F[i, 0], F[i, 1], F[i, 2]
-                c = 3 * a + i
-                Bt[0, c] = f0 * g0
-                Bt[1, c] = f1 * g1
-                Bt[2, c] = f2 * g2
-                Bt[3, c] = f1 * g2 + f2 * g1
-                Bt[4, c] = f0 * g2 + f2 * g0
-                Bt[5, c] = f0 * g1 + f1 * g0
-        # D = dV C B^T (6, 3A), over the nonzeros of C only
-        for v in range(6):
-            for c in range(m):
-                D[v, c] = 0.0
-        for k in range(Cc.shape[0]):
-            cw, cv, cc = Cw[k], Cv[k], w * Cc[k]
-            for c in range(m):
-                D[cw, c] += cc * Bt[cv, c]
-        # material part, upper block triangle: Ke[3a+i, c] += B_(a,i) . D[:, c] for c >= 3a.
-        # Row views from the block start, so that the column index provably starts at 0: numba
-        # then drops its negative-index wraparound and the loop is vectorized (2x measured)
+                Phi[i, v, 0, q] = sw * (f0 * l0 + f1 * l5 + f2 * l4)
+                Phi[i, v, 1, q] = sw * (f0 * l5 + f1 * l1 + f2 * l3)
+                Phi[i, v, 2, q] = sw * (f0 * l4 + f1 * l3 + f2 * l2)
+        Sq[0, q], Sq[1, q], Sq[2, q], Sq[3, q], Sq[4, q], Sq[5, q] = s0, s1, s2, s3, s4, s5
         for a in range(nA):
-            r = 3 * a
-            b00, b01, b02, b03, b04, b05 = Bt[0, r], Bt[1, r], Bt[2, r], Bt[3, r], Bt[4, r], Bt[5, r]
-            b10, b11, b12, b13, b14, b15 = (Bt[0, r + 1], Bt[1, r + 1], Bt[2, r + 1],
-                                            Bt[3, r + 1], Bt[4, r + 1], Bt[5, r + 1])
-            b20, b21, b22, b23, b24, b25 = (Bt[0, r + 2], Bt[1, r + 2], Bt[2, r + 2],
-                                            Bt[3, r + 2], Bt[4, r + 2], Bt[5, r + 2])
-            k0, k1, k2 = Ke[r, r:], Ke[r + 1, r:], Ke[r + 2, r:]
-            d0, d1, d2, d3, d4, d5 = D[0, r:], D[1, r:], D[2, r:], D[3, r:], D[4, r:], D[5, r:]
-            for c in range(m - r):
-                e0, e1, e2, e3, e4, e5 = d0[c], d1[c], d2[c], d3[c], d4[c], d5[c]
-                k0[c] += b00 * e0 + b01 * e1 + b02 * e2 + b03 * e3 + b04 * e4 + b05 * e5
-                k1[c] += b10 * e0 + b11 * e1 + b12 * e2 + b13 * e3 + b14 * e4 + b15 * e5
-                k2[c] += b20 * e0 + b21 * e1 + b22 * e2 + b23 * e3 + b24 * e4 + b25 * e5
-        # geometric part (scalar, A x A, b >= a): kg_ab += G_a . (S dV) G_b
-        for b in range(nA):
-            g0, g1, g2 = g[0, b], g[1, b], g[2, b]
-            SG[0, b] = s0 * g0 + s5 * g1 + s4 * g2
-            SG[1, b] = s5 * g0 + s1 * g1 + s3 * g2
-            SG[2, b] = s4 * g0 + s3 * g1 + s2 * g2
-        for a in range(nA):
-            g0, g1, g2 = g[0, a], g[1, a], g[2, a]
-            ka, s0a, s1a, s2a = kg[a, a:], SG[0, a:], SG[1, a:], SG[2, a:]
-            for b in range(nA - a):
-                ka[b] += g0 * s0a[b] + g1 * s1a[b] + g2 * s2a[b]
-    if tangent:                                                # K_ab += kg_ab I3
-        for a in range(nA):
-            for b in range(a, nA):
-                for i in range(3):
-                    Ke[3 * a + i, 3 * b + i] += kg[a, b]
+            Gq[a, q], Gq[a, nQ + q], Gq[a, 2 * nQ + q] = ga[a], gb[a], gc[a]
+    if tangent:
+        element_tangent(nQ, nA, off, npos, Phi, Sq, Gq, Bq, SG, Ke)
     return nbad, first, det_first, energy
+
+
+@njit(fastmath={"reassoc", "contract"})
+def element_tangent(nQ, nA, off, npos, Phi, Sq, Gq, Bq, SG, Ke):
+    """Ke (3A, 3A) from one element's points (:func:`gram_tiles`: the upper block triangle, mirrored),
+    as Gram products of rows that run along the points q (long, contiguous, reductions only:
+    vectorized, no stores in the loop):
+
+        K_(a,i),(b,j) = sum_(v,q) s_v Bh[(a,i), (v,q)] Bh[(b,j), (v,q)] + delta_ij sum_(J,q) G_aJ (S dV G_b)_J
+
+    with Bh[(a,i), (v,q)] = sqrt(dV) (Lt B)_v = sum_J G_aJ Phi[i, v, J] (the material part
+    B^T dV C B, C = Lt^T diag(s) Lt) into the rows of Bq (segment v at off[v], zeros between),
+    Gq[a, J nQ + q] = G_aJ and SG[b, J nQ + q] = (S dV G_b)_J (zeros after 3 nQ)."""
+    R, width = off.shape[0], Bq.shape[1]
+    kp = off[npos] if npos < R else width                      # the positive rows' end
+    for a in range(nA):
+        g0, g1, g2 = Gq[a, 0:nQ], Gq[a, nQ:2 * nQ], Gq[a, 2 * nQ:3 * nQ]
+        for i in range(3):
+            row = Bq[3 * a + i]
+            for k in range(npos * nQ, kp):                     # the padding
+                row[k] = 0.0
+            for k in range(kp + (R - npos) * nQ, width):
+                row[k] = 0.0
+            for v in range(R):                                 # one loop per row segment: a few
+                seg = row[off[v]:off[v] + nQ]                  # streams (three per row measured slower)
+                p0, p1, p2 = Phi[i, v, 0], Phi[i, v, 1], Phi[i, v, 2]
+                for q in range(nQ):
+                    seg[q] = g0[q] * p0[q] + g1[q] * p1[q] + g2[q] * p2[q]
+    s0, s1, s2, s3, s4, s5 = Sq[0], Sq[1], Sq[2], Sq[3], Sq[4], Sq[5]
+    for b in range(nA):
+        sg = SG[b]
+        g0, g1, g2 = Gq[b, 0:nQ], Gq[b, nQ:2 * nQ], Gq[b, 2 * nQ:3 * nQ]
+        for q in range(nQ):
+            sg[q] = s0[q] * g0[q] + s5[q] * g1[q] + s4[q] * g2[q]
+            sg[nQ + q] = s5[q] * g0[q] + s1[q] * g1[q] + s3[q] * g2[q]
+            sg[2 * nQ + q] = s4[q] * g0[q] + s3[q] * g1[q] + s2[q] * g2[q]
+    gram_tiles(nA, Bq, kp, Gq, SG, Ke)
+
+
+@njit(fastmath={"reassoc", "contract"})
+def gram_tiles(nA, Bq, kp, Gq, SG, Ke):
+    """Ke[3a+i, 3b+j] = Bq[3a+i] . Bq[3b+j] (columns < kp added, the rest subtracted)
+    + delta_ij Gq[a] . SG[b] for b >= a: 3 x 3 tiles, nine sums in registers; each block also
+    written to (b, a) transposed (the diagonal blocks from their upper triangle): Ke whole and
+    exactly symmetric, for :func:`scatter_full`."""
+    K, K3 = Bq.shape[1], Gq.shape[1]
+    for a in range(nA):
+        r = 3 * a
+        x0, x1, x2, ga = Bq[r], Bq[r + 1], Bq[r + 2], Gq[a]
+        for b in range(a, nA):
+            c = 3 * b
+            y0, y1, y2, sg = Bq[c], Bq[c + 1], Bq[c + 2], SG[b]
+            a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
+            for k in range(kp):
+                u0, u1, u2, v0, v1, v2 = x0[k], x1[k], x2[k], y0[k], y1[k], y2[k]
+                a00 += u0 * v0
+                a01 += u0 * v1
+                a02 += u0 * v2
+                a10 += u1 * v0
+                a11 += u1 * v1
+                a12 += u1 * v2
+                a20 += u2 * v0
+                a21 += u2 * v1
+                a22 += u2 * v2
+            for k in range(kp, K):                             # an indefinite C's negative part
+                u0, u1, u2, v0, v1, v2 = x0[k], x1[k], x2[k], y0[k], y1[k], y2[k]
+                a00 -= u0 * v0
+                a01 -= u0 * v1
+                a02 -= u0 * v2
+                a10 -= u1 * v0
+                a11 -= u1 * v1
+                a12 -= u1 * v2
+                a20 -= u2 * v0
+                a21 -= u2 * v1
+                a22 -= u2 * v2
+            kg = 0.0
+            for k in range(K3):
+                kg += ga[k] * sg[k]
+            if b == a:                                         # the block's upper triangle, mirrored
+                a10, a20, a21 = a01, a02, a12
+            Ke[r, c], Ke[r, c + 1], Ke[r, c + 2] = a00 + kg, a01, a02
+            Ke[r + 1, c], Ke[r + 1, c + 1], Ke[r + 1, c + 2] = a10, a11 + kg, a12
+            Ke[r + 2, c], Ke[r + 2, c + 1], Ke[r + 2, c + 2] = a20, a21, a22 + kg
+            Ke[c, r], Ke[c + 1, r], Ke[c + 2, r] = a00 + kg, a01, a02          # and its mirror
+            Ke[c, r + 1], Ke[c + 1, r + 1], Ke[c + 2, r + 1] = a10, a11 + kg, a12
+            Ke[c, r + 2], Ke[c + 1, r + 2], Ke[c + 2, r + 2] = a20, a21, a22 + kg
+
+
+def voigt_factor(C, rtol: float = 1e-13):
+    """(Lt (R, 6), npos) with C = Lt^T diag(+1 (npos times), -1 (R - npos times)) Lt: the symmetric
+    Voigt tangent C over its eigenvalues with |lambda| > rtol max |lambda|, the positive ones first
+    (a masked law's C has fewer rows: shorter Gram rows). None where that does not reproduce C to
+    1e-12 of its largest entry."""
+    lam, V = np.linalg.eigh(np.asarray(C, float))
+    scale = np.abs(lam).max() if lam.size else 0.0
+    order = np.r_[np.flatnonzero(lam > rtol * scale)[::-1], np.flatnonzero(lam < -rtol * scale)]
+    Lt = np.ascontiguousarray((V[:, order] * np.sqrt(np.abs(lam[order]))).T).reshape(len(order), 6)
+    npos = int(np.sum(lam[order] > 0))
+    sign = np.r_[np.ones(npos), -np.ones(len(order) - npos)]
+    if not np.allclose(Lt.T @ (sign[:, None] * Lt), C, rtol=0, atol=1e-12 * max(scale, 1e-300)):
+        return None
+    return Lt, npos
+
+
+def segment_starts(R: int, npos: int, nQ: int) -> tuple[np.ndarray, int]:
+    """(off (R,) int64, width): where factor row v's nQ points start in a Gram row, the positive
+    rows and the negative ones each padded to whole 4-vectors; width: the row length."""
+    pos = -(-npos * nQ // 4) * 4
+    off = np.r_[np.arange(npos) * nQ, pos + np.arange(R - npos) * nQ].astype(np.int64)
+    return off, max(pos + -(-(R - npos) * nQ // 4) * 4, 4)
 
 
 @njit()
@@ -240,10 +304,24 @@ def scatter_element(e, dofs, csr_map, fe, Ke, tangent, force, data):
                 data[row[c]] += Ke[r, c]
 
 
+@njit()
+def scatter_full(e, dofs, csr_map, fe, Ke, tangent, force, data):
+    """Add element e's force and its whole (symmetric) Ke to the global arrays, row by row."""
+    m = dofs.shape[1]
+    for a in range(m // 3):
+        for i in range(3):
+            force[dofs[e, 3 * a + i]] += fe[i, a]
+    if tangent:
+        for r in range(m):
+            row, k = csr_map[e, r], Ke[r]
+            for c in range(m):
+                data[row[c]] += k[c]
+
+
 @njit(parallel=True)
-def pass_coloured(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, order, colour_ptr, nchunk,
-                   csr_map, force, data, nbad, first, det_first, energy,
-                   x, F, Bt, D, SG, kg, fe, Ke):
+def pass_coloured(u, dofs, G, F0, dV, flat, C, Lt, off, npos, tangent, order, colour_ptr, nchunk,
+                  csr_map, force, data, nbad, first, det_first, energy,
+                  x, F, Phi, Sq, Gq, Bq, SG, fe, Ke):
     """All elements, one colour at a time; within a colour, nchunk chunks (taken by the
     threads as they come) each scatter straight into force (n,) / data (nnz,): no two elements
     of a colour share a coordinate. Work buffers have a leading chunk axis.
@@ -255,9 +333,9 @@ def pass_coloured(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, order, colou
             for k in range(lo + (hi - lo) * t // nc, lo + (hi - lo) * (t + 1) // nc):
                 e = order[k]
                 nbad[e], first[e], det_first[e], energy[e] = element_force_tangent(
-                    e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
-                    x[t], F[t], Bt[t], D[t], SG[t], kg[t], fe[t], Ke[t])
-                scatter_element(e, dofs, csr_map, fe[t], Ke[t], tangent, force, data)
+                    e, u, dofs, G, F0, dV, flat, C, Lt, off, npos, tangent,
+                    x[t], F[t], Phi[t], Sq[t], Gq[t], Bq[t], SG[t], fe[t], Ke[t])
+                scatter_full(e, dofs, csr_map, fe[t], Ke[t], tangent, force, data)
     return totals(nbad, energy)
 
 
@@ -272,9 +350,9 @@ def totals(nbad, energy):
 
 
 @njit(parallel=True)
-def pass_serial(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, nchunk,
-                 csr_map, force, data, nbad, first, det_first, energy,
-                 x, F, Bt, D, SG, kg, fe_all, Ke_all):
+def pass_serial(u, dofs, G, F0, dV, flat, C, Lt, off, npos, tangent, nchunk,
+                csr_map, force, data, nbad, first, det_first, energy,
+                x, F, Phi, Sq, Gq, Bq, SG, fe_all, Ke_all):
     """Element vectors/matrices of all elements in parallel (nchunk chunks)
     into fe_all (E, 3, A) and Ke_all (E, 3A, 3A) (or (1, 1, 1) without tangent), then one
     serial scatter. Returns (points with det F <= 0 or non-finite, strain energy [J])."""
@@ -282,10 +360,10 @@ def pass_serial(u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent, nchunk,
     for t in prange(nchunk):
         for e in range(nE * t // nchunk, nE * (t + 1) // nchunk):
             nbad[e], first[e], det_first[e], energy[e] = element_force_tangent(
-                e, u, dofs, G, F0, dV, flat, C, Cw, Cv, Cc, tangent,
-                x[t], F[t], Bt[t], D[t], SG[t], kg[t], fe_all[e], Ke_all[e if tangent else 0])
+                e, u, dofs, G, F0, dV, flat, C, Lt, off, npos, tangent,
+                x[t], F[t], Phi[t], Sq[t], Gq[t], Bq[t], SG[t], fe_all[e], Ke_all[e if tangent else 0])
     for e in range(nE):
-        scatter_element(e, dofs, csr_map, fe_all[e], Ke_all[e if tangent else 0], tangent, force, data)
+        scatter_full(e, dofs, csr_map, fe_all[e], Ke_all[e if tangent else 0], tangent, force, data)
     return totals(nbad, energy)
 
 
