@@ -347,6 +347,29 @@ def test_compiled_kelvin_voigt_equals_the_numpy_path(variant):
     np.testing.assert_allclose(ref.viscoelastic_force(u=u, v=v, eta=eta, out=out), Q, rtol=0, atol=0)   # numpy out=
 
 
+@pytest.mark.parametrize("variant", ["FNMC-AS", "TN1Q-AS", "SNQ-AS", "SNQ-RM", "SNQ-ST"])
+def test_compiled_kelvin_voigt_jacobian_equals_the_numpy_path(variant):
+    """compiled_assumed_jacobian's J = a K + b D (one pass, the combined B mapped once) against the
+    numpy a K + b D to 1e-12 in the kernels' csr pattern: curved mesh, finite state, random
+    velocities, element 0 at rest, a != 0 and b != 0."""
+    pytest.importorskip("numba")
+    from exudyn_ancf_tri import VARIANTS
+    assert set(VARIANTS) == {"FNMC-AS", "TN1Q-AS", "SNQ-AS", "SNQ-RM", "SNQ-ST"}     # all of them here
+    mesh = _curved(variant, nm=2)
+    fast, ref = MeshKernels(mesh, MAT), MeshKernels(mesh, MAT, backend="numpy")
+    rng, eta = np.random.default_rng(21), 1e-3
+    u, v = 1e-3 * rng.standard_normal(fast.n), rng.standard_normal(fast.n)
+    v[fast.dofs[0]] = 0.0
+    _, K, D = ref.viscoelastic_force_and_tangents(u=u, v=v, eta=eta)
+    for a, b in ((2.8e-7, 5.5e-4), (1e-3, 0.9)):
+        J = ref.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b)
+        np.testing.assert_allclose(J.toarray(), (a * K + b * D).toarray(), rtol=0, atol=1e-15 * np.abs(J.data).max())
+        Jc = fast.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b)
+        np.testing.assert_array_equal(Jc.indptr, fast.csr_pattern[0])
+        np.testing.assert_array_equal(Jc.indices, fast.csr_pattern[1])
+        np.testing.assert_allclose(Jc.toarray(), J.toarray(), rtol=0, atol=1e-12 * np.abs(J.data).max())
+
+
 def test_compiled_kelvin_voigt_names_an_inverted_element_as_numpy_does():
     pytest.importorskip("numba")
     mesh = _curved("SNQ-RM")

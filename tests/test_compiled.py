@@ -294,6 +294,64 @@ def test_compiled_kelvin_voigt_does_not_depend_on_the_thread_count(threads, seri
     np.testing.assert_array_equal(Dd, Dd.T)                 # one triangle computed, mirrored
 
 
+#: Exudyn's jacobian factors a = fODE2, b = fODE2_t: GeneralizedAlpha's at h = 1e-3 and one where
+#: the velocity part weighs as much as the rest
+JACOBIAN_FACTORS = [(2.8e-7, 5.5e-4), (1e-3, 0.9)]
+
+
+@needs_numba
+@pytest.mark.parametrize("shear", [False, True], ids=["full", "shear-rule"])
+@pytest.mark.parametrize("reference", ["flat", "curved"])
+@pytest.mark.parametrize("name", ALL_ELEMENTS)
+def test_compiled_kelvin_voigt_jacobian_equals_numpy(name, reference, shear):
+    """viscoelastic_jacobian = a K + b D in one compiled pass (compiled_jacobian) against the numpy
+    a K + b D, to 1e-12, in the kernels' fixed pattern: a finite state, random velocities, element 0
+    at rest (its symmetric shortcut), a != 0 and b != 0; the thread count and the small-mesh rule
+    change nothing."""
+    import numba
+    from exudyn_ancf_tri.kernels import compiled_jacobian
+    kern = _kernels(name, reference, "PSC", shear)
+    u = _displacement(kern.mesh)
+    v = np.random.default_rng(7).standard_normal(kern.n)
+    if kern.nE > 1:
+        v[kern.dofs[0]] = 0.0
+    eta = 1e-3
+    auto = MeshKernels(kern.mesh, LAWS["PSC"], shear_rule=kern._shear.rule if shear else None)
+    for a, b in JACOBIAN_FACTORS:
+        J = kern.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b)       # the numpy reference
+        _, K, D = kern.viscoelastic_force_and_tangents(u=u, v=v, eta=eta)
+        np.testing.assert_allclose(J.toarray(), (a * K + b * D).toarray(), rtol=0, atol=1e-15 * np.abs(J.data).max())
+        for Jc in (compiled_jacobian.compiled_viscoelastic_jacobian(kern, u, v, eta, a, b),
+                   auto.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b)):   # MeshKernels takes this path
+            np.testing.assert_array_equal(Jc.indptr, kern.csr_pattern[0])      # the kernels' fixed pattern
+            np.testing.assert_array_equal(Jc.indices, kern.csr_pattern[1])
+            _close(Jc.toarray(), J.toarray())
+    before = numba.get_num_threads()
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    try:
+        for serial_below in (0, 10**9):                     # coloured threaded pass / one thread
+            compiled.SERIAL_BELOW, saved = serial_below, compiled.SERIAL_BELOW
+            try:
+                _close(compiled_jacobian.compiled_viscoelastic_jacobian(kern, u, v, eta, a, b).toarray(), J.toarray())
+            finally:
+                compiled.SERIAL_BELOW = saved
+    finally:
+        numba.set_num_threads(before)
+
+
+@needs_numba
+def test_compiled_kelvin_voigt_jacobian_inversion_names_the_same_element_and_point():
+    from exudyn_ancf_tri.kernels import compiled_jacobian
+    kern = _kernels("FNMC", "flat", "SVK", False, nm=2)
+    u = np.zeros(kern.n)
+    last = np.setdiff1d(kern.dofs[-1], kern.dofs[:kern.nE // 2])
+    u[last] = 0.05 * np.random.default_rng(1).standard_normal(len(last))
+    v = np.ones(kern.n)
+    ref = _inversion(kern, lambda: kern.viscoelastic_force(u=u, v=v, eta=1e-3))
+    err = _inversion(kern, lambda: compiled_jacobian.compiled_viscoelastic_jacobian(kern, u, v, 1e-3, 1.0, 0.5))
+    assert (str(err), err.element, err.point) == (str(ref), ref.element, ref.point)
+
+
 @needs_numba
 def test_compiled_kelvin_voigt_inversion_names_the_same_element_and_point():
     from exudyn_ancf_tri.kernels import compiled_viscous

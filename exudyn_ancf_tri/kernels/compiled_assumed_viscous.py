@@ -40,7 +40,8 @@ def element_force(e, u, v, dofs, GT, F0, mi, M, cv, cs, X, dV, C, eta, x, xd, Fk
     """Element e: force fe (3, A) (overwritten) of the stress S* = dV C (E* + eta Edot*); fills
     Fk, Fdk (K, 3, 3) (F and Fdot at the points) and S~ St (6, K) for the tangent. GT (E, K, 3, A),
     F0 (E, K, 3, 3), maps M[mi[e]] (6, Q, K) and cross terms (target cv, source cs, X[mi[e]] (nc, Q, K))
-    as in compiled_assumed; dV (E, Q); C (6, 6); eta [s]. Work: x, xd (A, 3), Tv (6, K), Ts (Q, 6).
+    as in compiled_assumed (M padded with zeros to Kp >= K, a multiple of 4); dV (E, Q); C (6, 6); eta [s].
+    Work: x, xd (A, 3), Tv (6, Kp) (zeros after K), Ts (Q, 6), St (6, Kp).
     Returns (rule points with det F <= 0 or non-finite, the first such point, its det F)."""
     nK, nA = GT.shape[1], GT.shape[3]
     nQ = M.shape[2]
@@ -116,15 +117,29 @@ def element_force(e, u, v, dofs, GT, F0, mi, M, cv, cs, X, dV, C, eta, x, xd, Fk
                     + eta * (f00 * d02 + f10 * d12 + f20 * d22 + f02 * d00 + f12 * d10 + f22 * d20))
         Tv[5, k] = (r01 + r10 + (h00 * h01 + h10 * h11 + h20 * h21)
                     + eta * (f00 * d01 + f10 * d11 + f20 * d21 + f01 * d00 + f11 * d10 + f21 * d20))
-    # T* = M T (+ cross terms), S* = dV C T*, S~ = M^T S* (+ X^T)
+    # T* = M T (+ cross terms), S* = dV C T*, S~ = M^T S* (+ X^T); the map rows M[v, q] padded with
+    # zeros to kp (a multiple of 4, Tv zero after K), four points q at a time (as compiled_assumed)
     Me, Xe = M[mi[e]], X[mi[e]]
-    for q in range(nQ):
-        for c in range(6):
-            row = Me[c, q]
-            acc = 0.0
-            for k in range(nK):
-                acc += row[k] * Tv[c, k]
-            Ts[q, c] = acc
+    kp = Me.shape[2]
+    for c in range(6):
+        tv = Tv[c]
+        for q0 in range(0, nQ, 4):
+            r0, r1 = Me[c, q0], Me[c, min(q0 + 1, nQ - 1)]
+            r2, r3 = Me[c, min(q0 + 2, nQ - 1)], Me[c, min(q0 + 3, nQ - 1)]
+            a0 = a1 = a2 = a3 = 0.0
+            for k in range(kp):
+                xk = tv[k]
+                a0 += r0[k] * xk
+                a1 += r1[k] * xk
+                a2 += r2[k] * xk
+                a3 += r3[k] * xk
+            Ts[q0, c] = a0                                     # rows past nQ: not kept
+            if q0 + 1 < nQ:
+                Ts[q0 + 1, c] = a1
+            if q0 + 2 < nQ:
+                Ts[q0 + 2, c] = a2
+            if q0 + 3 < nQ:
+                Ts[q0 + 3, c] = a3
     for j in range(cv.shape[0]):
         t, s = cv[j], cs[j]
         for q in range(nQ):
@@ -133,22 +148,29 @@ def element_force(e, u, v, dofs, GT, F0, mi, M, cv, cs, X, dV, C, eta, x, xd, Fk
                 acc += Xe[j, q, k] * Tv[s, k]
             Ts[q, t] += acc
     for c in range(6):
-        for k in range(nK):
+        for k in range(kp):
             St[c, k] = 0.0
     for q in range(nQ):
         w = dV[e, q]
         t0, t1, t2, t3, t4, t5 = Ts[q, 0], Ts[q, 1], Ts[q, 2], Ts[q, 3], Ts[q, 4], Ts[q, 5]
         for c in range(6):                                     # S* = dV C T*, overwriting T*
             Ts[q, c] = w * (C[c, 0] * t0 + C[c, 1] * t1 + C[c, 2] * t2 + C[c, 3] * t3 + C[c, 4] * t4 + C[c, 5] * t5)
-        for c in range(6):
-            row, sv = Me[c, q], Ts[q, c]
-            for k in range(nK):
-                St[c, k] += row[k] * sv
         for j in range(cv.shape[0]):
             st, Xq = Ts[q, cv[j]], Xe[j, q]
             s = cs[j]
             for k in range(nK):
                 St[s, k] += Xq[k] * st
+    for c in range(6):                                         # S~ += M^T S*, four q at a time
+        sv = St[c]
+        for q0 in range(0, nQ, 4):
+            r0, r1 = Me[c, q0], Me[c, min(q0 + 1, nQ - 1)]
+            r2, r3 = Me[c, min(q0 + 2, nQ - 1)], Me[c, min(q0 + 3, nQ - 1)]
+            s0 = Ts[q0, c]
+            s1 = Ts[q0 + 1, c] if q0 + 1 < nQ else 0.0
+            s2 = Ts[q0 + 2, c] if q0 + 2 < nQ else 0.0
+            s3 = Ts[q0 + 3, c] if q0 + 3 < nQ else 0.0
+            for k in range(kp):
+                sv[k] += s0 * r0[k] + s1 * r1[k] + s2 * r2[k] + s3 * r3[k]
     # f_a -= sum_k (F_k S~_k) G_ka
     for i in range(3):
         for a in range(nA):
@@ -320,8 +342,9 @@ class _Buffers:
     def __init__(self, kern, p):
         T, nA, nK, nQ = p.slots, p.nA, p.GT.shape[1], p.nQ
         m = 3 * nA
+        kp = p.Mp.shape[3]                                     # the map rows padded to whole vectors
         self.work = (np.empty((T, nA, 3)), np.empty((T, nA, 3)), np.empty((T, nK, 3, 3)), np.empty((T, nK, 3, 3)),
-                     np.empty((T, 6, nK)), np.empty((T, nQ, 6)), np.empty((T, 6, nK)))
+                     np.zeros((T, 6, kp)), np.empty((T, nQ, 6)), np.empty((T, 6, kp)))
         self.tangent_work = (np.empty((T, nK, 6, m)), np.empty((T, nK, 6, m)), np.empty((T, 6, m)),
                              np.empty((T, 6, m)), np.empty((T, 6, m)))
         self.fe_all = np.empty((p.nE, 3, nA))
@@ -371,7 +394,7 @@ def _run(kern, u, v, eta: float, tangent: bool, out=None):
     if one:
         numba.set_num_threads(1)
     try:
-        nbad = viscous_pass(u, v, p.dofs, p.GT, p.F0, p.mi, p.M, p.cv, p.cs, p.X, p.dV, p.C, b.Cw, b.Cv, b.Cc,
+        nbad = viscous_pass(u, v, p.dofs, p.GT, p.F0, p.mi, p.Mp, p.cv, p.cs, p.X, p.dV, p.C, b.Cw, b.Cv, b.Cc,
                             float(eta), tangent, nchunk, b.csr_map, force, data_K, data_D, b.nbad, b.first, b.det,
                             *b.work, *tangent_work, b.fe_all, *matrices)
     finally:

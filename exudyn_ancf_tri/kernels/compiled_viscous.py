@@ -382,6 +382,10 @@ def _raise_inversion(kern, u, p):
         f"{int(p.nbad.sum())} point(s) in {len(bad)} element(s)", element=e, point=q, det=d)
 
 
+#: the inversion error of a compiled Kelvin-Voigt pass (also :mod:`~exudyn_ancf_tri.kernels.compiled_jacobian`'s)
+raise_inversion = _raise_inversion
+
+
 # ------------------------------------------------------------------ public
 def compiled_viscoelastic_force(kernels, u, v, eta: float, *, out=None) -> np.ndarray:
     """Elastic + Kelvin-Voigt force (n,) [N] at the displacement u (n,) [m, -] and coordinate

@@ -96,3 +96,22 @@ class KelvinVoigtMixin:
             Qs, Ks, Ds = self._shear.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
             Q, K, D = Q + Qs, K + Ks, D + Ds
         return Q, K, D
+
+    def viscoelastic_jacobian(self, q=None, *, u=None, v, eta: float, a: float, b: float) -> sp.csr_matrix:
+        """J = a K + b D (csr, the fixed pattern of :meth:`force_and_tangent`) of
+        :meth:`viscoelastic_force_and_tangents` (K = -dQ/dq, D = -dQ/dv): Exudyn's jacobian with
+        a = fODE2, b = fODE2_t. Compiled (:mod:`~exudyn_ancf_tri.kernels.compiled_jacobian`: one element
+        pass, one data array) where the elastic tangent is; here a K + b D, the reference."""
+        if self._use_compiled():
+            from exudyn_ancf_tri.kernels.compiled_jacobian import compiled_viscoelastic_jacobian
+            return compiled_viscoelastic_jacobian(self, self._displacement(q, u), v, eta, a, b)
+        _, K, D = self.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
+        return combine_tangents(K, D, a, b)
+
+
+def combine_tangents(K, D, a: float, b: float) -> sp.csr_matrix:
+    """a K + b D as csr: the data combined where K and D share a pattern (the kernels' fixed one), else
+    scipy's sum."""
+    if np.array_equal(K.indptr, D.indptr) and np.array_equal(K.indices, D.indices):
+        return sp.csr_matrix((a * K.data + b * D.data, K.indices.copy(), K.indptr.copy()), shape=K.shape)
+    return sp.csr_matrix(a * K + b * D)

@@ -105,7 +105,8 @@ class PlateCallbacks:
         return f
 
     def _combined(self, K, D, fODE2: float, fODE2_t: float):
-        """fODE2 K + fODE2_t (D + alpha M) on the active coordinates, csr (n_active, n_active). K and D
+        """fODE2 K + fODE2_t (D + alpha M) on the active coordinates, csr (n_active, n_active) (K may be
+        the kernels' whole a K + b D already, fODE2 = 1 and D None: then only Rayleigh's alpha M is added). K and D
         come in the kernels' fixed pattern: the active sub-pattern is found once
         (:class:`~exudyn_ancf_tri.kernels.sparse_products.SubPattern`) and a call gathers and adds data
         arrays; a matrix in another pattern takes scipy's slicing and sums."""
@@ -164,12 +165,17 @@ class PlateCallbacks:
         t0 = time.perf_counter()
         D = None                                              # -df/dq_t of the Kelvin-Voigt stress
         v = np.asarray(q_t, float) if self.viscosity else None
+        factor = fODE2                                        # what _combined scales K by
         if self.viscosity and (v.any() or fODE2_t):
-            _, K, D = self.kernels.viscoelastic_force_and_tangents(u=self.full_displacement(q),
-                                                                   v=self.full_velocity(v), eta=self.viscosity)
+            u, vf = self.full_displacement(q), self.full_velocity(v)
+            if hasattr(self.kernels, "viscoelastic_jacobian"):    # fODE2 K + fODE2_t D in one pass
+                K = self.kernels.viscoelastic_jacobian(u=u, v=vf, eta=self.viscosity, a=fODE2, b=fODE2_t)
+                factor = 1.0
+            else:
+                _, K, D = self.kernels.viscoelastic_force_and_tangents(u=u, v=vf, eta=self.viscosity)
         else:
             K = self.kernels.tangent_stiffness(u=self.full_displacement(q))
-        J = self._combined(K, D, fODE2, fODE2_t)
+        J = self._combined(K, D, factor, fODE2_t)
         self.times.jacobian += time.perf_counter() - t0
         self.times.n_jacobian += 1
         return J

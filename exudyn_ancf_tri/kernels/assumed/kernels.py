@@ -242,6 +242,17 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
         force, St, B = self._force(F, Ev, Edot, eta)
         return self._tangent(force, St, B, self._B_all(Fd), eta)
 
+    def viscoelastic_jacobian(self, q=None, *, u=None, v, eta: float, a: float, b: float) -> sp.csr_matrix:
+        """J = a K + b D (csr, the kernels' fixed pattern) of :meth:`viscoelastic_force_and_tangents`:
+        Exudyn's jacobian with a = fODE2, b = fODE2_t; compiled in one element pass
+        (:mod:`~exudyn_ancf_tri.kernels.compiled_assumed_jacobian`) where the force is."""
+        if self._compiled_force():
+            from exudyn_ancf_tri.kernels.compiled_assumed_jacobian import assumed_viscoelastic_jacobian
+            return assumed_viscoelastic_jacobian(self, self._displacement(q, u), v, eta, a, b)
+        from exudyn_ancf_tri.kernels.viscous import combine_tangents
+        _, K, D = self.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
+        return combine_tangents(K, D, a, b)
+
 
 def remedy_kernels(mesh, material, name: str | Remedy, rule=None, backend=None) -> AssumedStrainKernels:
     """Kernels of a remedy (a name of :data:`~.remedies.REMEDIES` or a Remedy)."""
