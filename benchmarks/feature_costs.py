@@ -25,7 +25,7 @@ run of the same model first (numba's compilation, Exudyn's first call), then a t
 step. The ratio column is the row's time over the "none" row of the same element family
 (FNMC or SNQ) and backend. Writes the "feature_costs" section of benchmarks/RESULTS.md.
 
-    python benchmarks/feature_costs.py [--steps 50] [--sizes 64 512] [--backends compiled numpy]
+    python benchmarks/feature_costs.py [--steps 50] [--repeat 3] [--sizes 64 512] [--backends compiled numpy]
                                        [--features ...] [--no-write]
 """
 from __future__ import annotations
@@ -53,6 +53,12 @@ FEATURES = {
     "SNQ": ("SNQ", None, ()),
     "SNQ-RM": ("SNQ-RM", None, ()),
     "SNQ-RM + Kelvin-Voigt": ("SNQ-RM", "kv", ()),
+    "TN1Q-AS": ("TN1Q-AS", None, ()),
+    "TN1Q-AS + Kelvin-Voigt": ("TN1Q-AS", "kv", ()),
+    "SNQ-AS": ("SNQ-AS", None, ()),
+    "SNQ-AS + Kelvin-Voigt": ("SNQ-AS", "kv", ()),
+    "SNQ-ST": ("SNQ-ST", None, ()),
+    "SNQ-ST + Kelvin-Voigt": ("SNQ-ST", "kv", ()),
     "follower pressure": ("FNMC", None, ("pressure",)),
     "point load (t)": ("FNMC", None, ("point",)),
     "4 stress sensors": ("FNMC", None, ("sensors",)),
@@ -111,27 +117,33 @@ def build(feature: str, triangles: int, steps: int, h: float = 1e-3):
     return mbs, default_settings(steps * h, h, spectral_radius=0.8), body
 
 
-def worker(features, sizes, steps) -> list[dict]:
-    """Rows of this process's backend (set by the environment before the package is imported)."""
+def worker(features, sizes, steps, repeat: int = 1) -> list[dict]:
+    """Rows of this process's backend (set by the environment before the package is imported):
+    each feature's timed run ``repeat`` times, features interleaved, the fastest run kept."""
     import numba
     numba.set_num_threads(1)
     from exudyn_ancf_tri import solve_dynamic
-    rows = []
+    best = {}
     for triangles in sizes:
-        for feature in features:
+        for feature in features:                                         # warm-up: compile, first calls
             mbs, settings, body = build(feature, triangles, 5)
-            solve_dynamic(mbs, settings, progress=False)                 # warm-up: compile, first calls
-            mbs, settings, body = build(feature, triangles, steps)
-            t0 = time.perf_counter()
             solve_dynamic(mbs, settings, progress=False)
-            wall = time.perf_counter() - t0
-            tm = body.times
-            rows.append(dict(feature=feature, triangles=triangles, ms=1e3 * wall / steps,
-                             force=tm.n_force / steps, jac=tm.n_jacobian / steps,
-                             force_ms=1e3 * tm.force / steps, jac_ms=1e3 * tm.jacobian / steps))
-            print(f"  {os.environ.get('EXUDYN_ANCF_TRI_BACKEND')}: {triangles} {feature}: {rows[-1]['ms']:.2f} ms/step",
-                  file=sys.stderr, flush=True)
-    return rows
+        for _ in range(repeat):
+            for feature in features:
+                mbs, settings, body = build(feature, triangles, steps)
+                t0 = time.perf_counter()
+                solve_dynamic(mbs, settings, progress=False)
+                wall = time.perf_counter() - t0
+                tm = body.times
+                row = dict(feature=feature, triangles=triangles, ms=1e3 * wall / steps, runs=repeat,
+                           force=tm.n_force / steps, jac=tm.n_jacobian / steps,
+                           force_ms=1e3 * tm.force / steps, jac_ms=1e3 * tm.jacobian / steps)
+                key = (triangles, feature)
+                if key not in best or row["ms"] < best[key]["ms"]:
+                    best[key] = row
+                print(f"  {os.environ.get('EXUDYN_ANCF_TRI_BACKEND')}: {triangles} {feature}: {row['ms']:.2f} ms/step",
+                      file=sys.stderr, flush=True)
+    return list(best.values())
 
 
 def startup(feature: str) -> dict:
@@ -152,13 +164,17 @@ def startup(feature: str) -> dict:
 
 
 def table(rows, machine: str, steps: int) -> str:
-    out = [f"Per-step cost of each feature (`python benchmarks/feature_costs.py --steps {steps}`), one process "
-           f"per backend, one thread, after a warm-up run of the same model. Machine: {machine}.",
+    runs = max((r.get("runs", 1) for r in rows if r.get("backend") == "compiled"), default=1)
+    load = os.getloadavg()[0]
+    out = [f"Per-step cost of each feature (`python benchmarks/feature_costs.py --steps {steps} --repeat {runs}`), one "
+           f"process per backend, one thread, after a warm-up run of the same model; compiled rows: the fastest of "
+           f"{runs} interleaved runs, numpy rows: one run. Machine: {machine}; load average {load:.1f} at the end.",
            "Steel cantilever 0.5 x 0.2 x 0.002 m, clamped, gravity, GeneralizedAlpha rho_inf 0.8, h = 1e-3 s. "
            "ms: wall time per step; x: over the `none` row (FNMC) or the `SNQ` row (SNQ family) of the same "
            "size and backend; f / J: force and jacobian callbacks per step; cb ms: time in them.", "",
-           "| triangles | feature | compiled ms | x | f / J | cb ms | numpy ms | x | numpy / compiled |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "x twin: a damped row over its undamped twin (compiled).", "",
+           "| triangles | feature | compiled ms | x | x twin | f / J | cb ms | numpy ms | x | numpy / compiled |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     by = {(r["backend"], r["triangles"], r["feature"]): r for r in rows if "triangles" in r}
     for triangles in sorted({r["triangles"] for r in rows if "triangles" in r}):
         for feature in FEATURES:
@@ -170,9 +186,12 @@ def table(rows, machine: str, steps: int) -> str:
             def ratio(r, backend):
                 b = by.get((backend, triangles, base))
                 return f"{r['ms'] / b['ms']:.2f}" if r and b else "-"
+            twin = "none" if feature in ("Rayleigh", "Kelvin-Voigt") else \
+                feature.split(" + ")[0] if " + " in feature and FEATURES[feature][1] else None
+            t = by.get(("compiled", triangles, twin)) if twin else None
             cells = [str(triangles), feature]
-            cells += [f"{c['ms']:.2f}", ratio(c, "compiled"), f"{c['force']:.2f} / {c['jac']:.2f}",
-                      f"{c['force_ms'] + c['jac_ms']:.2f}"] if c else ["-"] * 4
+            cells += [f"{c['ms']:.2f}", ratio(c, "compiled"), f"{c['ms'] / t['ms']:.2f}" if t else "",
+                      f"{c['force']:.2f} / {c['jac']:.2f}", f"{c['force_ms'] + c['jac_ms']:.2f}"] if c else ["-"] * 5
             cells += [f"{n['ms']:.2f}", ratio(n, "numpy")] if n else ["-"] * 2
             cells += [f"{n['ms'] / c['ms']:.1f}" if c and n else "-"]
             out.append("| " + " | ".join(cells) + " |")
@@ -194,12 +213,14 @@ def main(argv=None):
     ap.add_argument("--sizes", type=int, nargs="+", default=[64, 512], choices=sorted(SIZES))
     ap.add_argument("--backends", nargs="+", default=["compiled", "numpy"], choices=["compiled", "numpy"])
     ap.add_argument("--features", nargs="+", default=list(FEATURES), choices=list(FEATURES))
+    ap.add_argument("--repeat", type=int, default=3, help="timed runs per compiled row, fastest kept (numpy: 1)")
+    ap.add_argument("--section", default="feature_costs", help="the RESULTS.md section written")
     ap.add_argument("--no-write", action="store_true")
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--startup", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:
-        print(json.dumps(worker(args.features, args.sizes, args.steps)))
+        print(json.dumps(worker(args.features, args.sizes, args.steps, args.repeat)))
         return
     if args.startup:
         print(json.dumps([startup(args.startup)]))
@@ -208,7 +229,7 @@ def main(argv=None):
     for backend in args.backends:
         env = dict(os.environ, EXUDYN_ANCF_TRI_BACKEND=backend, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1")
         cmd = [sys.executable, __file__, "--worker", "--steps", str(args.steps), "--sizes", *map(str, args.sizes),
-               "--features", *args.features]
+               "--repeat", str(args.repeat if backend == "compiled" else 1), "--features", *args.features]
         for c in [cmd] + [[sys.executable, __file__, "--startup", f] for f in STARTUP if f in args.features]:
             res = subprocess.run(c, env=env, stdout=subprocess.PIPE, text=True, check=True)
             for r in json.loads(res.stdout.strip().splitlines()[-1]):
@@ -217,7 +238,7 @@ def main(argv=None):
     text = table(rows, machine(), args.steps)
     print(text)
     if not args.no_write:
-        write_section("feature_costs", text)
+        write_section(args.section, text)
 
 
 if __name__ == "__main__":
