@@ -125,6 +125,30 @@ def test_jacobian_callback_is_exudyns_contract(damping):
     assert np.abs(J - Jfd).max() < 1e-6 * np.abs(Jfd).max()
 
 
+@pytest.mark.parametrize("damping", [RayleighDamping(alpha=3.0), [RayleighDamping(alpha=3.0), KelvinVoigtDamping(2e-4)]],
+                         ids=["rayleigh-alpha", "alpha-and-kelvin-voigt"])
+def test_jacobian_velocity_block_is_alpha_m_plus_d(damping):
+    """The fODE2_t block of the jacobian callback alone (fODE2 = 0): fODE2_t (alpha M + D) on the active
+    coordinates, alpha M from the body's damping matrix, D = -df/dv of the kernels (numpy reference)."""
+    mesh = plate("FNMC", 0.1, 0.1, 0.01, nm=1)
+    mbs = exu.SystemContainer().AddSystem()
+    body = add_plate(mbs, mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860), pinned=[[0, 0, 0], [0, 0.1, 0]],
+                     damping=damping)
+    mbs.Assemble()
+    rng = np.random.default_rng(5)
+    u, v = 1e-4 * rng.standard_normal(len(body.active)), 0.3 * rng.standard_normal(len(body.active))
+    b = 0.7
+    J = body._jacobian(mbs, 0.0, body.object_number, list(u), list(v), 0.0, b).toarray()
+    act = body.active
+    expected = b * 3.0 * body.mass_matrix[act][:, act].toarray()
+    if body.viscosity:
+        ref = MeshKernels(mesh, SaintVenantKirchhoff(2.1e9, 0.27, 7860), backend="numpy")
+        D = ref.viscoelastic_force_and_tangents(u=body.full_displacement(u), v=body.full_velocity(v),
+                                                eta=body.viscosity)[2]
+        expected += b * D[act][:, act].toarray()
+    np.testing.assert_allclose(J, expected, rtol=0, atol=1e-10 * np.abs(expected).max())
+
+
 # ------------------------------------------------------------ free vibration decay
 L, B, H = 1.0, 0.2, 0.02                                     # steel cantilever plate, clamped at x = 0
 TIP = (L, B / 2, 0.0)

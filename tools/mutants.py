@@ -545,7 +545,7 @@ MUTANTS = [
            [("            s3 = Ts[q0 + 3, c] if q0 + 3 < nQ else 0.0\n", "            s3 = 0.0\n")],
            "compiled assumed-strain Kelvin-Voigt force: S~ = M^T S* misses every fourth rule point",
            ["tests/test_assumed_strain.py"]),
-    Mutant("sparse-subpattern-columns-kept", P + "kernels/sparse_products.py",
-           [("        mask = (new[rows] >= 0) & (new[self.indices] >= 0)\n", "        mask = (new[rows] >= 0) & (new[self.indices] >= -1)\n")],
-           "active sub-pattern of the jacobian keeps the pinned columns", ["tests/test_sparse_products.py", DAMP]),
+    Mutant("sparse-aligned-data-doubled", P + "kernels/sparse_products.py",
+           [("        np.add.at(out, pos, A.data)\n", "        np.add.at(out, pos, 2.0 * A.data)\n")],
+           "alpha M gathered into the jacobian's sub-pattern twice", ["tests/test_sparse_products.py", DAMP]),
 ]
