@@ -288,23 +288,6 @@ def segment_starts(R: int, npos: int, nQ: int) -> tuple[np.ndarray, int]:
 
 
 @njit()
-def scatter_element(e, dofs, csr_map, fe, Ke, tangent, force, data):
-    """Add element e's force and Ke (its upper triangle, mirrored) to the global arrays:
-    K comes out exactly symmetric (an entry and its mirror sum the same terms in the same order)."""
-    m = dofs.shape[1]
-    for a in range(m // 3):
-        for i in range(3):
-            force[dofs[e, 3 * a + i]] += fe[i, a]
-    if tangent:
-        for r in range(m):                    # row by row: the writes of a row stay in one csr row
-            row = csr_map[e, r]
-            for c in range(r):
-                data[row[c]] += Ke[c, r]          # the lower triangle is the upper one mirrored
-            for c in range(r, m):
-                data[row[c]] += Ke[r, c]
-
-
-@njit()
 def scatter_full(e, dofs, csr_map, fe, Ke, tangent, force, data):
     """Add element e's force and its whole (symmetric) Ke to the global arrays, row by row."""
     m = dofs.shape[1]
