@@ -370,6 +370,31 @@ def test_compiled_kelvin_voigt_jacobian_equals_the_numpy_path(variant):
         np.testing.assert_allclose(Jc.toarray(), J.toarray(), rtol=0, atol=1e-12 * np.abs(J.data).max())
 
 
+@pytest.mark.parametrize("variant", ["FNMC-AS", "SNQ-RM"])
+def test_jacobian_rate_tol_drops_the_slow_elements_rate_terms_alike(variant):
+    """rate_tol (the time-step callbacks' Newton matrix): the elements with eta max |Fdot| below it
+    drop a eta B*^T C Bdot*, the others keep it; compiled = numpy to 1e-12 with both kinds present;
+    the dropped part is there and small; rate_tol = 0 is the exact a K + b D."""
+    pytest.importorskip("numba")
+    mesh = _curved(variant, nm=2)
+    fast, ref = MeshKernels(mesh, MAT), MeshKernels(mesh, MAT, backend="numpy")
+    rng, eta, a, b = np.random.default_rng(5), 1e-3, 1e-3, 0.9
+    u, v = 1e-3 * rng.standard_normal(fast.n), rng.standard_normal(fast.n)
+    v[fast.dofs[: fast.nE // 2]] *= 1e-3                       # half the elements move slowly
+    F, _ = ref.state_all(None, u)
+    rate = eta * np.abs(ref._rates(F, v)[0]).max(axis=(1, 2, 3))
+    tol = float(np.sqrt(rate.min() * rate.max()))
+    assert (rate < tol).any() and (rate >= tol).any()
+    J = ref.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b, rate_tol=tol)
+    Jc = fast.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b, rate_tol=tol)
+    np.testing.assert_allclose(Jc.toarray(), J.toarray(), rtol=0, atol=1e-12 * np.abs(J.data).max())
+    exact = ref.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b)
+    np.testing.assert_allclose(fast.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b, rate_tol=0.0).toarray(),
+                               exact.toarray(), rtol=0, atol=1e-12 * np.abs(exact.data).max())
+    dropped = np.abs((exact - J).toarray()).max() / np.abs(exact.data).max()
+    assert 0 < dropped < 1e-2
+
+
 def test_compiled_kelvin_voigt_names_an_inverted_element_as_numpy_does():
     pytest.importorskip("numba")
     mesh = _curved("SNQ-RM")

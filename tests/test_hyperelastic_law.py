@@ -277,8 +277,13 @@ def test_kernels_with_a_hyperelastic_law(name, law):
     assert np.abs(kern.elastic_force(mesh.q0)).max() == 0 and kern.strain_energy(mesh.q0) == 0
 
 
-def test_assumed_strain_variants_refuse_hyperelastic_laws():
-    """The variants' maps are built for S = C E: a hyperelastic law must not pass as its tangent at E = 0."""
-    from exudyn_ancf_tri import MeshKernels, plate
-    with pytest.raises(TypeError, match="constant Voigt tangent.*NeoHookean"):
-        MeshKernels(plate("FNMC-AS", 0.1, 0.1, 1e-3), NeoHookean(1e5, 1e7, 1000.0))
+def test_assumed_strain_variants_take_hyperelastic_laws_at_the_assumed_strain():
+    """The variants evaluate S(E*) (not the tangent at E = 0: that passed silently before issue 24's
+    end): at a stretched state the force differs from SVK's with the same small-strain moduli."""
+    from exudyn_ancf_tri import MeshKernels, SaintVenantKirchhoff, plate
+    mesh = plate("FNMC-AS", 0.1, 0.1, 1e-3)
+    law = NeoHookean.from_youngs(1e6, 0.3, 1000.0)
+    neo, svk = MeshKernels(mesh, law), MeshKernels(mesh, SaintVenantKirchhoff(1e6, 0.3, 1000.0))
+    u = 0.3 * (mesh.q0 - mesh.q0.mean()) * (np.arange(mesh.q0.size) % 3 == 0)      # 30 % along x
+    f_neo, f_svk = neo.elastic_force(u=u), svk.elastic_force(u=u)
+    assert np.all(np.isfinite(f_neo)) and np.abs(f_neo - f_svk).max() > 1e-2 * np.abs(f_svk).max()

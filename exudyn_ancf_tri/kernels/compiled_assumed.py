@@ -40,7 +40,8 @@ import numpy as np
 
 from exudyn_ancf_tri.kernels import compiled
 from exudyn_ancf_tri.kernels.compiled import CHUNKS_PER_THREAD
-from exudyn_ancf_tri.kernels.compiled_assumed_tangent import assumed_tangent_pass
+from exudyn_ancf_tri.kernels.compiled_assumed_tangent import TileLayout as tangent_layout
+from exudyn_ancf_tri.kernels.compiled_assumed_tangent import assumed_tangent_pass, tile_buffers
 from exudyn_ancf_tri.kernels.compiled_passes import force_buffer, njit, numba, prange, segment_starts, voigt_factor
 
 #: groups of elements with one map at least this large map their strains by matrix products (BLAS),
@@ -381,21 +382,21 @@ class _AssumedPlan:
             m = 3 * self.nA
             itype = np.int32 if kern.nnz < 2**31 else np.int64
             self.csr_map = np.ascontiguousarray(kern.csr_pattern[2].reshape(self.nE, m, m), dtype=itype)
-            T, nK = self.slots, self.GT.shape[1]
-            k3 = -(-3 * nK // 4) * 4
-            mp = -(-m // 8) * 8                                # whole vectors (the tail stays zero in Bk)
-            self.tangent_work = (np.zeros((T, nK, 6, mp)), np.empty((T, self.nQ + 2, 6, mp)), np.empty((T, len(self.Lt), mp)),
-                                 np.empty((T, m, self.width)), np.zeros((T, self.nA, k3)), np.zeros((T, self.nA, k3)))
+            self.tiles = tangent_layout(self)
+            self.tangent_work = tile_buffers(self, self.tiles, self.slots, 1)
             self.Ke_all = np.empty((self.nE, m, m))
         force, data = np.empty(self.n), np.empty(kern.nnz)
         threads = numba.get_num_threads()
         nbad, energy = self._force(u, force, threads)
         if not nbad:
+            L = self.tiles
+            kp = self.off[self.npos] if self.npos < len(self.Lt) else self.width
             previous = numba.set_parallel_chunksize(1)
             try:
-                assumed_tangent_pass(self.order, self.GT, self.mi, self.Mp, self.cv, self.cs, self.X, self.dV, self.Lt,
-                                      self.off, self.npos, min(CHUNKS_PER_THREAD * threads, self.slots), self.csr_map,
-                                      data, self.work[2], self.work[6], *self.tangent_work, self.Ke_all)
+                assumed_tangent_pass(self.order, L.tiles, self.GK, self.GT.shape[1], L.lo, L.w, L.moff, L.Mc, self.cv,
+                                     self.cs, L.Xc, self.dV, self.Lt, self.off, kp,
+                                     min(CHUNKS_PER_THREAD * threads, self.slots, len(L.tiles)), self.csr_map, data,
+                                     self.work[2], self.work[6], *self.tangent_work, self.Ke_all)
             finally:
                 numba.set_parallel_chunksize(previous)
         self._done(kern, u, nbad, energy)

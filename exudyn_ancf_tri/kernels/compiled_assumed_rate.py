@@ -129,3 +129,7 @@ def rate_force(p, w: RateWork, u, v, eta: float, force, threads: int) -> int:
                               min(CHUNKS_PER_THREAD * threads, p.slots, len(p.blocks)))
     finally:
         numba.set_parallel_chunksize(previous)
+
+
+#: the front with the rate, for the Kelvin-Voigt jacobian (:mod:`~exudyn_ancf_tri.kernels.compiled_assumed_jacobian`)
+front_rate = _front_rate

@@ -1,8 +1,24 @@
-"""The compiled (numba) tangent of the assumed-strain kernels, element by element after the force
-pass of :mod:`~exudyn_ancf_tri.kernels.compiled_assumed` (which calls it and passes everything it
-needs): the material part as Gram products of B* = M B, the geometric part from S~ (formulas in
-compiled_assumed's docstring). Elements in parallel (numba prange over chunks) into per-element
-buffers, then one serial scatter into the csr data: the result does not depend on the thread count.
+"""The compiled (numba) tangent of the assumed-strain kernels: B* = M B by matrix products over tiles
+of elements that share a map, then Gram products per element.
+
+After a force pass of :mod:`~exudyn_ancf_tri.kernels.compiled_assumed` (F in Fk (E, 9, Kp) rows (i, J)
+along the points k, S~ in St (6, E, Kp), both by slot), the elements of a tile (at most
+:data:`TILE` slots with one map m) put their strain operators B_k,v = dE_k,v/dx (6, K, 3A) side by side
+as the columns of one matrix per component v, and one BLAS product per component maps them all:
+B*_v (Q, N) = M[m, v] (Q, w_v) B_v (w_v, N) over the w_v points k that component v uses (+ cross terms
+X B_s). The rows Bh[(a,i), off[r] + q] = sqrt(dV_q) (Lt B*_q)_r (C = Lt^T diag(+-1) Lt) then give
+
+    K_e = Bh^T Bh + (sum_k G_ka . S~_k G_kb) I3                           (the elastic tangent)
+
+(:func:`~exudyn_ancf_tri.kernels.compiled_passes.gram_tiles`: upper block triangle mirrored, exactly
+symmetric). A second field per element (the Kelvin-Voigt jacobian of
+:mod:`~exudyn_ancf_tri.kernels.compiled_assumed_jacobian`: B(Fdot) beside B(F)) rides in the same
+products. Tiles in parallel (numba prange over chunks) into per-element buffers, then one serial
+scatter: the result does not depend on the thread count.
+
+Measured (issue 23, 2-core AVX2 EPYC, 1 thread, FNMC-AS 128 triangles, ``kern.force_and_tangent``):
+the element-by-element map walk this replaces took 8.1 ms, the tiles 4.3 ms (see
+benchmarks/RESULTS.md, assumed_kernels).
 """
 from __future__ import annotations
 
@@ -10,126 +26,164 @@ import numpy as np
 
 from exudyn_ancf_tri.kernels.compiled_passes import gram_tiles, njit, prange
 
+#: slots per tile: the columns of one map product (TILE x 3A per field); 4 keeps a tile's operators
+#: (6 x K x 4 x 2 x 40 doubles for FNMC-AS with its rate field) in a core's L2 cache
+TILE = 4
+FAST = {"reassoc", "contract"}
 
-@njit(fastmath={"reassoc", "contract"})
-def _element_assumed_tangent(e, sl, GT, mi, M, cv, cs, X, dV, Lt, off, npos, Fk, St, Bk, Bs, Hq, Bh, Gq, SG, Ke):
-    """Element e's tangent after the force pass (:mod:`compiled_assumed`) left F in Fk[sl] (9, Kp), rows
-    (i, J), and S~ in St[:, sl] (St (6, E, Kp)), sl the element's slot:
-    Ke (3A, 3A) whole (its upper block triangle computed and mirrored: exactly symmetric),
-    Ke = sum_q B*_q^T (dV_q C) B*_q + (sum_k G_ka . S~_k G_kb) I3, B*_q,v = sum_k M[v, q, k] B_k,v
-    (+ cross terms), as Gram products (:func:`compiled_passes.gram_tiles`) of the rows
-    Bh[(a,i), (v,q)] = sqrt(dV_q) (Lt B*_q)_v (C = Lt^T diag(+-1) Lt, segment v at off[v]) and
-    Gq / SG[a, J K + k] = G_kaJ / (S~_k G_ka)_J. Work: Bk (K, 6, mp), Bs (Q + 2, 6, mp), Hq (R, mp): 3A
-    columns rounded up to whole vectors, the columns after 3A zero in Bk."""
-    nK, nA = GT.shape[1], GT.shape[3]
-    nQ = M.shape[2]
-    m = 3 * nA
-    R, width = off.shape[0], Bh.shape[1]
-    kp = off[npos] if npos < R else width
-    for k in range(nK):                                        # B_k = dE_k/dx (6, 3A)
-        g = GT[e, k]
-        B = Bk[k]
+
+class TileLayout:
+    """The tiles of a compiled_assumed plan p and each component's map columns, made once.
+
+    tiles (T, 3) int64: (map, first slot, end slot); lo, w (6,): the first point k and the number of
+    points k component v's map uses; Mc (U, sum w Q): M[m, v, :, lo:lo + w] flat, component v at moff[v]."""
+
+    def __init__(self, p):
+        nK = p.GT.shape[1]
+        used = np.abs(p.Mp[:, :, :, :nK]).max(axis=(0, 2)) > 0                   # (6, K)
+        self.lo, self.w = np.zeros(6, np.int64), np.zeros(6, np.int64)
+        for v in range(6):
+            cols = np.flatnonzero(used[v])
+            if cols.size:
+                self.lo[v], self.w[v] = cols[0], cols[-1] + 1 - cols[0]
+        self.moff = np.r_[0, np.cumsum(self.w * p.nQ)].astype(np.int64)
+        U = p.Mp.shape[0]
+        self.Mc = np.zeros((U, max(int(self.moff[-1]), 1)))
+        for v in range(6):
+            blockv = p.Mp[:, v, :, self.lo[v]:self.lo[v] + self.w[v]]            # (U, Q, w)
+            self.Mc[:, self.moff[v]:self.moff[v + 1]] = blockv.reshape(U, -1)
+        self.Xc = np.ascontiguousarray(p.Xp[:, :, :, :nK])                         # (U, nc, Q, K)
+        tiles = []
+        for m, a, b, _ in p.blocks:
+            for s0 in range(a, b, TILE):
+                tiles.append((m, s0, min(s0 + TILE, b)))
+        self.tiles = np.array(tiles, np.int64).reshape(-1, 3)
+
+
+@njit(fastmath=FAST)
+def strain_columns(e, GK, nA, F, c1, Fd, c2, nK, col, N, Bf):
+    """B_k,v of c1 F + c2 Fd (F, Fd (9, Kp) rows (i, J) along k; Fd unread where c2 == 0) into the
+    columns col .. col + 3A of Bf (6, K N) (row k of component v at v, k N), GK (E, 3, Ap, Kp)."""
+    for k in range(nK):
+        base = k * N + col
         for a in range(nA):
-            g0, g1, g2 = g[0, a], g[1, a], g[2, a]
+            g0, g1, g2 = GK[e, 0, a, k], GK[e, 1, a, k], GK[e, 2, a, k]
             for i in range(3):
-                f0, f1, f2 = Fk[sl, 3 * i, k], Fk[sl, 3 * i + 1, k], Fk[sl, 3 * i + 2, k]
-                c = 3 * a + i
-                B[0, c] = f0 * g0
-                B[1, c] = f1 * g1
-                B[2, c] = f2 * g2
-                B[3, c] = f1 * g2 + f2 * g1
-                B[4, c] = f0 * g2 + f2 * g0
-                B[5, c] = f0 * g1 + f1 * g0
-    for c in range(m):                                         # Bh's padding
-        for k in range(npos * nQ, kp):
-            Bh[c, k] = 0.0
-        for k in range(kp + (R - npos) * nQ, width):
-            Bh[c, k] = 0.0
-    Me = M[mi[e]]
-    mp = Bs.shape[2]                                           # 3A rounded up: whole vectors
-    for v in range(6):                                         # B*_q,v for three q, six points k at a time
-        for q0 in range(0, nQ, 3):
-            qa, qb = min(q0 + 1, nQ - 1), min(q0 + 2, nQ - 1)  # rows past nQ: computed into Bs[nQ:], unused
-            o0, o1, o2 = Bs[q0, v], Bs[q0 + 1, v], Bs[q0 + 2, v]
-            m0, m1, m2 = Me[v, q0], Me[v, qa], Me[v, qb]
-            for c in range(mp):
-                o0[c] = 0.0
-                o1[c] = 0.0
-                o2[c] = 0.0
-            for k in range(0, nK - nK % 6, 6):
-                r0, r1, r2, r3, r4, r5 = Bk[k, v], Bk[k + 1, v], Bk[k + 2, v], Bk[k + 3, v], Bk[k + 4, v], Bk[k + 5, v]
-                a0, a1, a2, a3, a4, a5 = m0[k], m0[k + 1], m0[k + 2], m0[k + 3], m0[k + 4], m0[k + 5]
-                b0, b1, b2, b3, b4, b5 = m1[k], m1[k + 1], m1[k + 2], m1[k + 3], m1[k + 4], m1[k + 5]
-                d0, d1, d2, d3, d4, d5 = m2[k], m2[k + 1], m2[k + 2], m2[k + 3], m2[k + 4], m2[k + 5]
-                if (a0 == 0.0 and a1 == 0.0 and a2 == 0.0 and a3 == 0.0 and a4 == 0.0 and a5 == 0.0 and b0 == 0.0
-                        and b1 == 0.0 and b2 == 0.0 and b3 == 0.0 and b4 == 0.0 and b5 == 0.0 and d0 == 0.0
-                        and d1 == 0.0 and d2 == 0.0 and d3 == 0.0 and d4 == 0.0 and d5 == 0.0):
-                    continue                                   # (a component's points it does not use)
-                for c in range(mp):
-                    x0, x1, x2, x3, x4, x5 = r0[c], r1[c], r2[c], r3[c], r4[c], r5[c]
-                    o0[c] += a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3 + a4 * x4 + a5 * x5
-                    o1[c] += b0 * x0 + b1 * x1 + b2 * x2 + b3 * x3 + b4 * x4 + b5 * x5
-                    o2[c] += d0 * x0 + d1 * x1 + d2 * x2 + d3 * x3 + d4 * x4 + d5 * x5
-            for k in range(nK - nK % 6, nK):
-                r0, a0, b0, d0 = Bk[k, v], m0[k], m1[k], m2[k]
-                for c in range(mp):
-                    o0[c] += a0 * r0[c]
-                    o1[c] += b0 * r0[c]
-                    o2[c] += d0 * r0[c]
-    for j in range(cv.shape[0]):                               # cross terms, three q at a time
-        t, s = cv[j], cs[j]
-        Xe = X[mi[e], j]
-        for q0 in range(0, nQ, 3):
-            qa, qb = min(q0 + 1, nQ - 1), min(q0 + 2, nQ - 1)
-            o0, o1, o2 = Bs[q0, t], Bs[q0 + 1, t], Bs[q0 + 2, t]
-            for k in range(nK):
-                a0, b0, d0 = Xe[q0, k], Xe[qa, k], Xe[qb, k]
-                if a0 != 0.0 or b0 != 0.0 or d0 != 0.0:
-                    r0 = Bk[k, s]
-                    for c in range(mp):
-                        o0[c] += a0 * r0[c]
-                        o1[c] += b0 * r0[c]
-                        o2[c] += d0 * r0[c]
+                if c2 != 0.0:
+                    f0 = c1 * F[3 * i, k] + c2 * Fd[3 * i, k]
+                    f1 = c1 * F[3 * i + 1, k] + c2 * Fd[3 * i + 1, k]
+                    f2 = c1 * F[3 * i + 2, k] + c2 * Fd[3 * i + 2, k]
+                else:
+                    f0, f1, f2 = c1 * F[3 * i, k], c1 * F[3 * i + 1, k], c1 * F[3 * i + 2, k]
+                c = base + 3 * a + i
+                Bf[0, c] = f0 * g0
+                Bf[1, c] = f1 * g1
+                Bf[2, c] = f2 * g2
+                Bf[3, c] = f1 * g2 + f2 * g1
+                Bf[4, c] = f0 * g2 + f2 * g0
+                Bf[5, c] = f0 * g1 + f1 * g0
+
+
+@njit(fastmath=FAST)
+def map_columns(m, N, nQ, lo, w, moff, Mc, cv, cs, Xc, Bf, Sf, tmp):
+    """Sf[v, :nQ N] (Q, N) = M[m, v, :, lo:lo + w] B_v[lo:lo + w] (+ sum of the cross terms X B_s): one
+    matrix product (BLAS) per component over the N columns of Bf (6, K N)."""
+    for v in range(6):
+        out = Sf[v, :nQ * N].reshape((nQ, N))
+        if w[v] == 0:
+            out[:, :] = 0.0
+            continue
+        Mv = Mc[m, moff[v]:moff[v + 1]].reshape((nQ, w[v]))
+        Bv = Bf[v, lo[v] * N:(lo[v] + w[v]) * N].reshape((w[v], N))
+        np.dot(Mv, Bv, out)
+    nK = Xc.shape[3]
+    for j in range(cv.shape[0]):                               # cross terms: B*_t += X B_s
+        t = tmp[:nQ * N].reshape((nQ, N))
+        np.dot(Xc[m, j], Bf[cs[j], :nK * N].reshape((nK, N)), t)
+        out = Sf[cv[j], :nQ * N].reshape((nQ, N))
+        out += t
+
+
+@njit(fastmath=FAST)
+def gram_rows(e, col, N, nQ, m, Sf, dV, Lt, off, scale, Bh):
+    """Bh[c, off[r] + q] = scale sqrt(dV_q) sum_v Lt[r, v] B*_v[q, col + c] for the 3A columns c."""
     for q in range(nQ):
-        sw = np.sqrt(dV[e, q])                                 # Bh[:, off[v] + q] = sqrt(dV) Lt B*_q
-        for v in range(R):
-            l0, l1, l2 = sw * Lt[v, 0], sw * Lt[v, 1], sw * Lt[v, 2]
-            l3, l4, l5 = sw * Lt[v, 3], sw * Lt[v, 4], sw * Lt[v, 5]
-            h, bq = Hq[v], Bs[q]
-            s0, s1, s2, s3, s4, s5 = bq[0], bq[1], bq[2], bq[3], bq[4], bq[5]
-            for c in range(mp):
-                h[c] = l0 * s0[c] + l1 * s1[c] + l2 * s2[c] + l3 * s3[c] + l4 * s4[c] + l5 * s5[c]
-        for v in range(R):
-            col, h = off[v] + q, Hq[v]
+        sw = scale * np.sqrt(dV[e, q])
+        base = q * N + col
+        s0, s1, s2 = Sf[0, base:base + m], Sf[1, base:base + m], Sf[2, base:base + m]
+        s3, s4, s5 = Sf[3, base:base + m], Sf[4, base:base + m], Sf[5, base:base + m]
+        for r in range(Lt.shape[0]):
+            l0, l1, l2 = sw * Lt[r, 0], sw * Lt[r, 1], sw * Lt[r, 2]
+            l3, l4, l5 = sw * Lt[r, 3], sw * Lt[r, 4], sw * Lt[r, 5]
+            cq = off[r] + q
             for c in range(m):
-                Bh[c, col] = h[c]
-    for k in range(nK):                                        # geometric part's rows
-        s0, s1, s2, s3, s4, s5 = St[0, sl, k], St[1, sl, k], St[2, sl, k], St[3, sl, k], St[4, sl, k], St[5, sl, k]
-        g = GT[e, k]
+                Bh[c, cq] = l0 * s0[c] + l1 * s1[c] + l2 * s2[c] + l3 * s3[c] + l4 * s4[c] + l5 * s5[c]
+
+
+@njit(fastmath=FAST)
+def geometric_rows(e, sl, GK, nK, St, scale, Gq, SG):
+    """Gq / SG[a, J K + k] = G_kaJ / scale (S~_k G_ka)_J (S~ = St[:, sl] (6, Kp), dV in)."""
+    nA = Gq.shape[0]
+    for k in range(nK):
+        s0, s1, s2 = scale * St[0, sl, k], scale * St[1, sl, k], scale * St[2, sl, k]
+        s3, s4, s5 = scale * St[3, sl, k], scale * St[4, sl, k], scale * St[5, sl, k]
         for a in range(nA):
-            h0, h1, h2 = g[0, a], g[1, a], g[2, a]
+            h0, h1, h2 = GK[e, 0, a, k], GK[e, 1, a, k], GK[e, 2, a, k]
             Gq[a, k], Gq[a, nK + k], Gq[a, 2 * nK + k] = h0, h1, h2
             SG[a, k] = s0 * h0 + s5 * h1 + s4 * h2
             SG[a, nK + k] = s5 * h0 + s1 * h1 + s3 * h2
             SG[a, 2 * nK + k] = s4 * h0 + s3 * h1 + s2 * h2
-    gram_tiles(nA, Bh, kp, Gq, SG, Ke)
+
+
+@njit(fastmath=FAST)
+def _tile_tangent(j, tiles, order, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, off, kp, Fk, St,
+                  Bf, Sf, tmp, Bh, Gq, SG, Ke_all):
+    """The elastic tangents of tile j's elements into Ke_all[e] (3A, 3A)."""
+    m, s0, s1 = tiles[j, 0], tiles[j, 1], tiles[j, 2]
+    nA, nQ = Gq.shape[0], dV.shape[1]
+    mm = 3 * nA
+    N = (s1 - s0) * mm
+    for sl in range(s0, s1):
+        strain_columns(order[sl], GK, nA, Fk[sl], 1.0, Fk[sl], 0.0, nK, (sl - s0) * mm, N, Bf)
+    map_columns(m, N, nQ, lo, w, moff, Mc, cv, cs, Xc, Bf, Sf, tmp)
+    for sl in range(s0, s1):
+        e = order[sl]
+        gram_rows(e, (sl - s0) * mm, N, nQ, mm, Sf, dV, Lt, off, 1.0, Bh)
+        geometric_rows(e, sl, GK, nK, St, 1.0, Gq, SG)
+        gram_tiles(nA, Bh, kp, Gq, SG, Ke_all[e])
 
 
 @njit(parallel=True)
-def assumed_tangent_pass(order, GT, mi, M, cv, cs, X, dV, Lt, off, npos, nchunk, csr_map, data, Fk, St,
-                          Bk, Bs, Hq, Bh, Gq, SG, Ke_all):
-    """The tangent of all elements (nchunk chunks of slots; element order[sl] in slot sl) into Ke_all
-    (E, 3A, 3A), then one serial scatter into the csr data (nnz,) (overwritten), element by element."""
-    nE, m = GT.shape[0], Ke_all.shape[1]
+def assumed_tangent_pass(order, tiles, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, off, kp, nchunk, csr_map, data,
+                         Fk, St, Bf, Sf, tmp, Bh, Gq, SG, Ke_all):
+    """The tangent of all elements (tiles in nchunk chunks; work buffers with a leading chunk axis) into
+    Ke_all (E, 3A, 3A), then one serial scatter into the csr data (nnz,) (overwritten)."""
+    nT, m = tiles.shape[0], Ke_all.shape[1]
     for t in prange(nchunk):
-        for sl in range(nE * t // nchunk, nE * (t + 1) // nchunk):
-            e = order[sl]
-            _element_assumed_tangent(e, sl, GT, mi, M, cv, cs, X, dV, Lt, off, npos, Fk, St, Bk[t], Bs[t], Hq[t],
-                                     Bh[t], Gq[t], SG[t], Ke_all[e])
+        for j in range(nT * t // nchunk, nT * (t + 1) // nchunk):
+            _tile_tangent(j, tiles, order, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, off, kp, Fk, St,
+                          Bf[t], Sf[t], tmp[t], Bh[t], Gq[t], SG[t], Ke_all)
+    scatter_elements(csr_map, Ke_all, data)
+
+
+@njit()
+def scatter_elements(csr_map, Ke_all, data):
+    """data (nnz,) (overwritten) = the sum of the element matrices Ke_all (E, 3A, 3A) at csr_map."""
+    m = Ke_all.shape[1]
     for i in range(data.shape[0]):
         data[i] = 0.0
-    for e in range(nE):
+    for e in range(Ke_all.shape[0]):
         for r in range(m):
             row, k = csr_map[e, r], Ke_all[e, r]
             for c in range(m):
                 data[row[c]] += k[c]
+
+
+def tile_buffers(p, layout: TileLayout, chunks: int, fields: int):
+    """Work buffers of the tile passes: (Bf, Sf, tmp, Bh, Gq, SG), each with a leading chunk axis;
+    ``fields`` operators per element (1: the tangent, 2: with the rate's)."""
+    nA, nQ, nK = p.nA, p.nQ, p.GT.shape[1]
+    N = TILE * 3 * nA * fields
+    k3 = -(-3 * nK // 4) * 4
+    return (np.zeros((chunks, 6, nK * N)), np.zeros((chunks, 6, nQ * N)), np.zeros((chunks, nQ * N)),
+            np.zeros((chunks, 3 * nA, p.width)), np.zeros((chunks, nA, k3)), np.zeros((chunks, nA, k3)))

@@ -116,16 +116,26 @@ class KelvinVoigtMixin:
             Q, K, D = Q + Qs, K + Ks, D + Ds
         return Q, K, D
 
-    def viscoelastic_jacobian(self, q=None, *, u=None, v, eta: float, a: float, b: float) -> sp.csr_matrix:
+    def viscoelastic_jacobian(self, q=None, *, u=None, v, eta: float, a: float, b: float,
+                              rate_tol: float = 0.0) -> sp.csr_matrix:
         """J = a K + b D (csr, the fixed pattern of :meth:`force_and_tangent`) of
         :meth:`viscoelastic_force_and_tangents` (K = -dQ/dq, D = -dQ/dv): Exudyn's jacobian with
         a = fODE2, b = fODE2_t. Compiled (:mod:`~exudyn_ancf_tri.kernels.compiled_jacobian`: one element
-        pass, one data array) where the elastic tangent is; here a K + b D, the reference."""
+        pass, one data array) where the elastic tangent is; here a K + b D, the reference.
+        ``rate_tol``: the assumed-strain kernels drop an element's rate terms below it
+        (:data:`JACOBIAN_RATE_TOL`); here J stays exact whatever it is (the plain fused pass costs the
+        same either way: 1.2x the undamped step, benchmarks/RESULTS.md feature_costs)."""
         if self._use_compiled() and self._viscous_compiled():
             from exudyn_ancf_tri.kernels.compiled_jacobian import compiled_viscoelastic_jacobian
             return compiled_viscoelastic_jacobian(self, self._displacement(q, u), v, eta, a, b)
         _, K, D = self.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
         return combine_tangents(K, D, a, b)
+
+
+#: the time-step callbacks' ``rate_tol`` of ``viscoelastic_jacobian``: an assumed-strain element whose
+#: rate eta max |Fdot| is below it keeps the symmetric part of its Newton matrix only
+#: (:mod:`~exudyn_ancf_tri.kernels.compiled_assumed_jacobian`); the residual stays exact
+JACOBIAN_RATE_TOL = 1e-3
 
 
 def combine_tangents(K, D, a: float, b: float) -> sp.csr_matrix:

@@ -23,6 +23,7 @@ import numpy as np
 
 from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
 from exudyn_ancf_tri.kernels.sparse_products import subtract_product
+from exudyn_ancf_tri.kernels.viscous import JACOBIAN_RATE_TOL
 
 
 @dataclass
@@ -169,7 +170,8 @@ class PlateCallbacks:
         if self.viscosity and (v.any() or fODE2_t):
             u, vf = self.full_displacement(q), self.full_velocity(v)
             if hasattr(self.kernels, "viscoelastic_jacobian"):    # fODE2 K + fODE2_t D in one pass
-                K = self.kernels.viscoelastic_jacobian(u=u, v=vf, eta=self.viscosity, a=fODE2, b=fODE2_t)
+                K = self.kernels.viscoelastic_jacobian(u=u, v=vf, eta=self.viscosity, a=fODE2, b=fODE2_t,
+                                                       rate_tol=JACOBIAN_RATE_TOL)    # Newton's matrix
                 factor = 1.0
             else:
                 _, K, D = self.kernels.viscoelastic_force_and_tangents(u=u, v=vf, eta=self.viscosity)

@@ -34,9 +34,10 @@ a new kind of field is a new Strategy (``components``, ``build``, ``strain``). T
 candidates (Kirchhoff bending kb / kbd / kt, tied shear mitc, stabilized shear sst, P0 fields,
 Regge degree 2) are study code: validation/assumed_candidates.py (REPORT Sec. 13).
 
-Laws with a constant Voigt tangent only (SVK, PlaneStressCorrectedSVK). Force, strain energy and
+Laws with a constant Voigt tangent (SVK, PlaneStressCorrectedSVK): force, strain energy and
 tangent also compiled (numba, :mod:`~exudyn_ancf_tri.kernels.compiled_assumed`, tested against this
-numpy path); damping and strain output numpy. Strain and stress outputs (strain_at, stress_at,
+numpy path). Laminates (the map carried to their ply-wise thickness points) and strain-dependent laws
+(NeoHookean, MooneyRivlin) run on numpy (:mod:`~.materials`). Strain and stress outputs (strain_at, stress_at,
 nodal_strain, the Exudyn strain / stress sensors, ``shell_results``) give the assumed strain at any
 material point (equal to :meth:`AssumedStrainKernels.assumed_strain` at the rule's points; the
 compatible strain of an assumed-strain solution carries unpenalized higher-order membrane parts,

@@ -12,12 +12,13 @@ import scipy.sparse as sp
 
 from exudyn_ancf_tri.core.materials.voigt import from_voigt_stress, voigt_strain
 from exudyn_ancf_tri.kernels.assumed.fields import FixedMap
+from exudyn_ancf_tri.kernels.assumed.materials import (AssumedLaw, MapView, apply_tangent, check_points, laminate_map,
+                                                       thickness_interpolation)
 from exudyn_ancf_tri.kernels.assumed.remedies import Remedy, resolve_remedy
 from exudyn_ancf_tri.kernels.assumed.strain_output import (AssumedMaterialPoints, PointsCache, assumed_material_points,
                                                            point_strains)
 from exudyn_ancf_tri.kernels.kinematics import VOIGT_HALF, VOIGT_I, VOIGT_J
 from exudyn_ancf_tri.kernels.layered import is_layered
-from exudyn_ancf_tri.kernels.point_output import constant_tangent
 from exudyn_ancf_tri.kernels.mesh_kernels import MeshKernels
 
 
@@ -32,26 +33,37 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
     backend: "auto" (force, strain energy and tangent compiled where numba imports,
              :mod:`~exudyn_ancf_tri.kernels.compiled_assumed`), "compiled" or "numpy"
 
-    Laws with a constant Voigt tangent only (SVK, PlaneStressCorrectedSVK). ``MeshKernels(mesh, ...)``
-    of a variant mesh returns this class. Built: ``G_all`` (E, K, A, 3), ``F0_all`` (E, K, 3, 3) at the
-    rule's and the tying points, ``M`` (6, E, Q, K), ``cross`` [(v, s, X (E, Q, K))], ``parts``
-    [(strategy, its data)]; ``remedy`` the name, ``definition`` the Remedy.
+    Laws: a constant Voigt tangent (SVK, PlaneStressCorrectedSVK: compiled where numba is); a laminate
+    (its ply-wise thickness points become ``rule``, the map built on ``map_rule``, the element's two
+    layers, is carried to them linearly in chi; one rotated ply tangent per point) and strain-dependent
+    laws (NeoHookean, MooneyRivlin: S* = law.stress(E*), det(I + 2 E*) <= 0 raises
+    MaterialInversionError naming element and point) on numpy, Kelvin-Voigt damping included
+    (:mod:`~.materials`). ``MeshKernels(mesh, ...)`` of a variant mesh returns this class. Built:
+    ``G_all`` (E, K, A, 3), ``F0_all`` (E, K, 3, 3) at the map rule's and the tying points, ``M``
+    (6, E, Q, K), ``cross`` [(v, s, X (E, Q, K))], ``parts`` [(strategy, its data)]; ``remedy`` the
+    name, ``definition`` the Remedy; ``assumed_law`` the law at the points, ``C`` its constant
+    tangent (None for the others).
     """
 
     def __init__(self, mesh, material, rule=None, shear_rule=None, backend=None, *, remedy: str | Remedy | None = None):
         if remedy is None:
             remedy = getattr(mesh.element, "assumed_strain", None)
         definition = resolve_remedy(remedy)
-        if is_layered(material):
-            raise TypeError(f"{type(material).__name__} on the assumed-strain variant {mesh.element.name} "
-                            f"(remedy {definition.name!r}): not available yet (its maps assume the element's "
-                            "own thickness points); take the plain element (FNMC, SNQ or RECT: their laminate "
-                            "stiffness equals lamination theory, validation/REPORT.md Sec. 14)")
+        layered = is_layered(material, shear_rule)
+        if layered and not set().union(*(p.components for p in definition.parts)) >= set(range(6)):
+            raise TypeError(f"{type(material).__name__} on {mesh.element.name} (remedy {definition.name!r}): the "
+                            "laminate's thickness points take an assumed strain on all six components (linear "
+                            "in chi); this remedy leaves some compatible: take the plain element")
         if shear_rule is not None:
             raise ValueError("AssumedStrainKernels takes no shear_rule (the assumed strains replace the "
                              "reduced shear integration); pass shear_rule=None")
         if backend not in (None, "auto", "numpy", "compiled"):
             raise ValueError(f"backend must be 'auto', 'numpy' or 'compiled', got {backend!r}")
+        if mesh.element.cell != "triangle":
+            raise ValueError("assumed strains are set up for triangles")
+        #: the rule the fixed map is built on: the element's in-plane points x two layers (under a
+        #: laminate, whose own points are ``rule``, the map is carried to them linearly in chi)
+        self.map_rule = rule or mesh.element.default_rule()
         super().__init__(mesh, material, rule, backend="numpy")
         #: force, strain energy and tangent: "auto" / "compiled" (numba; "auto" falls back to numpy
         #: where numba is missing) or "numpy"; default the environment's EXUDYN_ANCF_TRI_BACKEND, as MeshKernels
@@ -61,19 +73,25 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
             if not compiled.available():
                 raise RuntimeError("backend='compiled' needs numba, which is not installed")
         self.definition, self.remedy = definition, definition.name
-        C = constant_tangent(self._law)          # S_v = C E_v checked on a finite strain
-        if C is None:
-            raise TypeError(f"AssumedStrainKernels ({mesh.element.name}) needs a law S = C E with a constant Voigt "
-                            f"tangent (SVK, PlaneStressCorrectedSVK); {type(self._law).__name__} is not one "
-                            "(hyperelastic laws: take the plain element, e.g. FNMC or SNQ)")
-        if self.element.cell != "triangle":
-            raise ValueError("assumed strains are set up for triangles")
-        self.C = C
+        #: the law at the rule's points: constant C, one C per point (a laminate) or strain-dependent
+        self.assumed_law = AssumedLaw(self._law, self.dV.shape, self._where)
+        self.C = self.assumed_law.C if self.assumed_law.kind == "constant" else None
         self.x0 = self._element_vectors(mesh.q0)                              # (E, A, 3) reference
-        fmap = FixedMap(self, self.x0)
-        self.parts = tuple((part, part.build(self, fmap)) for part in definition.parts)
+        source = MapView(self, self.map_rule) if layered else self
+        if not layered:
+            self.map_rule = self.rule
+        fmap = FixedMap(source, self.x0)
+        self.parts = tuple((part, part.build(source, fmap)) for part in definition.parts)
         self.G_all, self.F0_all = np.ascontiguousarray(fmap.G), np.ascontiguousarray(fmap.F0)
         self.M, self.cross = fmap.M, fmap.cross                               # (6, E, Q, K), [(v, s, X)]
+        if layered:                                                           # to the laminate's points
+            self.M, self.cross = laminate_map(fmap.M, fmap.cross, thickness_interpolation(self.map_rule.points,
+                                                                                           self.rule.points))
+
+    def _where(self, e, q) -> str:
+        """Names point q of element e of the rule (messages)."""
+        return (f"{self.element.name} element {int(e)}, quadrature point {int(q)} "
+                f"(parametric {np.round(self.rule.points[int(q)], 4).tolist()})")
 
     # ------------------------------------------------------------ the fixed map
     def star(self, Ev):
@@ -140,7 +158,11 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
         x = self._element_vectors(self._displacement(q, u))                    # (E, A, 3)
         H = np.einsum("eai,ekaJ->ekiJ", x, self.G_all)                         # (E, K, 3, 3)
         F = self.F0_all + H
-        self._check(F[:, :self.dV.shape[1]])                                   # names element and rule point
+        nQ = len(self.map_rule.points)                                         # the map's own rule points
+        if self.map_rule is self.rule:
+            self._check(F[:, :nQ])                                             # names element and rule point
+        else:
+            check_points(self, F[:, :nQ], self.map_rule)
         RH = self.F0_all.swapaxes(-1, -2) @ H
         E = 0.5 * (RH + RH.swapaxes(-1, -2) + H.swapaxes(-1, -2) @ H)
         return F, voigt_strain(E)
@@ -156,8 +178,10 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
         return self.star(self.state_all(q, u)[1])
 
     def _compiled_force(self) -> bool:
-        """Whether force and energy take the compiled pass (:mod:`exudyn_ancf_tri.kernels.compiled_assumed`)."""
-        if self.assumed_backend == "numpy":
+        """Whether force and energy take the compiled pass (:mod:`exudyn_ancf_tri.kernels.compiled_assumed`):
+        a law with one constant tangent (not a laminate, not a strain-dependent law: those run on numpy,
+        whatever the backend) and numba."""
+        if self.assumed_backend == "numpy" or self.assumed_law.kind != "constant":
             return False
         from exudyn_ancf_tri.kernels import compiled
         return compiled.available()
@@ -166,20 +190,24 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
         if self._compiled_force():
             from exudyn_ancf_tri.kernels.compiled_assumed import assumed_strain_energy
             return assumed_strain_energy(self, self._displacement(q, u))
-        Ev = self.assumed_strain(q, u=u)
-        return float(0.5 * np.einsum("eq,eqi,ij,eqj->", self.dV, Ev, self.C, Ev))
+        if self.assumed_law.kind == "constant":
+            Ev = self.assumed_strain(q, u=u)
+            return float(0.5 * np.einsum("eq,eqi,ij,eqj->", self.dV, Ev, self.C, Ev))
+        return self.assumed_law.energy(self.assumed_strain(q, u=u), self.dV)
 
-    def _stress_tilde(self, Ev, Edot=None, eta: float = 0.0):
-        """S~ (E, K, 6) = sum_q M[q, k] dV_q S*_q with S* = C E* (+ eta C0 Edot*), Voigt."""
-        Sq = self.star(Ev) @ self.C
+    def _stress_tilde(self, Es, Edot=None, eta: float = 0.0):
+        """S~ (E, K, 6) = sum_q M[q, k] dV_q S*_q with S* = S(E*) (+ eta C0 Edot*), Voigt; Es = E* (E, Q, 6)."""
+        Sq = self.assumed_law.stress(Es)
         if Edot is not None:
-            Sq = Sq + eta * (self.star(Edot) @ self.reference_tangent)
+            Sq = Sq + eta * apply_tangent(self.reference_tangent, self.star(Edot))
         return self.star_transpose(Sq * self.dV[..., None])
 
     def _force(self, F, Ev, Edot=None, eta: float = 0.0):
-        St = self._stress_tilde(Ev, Edot, eta)                                 # (E, K, 6)
+        """(element forces (E, A, 3), S~ (E, K, 6), B (E, 3A, K, 6), E* (E, Q, 6))."""
+        Es = self.star(Ev)
+        St = self._stress_tilde(Es, Edot, eta)                                 # (E, K, 6)
         B = self._B_all(F)
-        return -np.einsum("emkv,ekv->em", B, St).reshape(self.nE, self.nA, 3), St, B
+        return -np.einsum("emkv,ekv->em", B, St).reshape(self.nE, self.nA, 3), St, B, Es
 
     def elastic_force(self, q=None, *, u=None, out=None) -> np.ndarray:
         """Q_s = -dU/dq (n,) [N] of the assumed-strain energy; ``out`` as in MeshKernels (the
@@ -193,19 +221,20 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
             return out
         return Q
 
-    def _tangent(self, force, St, B, Bdot=None, eta: float = 0.0):
-        """(Q, K, D): material B*^T C B* dV, geometric S~ part, viscous eta B*^T C0 Bdot* dV and
+    def _tangent(self, force, St, B, Es, Bdot=None, eta: float = 0.0):
+        """(Q, K, D): material B*^T C(E*) B* dV, geometric S~ part, viscous eta B*^T C0 Bdot* dV and
         D = eta B*^T C0 B* dV (Bdot: strain operator of Fdot at all points, or None)."""
         Bs = self.star_operator(B)                                             # B* (E, 3A, Q, 6)
-        CB = (Bs @ self.C) * self.dV[:, None, :, None]
+        C = self.assumed_law.tangent(Es)                                       # (6, 6) or (E, Q, 6, 6)
+        CB = apply_tangent(C, Bs) * self.dV[:, None, :, None]
         Kmat = np.einsum("emqv,enqv->emn", Bs, CB)
         S = from_voigt_stress(St)                                             # (E, K, 3, 3), dV in
         Kgeo = np.einsum("ekaI,ekIJ,ekbJ->eab", self.G_all, S, self.G_all)
         Ke = Kmat + self._expand(Kgeo)
         if Bdot is None:
             return self._scatter(force), self._assemble(Ke), None
-        C0B = CB if np.array_equal(self.C, self.reference_tangent) else \
-            (Bs @ self.reference_tangent) * self.dV[:, None, :, None]
+        C0 = self.reference_tangent
+        C0B = CB if C.shape == C0.shape and np.array_equal(C, C0) else apply_tangent(C0, Bs) * self.dV[:, None, :, None]
         Bds = self.star_operator(Bdot)
         Ke = Ke + eta * np.einsum("emqv,enqv->emn", C0B, Bds)
         return self._scatter(force), self._assemble(Ke), self._assemble(eta * np.einsum("emqv,enqv->emn", Bs, C0B))
@@ -247,18 +276,28 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
             return assumed_viscoelastic_force_and_tangents(self, self._displacement(q, u), v, eta)
         F, Ev = self.state_all(q, u)
         Fd, Edot = self._rates(F, v)
-        force, St, B = self._force(F, Ev, Edot, eta)
-        return self._tangent(force, St, B, self._B_all(Fd), eta)
+        force, St, B, Es = self._force(F, Ev, Edot, eta)
+        return self._tangent(force, St, B, Es, self._B_all(Fd), eta)
 
-    def viscoelastic_jacobian(self, q=None, *, u=None, v, eta: float, a: float, b: float) -> sp.csr_matrix:
+    def viscoelastic_jacobian(self, q=None, *, u=None, v, eta: float, a: float, b: float,
+                              rate_tol: float = 0.0) -> sp.csr_matrix:
         """J = a K + b D (csr, the kernels' fixed pattern) of :meth:`viscoelastic_force_and_tangents`:
         Exudyn's jacobian with a = fODE2, b = fODE2_t; compiled in one element pass
-        (:mod:`~exudyn_ancf_tri.kernels.compiled_assumed_jacobian`) where the force is."""
+        (:mod:`~exudyn_ancf_tri.kernels.compiled_assumed_jacobian`) where the force is. ``rate_tol`` > 0:
+        an element with eta max |Fdot| < rate_tol (Fdot at its points) drops its rate terms a eta
+        B*^T C Bdot* (a Newton iteration matrix for the time step: compiled_assumed_jacobian's docstring)."""
         if self._compiled_force():
             from exudyn_ancf_tri.kernels.compiled_assumed_jacobian import assumed_viscoelastic_jacobian
-            return assumed_viscoelastic_jacobian(self, self._displacement(q, u), v, eta, a, b)
+            return assumed_viscoelastic_jacobian(self, self._displacement(q, u), v, eta, a, b, rate_tol)
         from exudyn_ancf_tri.kernels.viscous import combine_tangents
-        _, K, D = self.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
+        F, Ev = self.state_all(q, u)
+        Fd, Edot = self._rates(F, v)
+        force, *state = self._force(F, Ev, Edot, eta)
+        rate = np.abs(Fd).max(axis=(1, 2, 3))
+        keep = (rate > 0) & (eta * rate >= rate_tol)                       # elements that keep their rate terms
+        Bdot = self._B_all(Fd)
+        Bdot = Bdot * keep.reshape((-1,) + (1,) * (Bdot.ndim - 1))
+        _, K, D = self._tangent(force, *state, Bdot, eta)
         return combine_tangents(K, D, a, b)
 
 

@@ -60,11 +60,18 @@ def assumed_material_points(kern, mp: MaterialPoints, points: np.ndarray, tabula
     ``tabulate(elements, points)`` gives MeshKernels' material points of the layer points. The
     arrays come back read-only (they may be shared through :class:`PointsCache`)."""
     el, pts, index = in_plane_pairs(mp.elements, points)
-    lay = tabulate(np.r_[el, el], layer_points(pts, kern.rule.points[0, -1]))
+    lay = tabulate(np.r_[el, el], layer_points(pts, map_rule(kern).points[0, -1]))
     for a in (mp.elements, mp.N, mp.G, points, lay.elements, lay.N, lay.G, index, pts):
         a.flags.writeable = False
     return AssumedMaterialPoints(mp.elements, mp.N, mp.G, mp.law, points=points, layers=lay, layer_index=index,
                                  pairs=pts)
+
+
+def map_rule(kern):
+    """The rule the kernels' fixed map is built on: in-plane points x the two layers +-c (the
+    element's own, also under a laminate, whose ply-wise points are ``kern.rule``; the extended
+    points begin with its points)."""
+    return getattr(kern, "map_rule", None) or kern.rule
 
 
 class PointsCache:
@@ -193,6 +200,7 @@ def point_strains(kern, mp: AssumedMaterialPoints, x: np.ndarray, xu: np.ndarray
     # parts set all six: their fields need the compatible strain on the two layers alone)
     own = set().union(*(part.components for part, _ in kern.parts))
     E = np.zeros((len(mp.elements), 6)) if own >= set(range(6)) else compatible_strain(x, mp, t["blocks"])
-    return PointStrains(E=E, Ep=lay[:u], Em=lay[u:], points=mp.points, elements=mp.elements, c=kern.rule.points[0, -1],
-                        Eall=Eall, els=els, inv=inv, nQ=kern.dV.shape[1], tables=t, index=mp.layer_index,
+    rule = map_rule(kern)
+    return PointStrains(E=E, Ep=lay[:u], Em=lay[u:], points=mp.points, elements=mp.elements, c=rule.points[0, -1],
+                        Eall=Eall, els=els, inv=inv, nQ=len(rule.points), tables=t, index=mp.layer_index,
                         pairs=mp.pairs, pair_inv=t["pair inv"])
