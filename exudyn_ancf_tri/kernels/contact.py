@@ -1,0 +1,353 @@
+"""Penalty contact of a plate with rigid obstacles fixed in space: contact points, the
+penalty law and its analytic jacobian (numpy and scipy.sparse; no exudyn).
+
+Contact points (:func:`contact_points`) are material points of the plate: every mesh node
+(corners, and the centroid or mid-side nodes where the element has them), optionally with
+element centroids or edge midpoints, each on the bottom (chi = -1), top (chi = +1) or both
+faces of the plate (default ``side="both"``: a plate lying on the ground touches with its
+bottom face, an obstacle pressing from above meets the top face; the face away from an
+obstacle is h away from it and stays inactive). A point's position is linear in the mesh
+coordinates through its element's shape functions: x = W q with one constant csr W (3P, n).
+Each point carries a tributary area A_p: every element's reference area is split equally
+over its points on one face (so each face's areas sum to the plate's area).
+
+Penalty law per point (:func:`penalty_forces`), with g the obstacle's signed distance, n its
+outward normal, pen = max(-g, 0), gdot = n . v:
+
+- elastic normal force f_e(pen) = k (pen - delta0 / 2) beyond pen = delta0, and the C1 onset
+  k pen^2 / (2 delta0) below it (potential U = k pen^3 / (6 delta0), resp. k (pen^2 - delta0 pen
+  + delta0^2 / 3) / 2): f_e = -dU/dx, the normal part is conservative;
+- damping -d w(pen) gdot with the ramp w = min(pen / delta_d, 1) (no jump at first touch);
+  delta_d = 1e-2 h by default: with delta_d = delta0 the damping force jumped in over 1e-5 m and
+  every implicit step of first impact failed (the drop below, k_a from 1e7 to 9e8 N/m^3, full
+  Newton too); with 1e-2 h every step converges;
+- the normal force F = max(f_e - d w gdot, 0) n: never tensile (zero derivatives where clipped);
+- regularized Coulomb friction f_t = -mu F v_t / sqrt(|v_t|^2 + v_eps^2), v_t = v - gdot n.
+
+k = k_a A_p, d = c_a A_p (areal stiffness k_a [N/m^3], areal damping c_a [N s/m^3]). The
+jacobian blocks df/dx, df/dv (3 x 3 per point) are exact for this law; the generalized force
+is Q = W^T f, with K = -dQ/dq = W^T (-df/dx) W and D = -dQ/dq_t = W^T (-df/dv) W.
+
+Defaults (:func:`default_parameters`): k_a = E / L_e (E: the law's in-plane modulus, L_e: the
+mean element edge length: a contact spring softer than the plate's own through-thickness
+stiffness E / h by h / L_e) and at least 1000 rho h g0 / h (g0 = 9.81 m/s^2: the weight's
+penetration rho h g0 / k_a is then at most 0.1 % of h, plus delta0 / 2 from the onset);
+delta0 = 1e-3 h; delta_d = 1e-2 h;
+c_a = 2 zeta sqrt(k_a rho h), zeta = 0.5 of critical for a point's mass on its own spring;
+v_eps = 1e-2 m/s (1e-3 m/s made Newton fail at an impact with sliding, h = 1e-4 s, full Newton too).
+
+Measured (FNMC 0.4 x 0.4 x 0.01 m, 32 triangles, E 1e8, nu 0.3, rho 1000; L_e = 0.114 m, so
+k_a = 8.8e8 N/m^3, c_a = 9.4e4 N s/m^3): at rest on a plane (static, in-plane motions held) the
+contact force equals the weight to 1e-9 and the deepest point penetrates 1.9e-6 m = 0.019 % of h
+(at the lower bound k_a = 9.8e6: 0.19 %). Dropped flat from 4.5 cm, GeneralizedAlpha
+(solve_dynamic / default_settings: spectral radius 1, modified Newton), h = 1e-4, 0.2 s: every one
+of the 2000 steps converged with Exudyn's step reduction off (5358 Newton iterations, 9
+jacobians), 4.6-5.8 s wall on 2 shared cores, 0.64 % of h deepest at impact, the centre bouncing
+back to 2.0 cm; h = 1e-3 inverts an element at impact (one step goes 0.94 mm deep).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
+
+#: sides of the plate a point set can lie on: thickness coordinates chi
+SIDES = {"bottom": (-1.0,), "top": (1.0,), "both": (-1.0, 1.0), "mid": (0.0,)}
+#: point sets: the mesh nodes, plus element centroids or edge midpoints
+POINT_SETS = ("nodes", "nodes+centroids", "nodes+midpoints")
+#: default damping ratio of a contact point on its spring, onset depth / thickness, friction regularization [m/s]
+DAMPING_RATIO, ONSET_DEPTH, FRICTION_VELOCITY = 0.5, 1e-3, 1e-2
+#: default depth / thickness over which the damping ramps in
+DAMPING_DEPTH = 1e-2
+#: the resting-penetration bound of the default stiffness: k_a >= RESTING_FACTOR rho h g0 / h
+RESTING_FACTOR, STANDARD_GRAVITY = 1000.0, 9.81
+
+
+@dataclass(frozen=True)
+class ContactPoints:
+    """Material points of a plate used for contact: element (P,), parametric points
+    (P, nvars), mesh node (P,; -1 where the point is not a node), thickness coordinate chi
+    (P,), tributary area (P,) [m^2] and the position operator W (3P, n): x = (W q).reshape(P, 3)."""
+    elements: np.ndarray
+    parametric: np.ndarray
+    nodes: np.ndarray
+    chi: np.ndarray
+    area: np.ndarray
+    W: sp.csr_matrix
+
+    def __len__(self):
+        return len(self.elements)
+
+    def positions(self, q) -> np.ndarray:
+        """Positions (P, 3) [m] at absolute mesh coordinates q (n,)."""
+        return (self.W @ np.asarray(q, float)).reshape(-1, 3)
+
+    def labels(self) -> list[str]:
+        """A readable name of every point: 'node 12 (bottom)', 'element 3 point (top)'."""
+        face = {-1.0: "bottom", 1.0: "top", 0.0: "mid"}
+        return [(f"node {k}" if k >= 0 else f"element {e} point") + f" ({face.get(float(c), f'chi {c:g}')})"
+                for k, e, c in zip(self.nodes, self.elements, self.chi)]
+
+
+def contact_points(kernels, points: str = "nodes", side: str = "both") -> ContactPoints:
+    """The contact points of the plate of ``kernels`` (a MeshKernels): ``points`` one of
+    :data:`POINT_SETS`, ``side`` one of :data:`SIDES` (see the module docstring)."""
+    if points not in POINT_SETS:
+        raise ValueError(f"points must be one of {POINT_SETS}, got {points!r}")
+    if side not in SIDES:
+        raise ValueError(f"side must be one of {tuple(SIDES)}, got {side!r}")
+    mesh, etype = kernels.mesh, kernels.element
+    conn = mesh.connectivity
+    nE, nn = conn.shape
+    local = etype.node_points()                                        # (nn, nvars)
+    nodes, first = np.unique(conn.ravel(), return_index=True)          # every node, in its first element
+    el, par, node_id = [first // nn], [local[first % nn]], [nodes]
+    per_element = np.full(nE, nn)
+    owner = [np.searchsorted(nodes, conn)]                             # (E, k) point index per element slot
+    n_pts = len(nodes)
+    centre_par = local[:etype.n_corners()].mean(axis=0)
+    has_centre = np.any(np.all(np.isclose(local, centre_par), axis=1))
+    if points == "nodes+centroids" and not has_centre:
+        el.append(np.arange(nE))
+        par.append(np.broadcast_to(centre_par, (nE, local.shape[1])))
+        node_id.append(np.full(nE, -1))
+        owner.append(n_pts + np.arange(nE)[:, None])
+        per_element += 1
+        n_pts += nE
+    elif points == "nodes+midpoints":
+        nc = etype.n_corners()
+        a, b = np.arange(nc), (np.arange(nc) + 1) % nc
+        pairs = np.sort(np.stack([conn[:, a], conn[:, b]], axis=2), axis=2).reshape(-1, 2)   # (E nc, 2)
+        edges, first_edge, inverse = np.unique(pairs, axis=0, return_index=True, return_inverse=True)
+        ee, kk = first_edge // nc, first_edge % nc
+        mid = 0.5 * (local[a][kk] + local[b][kk])
+        # an edge that already carries a mid-side node (SNQ) is left out
+        dup = np.any(np.all(np.isclose(mid[:, None], local[None]), axis=2), axis=1)
+        keep = ~dup
+        new_index = np.full(len(edges), -1)
+        new_index[keep] = n_pts + np.arange(keep.sum())
+        el.append(ee[keep])
+        par.append(mid[keep])
+        node_id.append(np.full(keep.sum(), -1))
+        slots = new_index[inverse.ravel()].reshape(nE, nc)
+        owner.append(slots)
+        per_element += (slots >= 0).sum(axis=1)
+        n_pts += int(keep.sum())
+    el, par, node_id = np.concatenate(el), np.concatenate(par), np.concatenate(node_id)
+    # tributary areas: each element's reference area split equally over its points on a face
+    owners = np.concatenate(owner, axis=1)
+    share = np.broadcast_to((_element_areas(mesh) / per_element)[:, None], owners.shape)
+    valid = owners >= 0
+    area = np.bincount(owners[valid], weights=share[valid], minlength=n_pts)
+    # the same points on each face
+    chis = SIDES[side]
+    el_all = np.tile(el, len(chis))
+    par_all = np.tile(par, (len(chis), 1))
+    chi_all = np.repeat(np.asarray(chis), len(el))
+    par_all[:, -1] = chi_all
+    mp = kernels.material_points(el_all, par_all)
+    W = position_operator(mesh, mp.elements, mp.N)
+    return ContactPoints(el_all, par_all, np.tile(node_id, len(chis)), chi_all, np.tile(area, len(chis)), W)
+
+
+def _element_areas(mesh) -> np.ndarray:
+    """Reference (straight) area of every element (E,) [m^2]."""
+    v = mesh.corner_vertices()
+    normal = np.cross(v[:, 1] - v[:, 0], v[:, -1] - v[:, 0])
+    return np.linalg.norm(normal, axis=1) * (0.5 if mesh.element.cell == "triangle" else 1.0)
+
+
+def position_operator(mesh, elements, N) -> sp.csr_matrix:
+    """W (3P, n) with x_p = sum_a N_pa r_a (the element's nodal vectors): rows 3p + i."""
+    P, A = N.shape
+    cols = mesh.element_dofs[elements].reshape(P, A, 3)
+    rows = np.broadcast_to(3 * np.arange(P)[:, None, None] + np.arange(3), (P, A, 3))
+    vals = np.broadcast_to(N[:, :, None], (P, A, 3))
+    W = sp.coo_matrix((vals.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * P, mesh.n_coordinates)).tocsr()
+    W.sum_duplicates()
+    W.eliminate_zeros()
+    return W
+
+
+def law_modulus(law) -> float | None:
+    """An in-plane Young's modulus [Pa] of a law for the default stiffness: its
+    ``youngs_modulus`` (or its base law's), else 1 / (C^-1)_11 of its constant Voigt
+    tangent at zero strain; None where neither is known (a laminate: give the stiffness)."""
+    for obj in (law, getattr(law, "base", None)):
+        E = getattr(obj, "youngs_modulus", None)
+        if E is not None:
+            return float(E)
+    try:
+        C = np.asarray(law.tangent_voigt(np.zeros((3, 3))), float).reshape(6, 6)
+        return float(1.0 / np.linalg.inv(C)[0, 0])
+    except Exception:                              # no usable tangent (laminate, pointwise law)
+        return None
+
+
+def mean_edge_length(mesh) -> float:
+    """Mean length of the elements' corner-to-corner edges (straight mesh) [m]."""
+    v = mesh.corner_vertices()
+    return float(np.linalg.norm(v - np.roll(v, -1, axis=1), axis=2).mean())
+
+
+def default_parameters(mesh, modulus: float, mass_per_area: float, damping_ratio: float = DAMPING_RATIO) -> dict:
+    """Default areal stiffness k_a [N/m^3], areal damping c_a [N s/m^3], onset depth delta0 [m]
+    and friction regularization v_eps [m/s] (formulas in the module docstring); modulus E [Pa],
+    mass per area rho h [kg/m^2]."""
+    h = float(np.mean(mesh.thickness))
+    k = max(modulus / mean_edge_length(mesh), RESTING_FACTOR * mass_per_area * STANDARD_GRAVITY / h)
+    return {"stiffness": k, "damping": 2.0 * damping_ratio * np.sqrt(k * mass_per_area),
+            "delta0": ONSET_DEPTH * h, "delta_d": DAMPING_DEPTH * h, "v_eps": FRICTION_VELOCITY}
+
+
+# ------------------------------------------------------------------ the law
+def penalty_forces(g, n, H, v, k, d, mu, delta0, v_eps, jacobian: bool = False, delta_d: float | None = None):
+    """Contact force f (P, 3) [N] on points with signed distance g (P,), outward normal n
+    (P, 3), dn/dx H (P, 3, 3), velocity v (P, 3); per-point stiffness k (P,) [N/m] and damping
+    d (P,) [N s/m]; friction coefficient mu, onset depth delta0 [m], v_eps [m/s], damping
+    ramp depth delta_d [m] (default delta0). With
+    ``jacobian``: also df/dx and df/dv (P, 3, 3). Points out of contact get exact zeros."""
+    pen = np.maximum(-g, 0.0)
+    soft = pen < delta0
+    fe = np.where(soft, 0.5 * k * pen ** 2 / delta0, k * (pen - 0.5 * delta0))
+    dfe = np.where(soft, k * pen / delta0, k)
+    delta_d = delta0 if delta_d is None else delta_d
+    ramp = pen < delta_d
+    w = np.where(ramp, pen / delta_d, 1.0)
+    dw = np.where(ramp, 1.0 / delta_d, 0.0) * (pen > 0.0)
+    gdot = np.einsum("pi,pi->p", n, v)
+    F_raw = fe - d * w * gdot
+    on = F_raw > 0.0
+    F = np.where(on, F_raw, 0.0)
+    f = F[:, None] * n
+    vt = v - gdot[:, None] * n
+    s = np.sqrt(np.einsum("pi,pi->p", vt, vt) + v_eps ** 2)
+    phi = vt / s[:, None]
+    if mu:
+        f = f - mu * F[:, None] * phi
+    if not jacobian:
+        return f
+    # dF/dx = -(fe' - d w' gdot) n^T - d w v^T H ; dF/dv = -d w n^T (zero where clipped)
+    vH = np.einsum("pi,pij->pj", v, H)
+    a = np.where(on, dfe - d * dw * gdot, 0.0)
+    dFdx = -a[:, None] * n - np.where(on, d * w, 0.0)[:, None] * vH
+    dFdv = -np.where(on, d * w, 0.0)[:, None] * n
+    dfdx = n[:, :, None] * dFdx[:, None, :] + F[:, None, None] * H
+    dfdv = n[:, :, None] * dFdv[:, None, :]
+    if mu:
+        eye = np.eye(3)
+        P = eye - n[:, :, None] * n[:, None, :]
+        dvt_dx = -(gdot[:, None, None] * H + n[:, :, None] * vH[:, None, :])
+        Q = (eye - phi[:, :, None] * phi[:, None, :]) / s[:, None, None]
+        dfdx = dfdx - mu * (phi[:, :, None] * dFdx[:, None, :] + F[:, None, None] * Q @ dvt_dx)
+        dfdv = dfdv - mu * (phi[:, :, None] * dFdv[:, None, :] + F[:, None, None] * Q @ P)
+    return f, dfdx, dfdv
+
+
+def penalty_energy(g, k, delta0) -> np.ndarray:
+    """The elastic penalty potential U (P,) [J] of each point (the normal force's potential)."""
+    pen = np.maximum(-g, 0.0)
+    return np.where(pen < delta0, k * pen ** 3 / (6.0 * delta0),
+                    0.5 * k * (pen ** 2 - delta0 * pen + delta0 ** 2 / 3.0))
+
+
+def _block_diagonal(blocks: np.ndarray) -> sp.csr_matrix:
+    """(m, 3, 3) -> block-diagonal csr (3m, 3m)."""
+    m = len(blocks)
+    return sp.bsr_matrix((blocks, np.arange(m), np.arange(m + 1)), shape=(3 * m, 3 * m)).tocsr()
+
+
+class PenaltyContact:
+    """Penalty contact of contact points with obstacles (all kernels, no exudyn):
+    :meth:`point_forces` (P, 3), :meth:`force` Q = W^T f, :meth:`force_and_jacobian`
+    (Q, K = -dQ/dq, D = -dQ/dq_t). Default: q and v are the absolute mesh coordinates and
+    velocities (n,). With ``columns`` (m,) and ``reference`` (n,): q, v, Q, K and D live on those
+    mesh coordinates alone, q measured from the reference (the displacements Exudyn hands an
+    object): x = W reference + W[:, columns] q. Each point meets every obstacle (forces add)."""
+
+    def __init__(self, points: ContactPoints, obstacles, stiffness: float, damping: float, friction: float,
+                 delta0: float, v_eps: float, columns=None, reference=None, delta_d: float | None = None):
+        self.points = points
+        self.obstacles = obstacle_list(obstacles)
+        self.k = float(stiffness) * points.area
+        self.d = float(damping) * points.area
+        self.mu, self.delta0, self.v_eps = float(friction), float(delta0), float(v_eps)
+        self.delta_d = self.delta0 if delta_d is None else float(delta_d)
+        self.columns = None if columns is None else np.asarray(columns, int)
+        self.W = (points.W if columns is None else points.W[:, self.columns]).tocsr()
+        self.WT = self.W.T.tocsr()
+        n = points.W.shape[1]
+        self.x0 = np.zeros(points.W.shape[0]) if reference is None else points.W @ np.asarray(reference, float)
+        if reference is not None and np.shape(reference) != (n,):
+            raise ValueError(f"reference must have shape ({n},), got {np.shape(reference)}")
+
+    def positions(self, q) -> np.ndarray:
+        """Point positions (P, 3) [m] from q (see the class docstring)."""
+        return (self.x0 + self.W @ np.asarray(q, float)).reshape(-1, 3)
+
+    def velocities(self, v) -> np.ndarray:
+        """Point velocities (P, 3) [m/s] from the coordinate velocities v."""
+        return (self.W @ np.asarray(v, float)).reshape(-1, 3)
+
+    # ------------------------------------------------------------ per point
+    def gaps(self, q) -> np.ndarray:
+        """Signed distance (P, n_obstacles) [m] of every point to every obstacle."""
+        x = self.positions(q)
+        return np.stack([o.distance(x) for o in self.obstacles], axis=1)
+
+    def point_forces(self, q, v=None, jacobian: bool = False):
+        """Total contact force on each point (P, 3) [N] (and with ``jacobian`` df/dx, df/dv
+        (P, 3, 3)), summed over the obstacles; v: coordinate velocities (None: 0)."""
+        x = self.positions(q)
+        xv = np.zeros_like(x) if v is None else self.velocities(v)
+        f = np.zeros_like(x)
+        if jacobian:
+            A, B = np.zeros((len(x), 3, 3)), np.zeros((len(x), 3, 3))
+        for o in self.obstacles:                     # a few obstacles; every point at once
+            g, n, H = o.evaluate(x)
+            out = penalty_forces(g, n, H, xv, self.k, self.d, self.mu, self.delta0, self.v_eps, jacobian, self.delta_d)
+            if jacobian:
+                f += out[0]
+                A += out[1]
+                B += out[2]
+            else:
+                f += out
+        return (f, A, B) if jacobian else f
+
+    def energy(self, q) -> float:
+        """Elastic penalty energy [J] (sum over points and obstacles)."""
+        x = self.positions(q)
+        return float(sum(penalty_energy(o.distance(x), self.k, self.delta0).sum() for o in self.obstacles))
+
+    # ------------------------------------------------------------ generalized
+    def force(self, q, v=None) -> np.ndarray:
+        """Generalized contact force Q = W^T f on the (selected) coordinates [N]."""
+        return self.WT @ self.point_forces(q, v).ravel()
+
+    def force_and_jacobian(self, q, v=None):
+        """(Q, K, D): force, K = -dQ/dq and D = -dQ/dq_t (csr), on the (selected) coordinates;
+        only points with a non-zero force or derivative contribute to K and D."""
+        f, A, B = self.point_forces(q, v, jacobian=True)
+        Q = self.WT @ f.ravel()
+        active = np.flatnonzero(np.any(A != 0.0, axis=(1, 2)) | np.any(B != 0.0, axis=(1, 2)))
+        m = self.W.shape[1]
+        if not len(active):
+            empty = sp.csr_matrix((m, m))
+            return Q, empty, empty.copy()
+        rows = (3 * active[:, None] + np.arange(3)).ravel()
+        Wa = self.W[rows]
+        WaT = Wa.T.tocsr()
+        K = (WaT @ _block_diagonal(-A[active]) @ Wa).tocsr()
+        D = (WaT @ _block_diagonal(-B[active]) @ Wa).tocsr()
+        return Q, K, D
+
+    def total_force(self, q, v=None) -> np.ndarray:
+        """Total force (3,) [N] the obstacles exert on the plate."""
+        return self.point_forces(q, v).sum(axis=0)
+
+    def penetration(self, q) -> np.ndarray:
+        """Penetration depth max(-g, 0) (P,) [m] of every point, the deepest over the obstacles."""
+        return np.maximum(-self.gaps(q), 0.0).max(axis=1)

@@ -1,0 +1,229 @@
+"""Contact of a plate body with rigid obstacles fixed in space, as a penalty force in Exudyn.
+
+:func:`add_contact` adds one ``ObjectGenericODE2`` over the plate's (non-pinned) nodes, with an
+all-zero mass matrix, a ``forceUserFunction`` returning the penalty contact force Q = W^T f of
+the contact points and a ``jacobianUserFunction`` returning ``fODE2 * K + fODE2_t * D`` with the
+analytic K = -dQ/dq, D = -dQ/dq_t (:mod:`exudyn_ancf_tri.kernels.contact`: points, law,
+defaults; :mod:`exudyn_ancf_tri.kernels.contact_surfaces`: Plane, Sphere, Cylinder, Box).
+It returns a :class:`Contact` with the ObjectIndex and queries at the current state
+(per-point forces, total force, penetration, number of active points) and a sensor of the
+total contact force.
+
+Example::
+
+    body = add_plate(mbs, mesh, material, gravity=[0, 0, -9.81])
+    floor = add_contact(body, Plane([0, 0, 0], [0, 0, 1]), friction=0.3)
+    s = floor.add_force_sensor()                   # total contact force (3,) every output step
+    mbs.Assemble()
+    solve_dynamic(mbs, default_settings(0.2, 1e-4))
+    print(floor.total_force(), floor.max_penetration(), floor.n_active())
+
+Bad input (an unknown obstacle, friction < 0, a non-positive stiffness or damping < 0, a
+plate penetrating an obstacle at the start) raises before anything is added to the ``mbs``.
+"""
+from __future__ import annotations
+
+import exudyn as exu
+import exudyn.itemInterface as ei
+import numpy as np
+import scipy.sparse as sp
+
+from exudyn_ancf_tri.kernels import contact as kc
+from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
+
+
+def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | None = None,
+                damping: float | None = None, points: str = "nodes", side: str = "both",
+                onset: float | None = None, damping_depth: float | None = None, friction_velocity: float = kc.FRICTION_VELOCITY,
+                name: str | None = None) -> "Contact":
+    """Penalty contact of ``body`` (a PlateBody) with one obstacle or a list of them
+    (:class:`~exudyn_ancf_tri.kernels.contact_surfaces.Plane`, ``Sphere``, ``Cylinder``, ``Box``).
+
+    friction: Coulomb coefficient mu >= 0 (regularized below ``friction_velocity`` [m/s]).
+    stiffness: areal penalty stiffness k_a [N/m^3] (a point's spring: k_a times its tributary
+    area); default max(E / L_e, 1000 rho h g0 / h) (E the law's modulus, L_e the mean edge
+    length, g0 = 9.81; see :mod:`~exudyn_ancf_tri.kernels.contact`). damping: areal damping
+    c_a [N s/m^3], default half of critical for each point's mass on its spring, 2 * 0.5 *
+    sqrt(k_a rho h). points: "nodes", "nodes+centroids" or "nodes+midpoints"; side: "both"
+    (default), "bottom", "top" or "mid" (chi = -1 / +1 / 0). onset: depth of the C1 quadratic
+    onset delta0 [m], default 1e-3 h. Returns a :class:`Contact`."""
+    name = _name(body, name)
+    try:
+        items = obstacle_list(obstacles)
+    except (TypeError, ValueError) as exc:
+        raise type(exc)(f"{name}: {exc}") from None
+    mu = _number(friction, name, "friction", minimum=0.0)
+    h = float(np.mean(body.mesh.thickness))
+    mass_per_area = body.mass_properties()["mass"] / float(np.sum(_areas(body)))
+    if stiffness is None:
+        E = kc.law_modulus(body.kernels.material)
+        if E is None:
+            raise ValueError(f"{name}: no modulus known for {type(body.kernels.material).__name__}; give stiffness=")
+        defaults = kc.default_parameters(body.mesh, E, mass_per_area)
+    else:
+        k = _number(stiffness, name, "stiffness", minimum=0.0, strict=True)
+        defaults = {"stiffness": k, "damping": 2.0 * kc.DAMPING_RATIO * np.sqrt(k * mass_per_area),
+                    "delta0": kc.ONSET_DEPTH * h, "delta_d": kc.DAMPING_DEPTH * h, "v_eps": kc.FRICTION_VELOCITY}
+    c = defaults["damping"] if damping is None else _number(damping, name, "damping", minimum=0.0)
+    delta0 = defaults["delta0"] if onset is None else _number(onset, name, "onset", minimum=0.0, strict=True)
+    delta_d = defaults["delta_d"] if damping_depth is None else _number(damping_depth, name, "damping_depth",
+                                                                          minimum=0.0, strict=True)
+    v_eps = _number(friction_velocity, name, "friction_velocity", minimum=0.0, strict=True)
+    try:
+        cp = kc.contact_points(body.kernels, points, side)
+    except ValueError as exc:
+        raise ValueError(f"{name}: {exc}") from None
+    nodes, coords = _object_coordinates(body, cp.W)
+    if not len(coords):
+        raise ValueError(f"{name}: every contact point sits on pinned nodes; nothing can move")
+    law = kc.PenaltyContact(cp, items, defaults["stiffness"], c, mu, delta0, v_eps, columns=coords,
+                            reference=body.q_ref, delta_d=delta_d)
+    contact = Contact(body, name, law, coords)
+    contact.check_start()
+    contact.object_number = body.mbs.AddObject(ei.ObjectGenericODE2(
+        nodeNumbers=[int(k) for k in nodes],
+        massMatrix=exu.MatrixContainer(sp.csr_matrix((len(coords), len(coords)))),     # no mass
+        forceUserFunction=contact.force_callback,
+        jacobianUserFunction=contact.jacobian_callback,
+        name=name,
+        visualization=ei.VObjectGenericODE2(show=False)))
+    return contact
+
+
+class Contact:
+    """A penalty contact of a plate with rigid obstacles (made by :func:`add_contact`).
+
+    ``object_number``: its ObjectGenericODE2; ``law``: the kernels'
+    :class:`~exudyn_ancf_tri.kernels.contact.PenaltyContact` (``law.points``: the contact
+    points, ``law.k`` / ``law.d``: their springs [N/m] and dampers [N s/m]); ``stiffness``,
+    ``damping``: the areal values used. Queries read the body's current state (or the
+    configuration given); the callbacks count their calls (``n_force``, ``n_jacobian``)."""
+
+    def __init__(self, body, name: str, law: kc.PenaltyContact, coordinates: np.ndarray):
+        self.body, self.name, self.law, self.coordinates = body, name, law, coordinates
+        self.object_number = -1
+        self.n_force = self.n_jacobian = 0
+        area = law.points.area
+        self.stiffness = float(law.k[0] / area[0])
+        self.damping = float(law.d[0] / area[0])
+
+    def __int__(self):
+        return int(self.object_number)
+
+    def __index__(self):
+        return int(self.object_number)
+
+    def __repr__(self):
+        return (f"Contact({self.name!r}, object {self.object_number}, {len(self.law.points)} points, "
+                f"{len(self.law.obstacles)} obstacle(s), k_a = {self.stiffness:.3g} N/m^3)")
+
+    # ------------------------------------------------------------ Exudyn callbacks
+    def force_callback(self, mbs, t, itemNumber, q, q_t):
+        self.n_force += 1
+        f = self.law.force(np.asarray(q, float), np.asarray(q_t, float))
+        if not np.isfinite(f.sum()):
+            raise FloatingPointError(f"{self.name}: non-finite contact force at t = {t:.6g} s")
+        return memoryview(f)
+
+    def jacobian_callback(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
+        self.n_jacobian += 1
+        _, K, D = self.law.force_and_jacobian(np.asarray(q, float), np.asarray(q_t, float))
+        return (fODE2 * K + fODE2_t * D).tocsr()
+
+    # ------------------------------------------------------------ state
+    def _state(self, configuration):
+        u = self.body.coordinates(configuration) - self.body.q_ref
+        v = self.body.velocities(configuration)
+        return u[self.coordinates], v[self.coordinates]
+
+    def point_forces(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
+        """Contact force on every contact point (P, 3) [N] (order: ``law.points``)."""
+        return self.law.point_forces(*self._state(configuration))
+
+    def total_force(self, t=None, configuration=exu.ConfigurationType.Current) -> np.ndarray:
+        """Total force (3,) [N] of the obstacles on the plate (``t`` is ignored: the force
+        depends on the state alone; it is there for use in a sensor)."""
+        return self.point_forces(configuration).sum(axis=0)
+
+    def penetration(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
+        """Penetration depth (P,) [m] of every contact point (deepest over the obstacles)."""
+        return self.law.penetration(self._state(configuration)[0])
+
+    def max_penetration(self, configuration=exu.ConfigurationType.Current) -> float:
+        """The deepest penetration [m] over the contact points."""
+        return float(self.penetration(configuration).max())
+
+    def n_active(self, configuration=exu.ConfigurationType.Current) -> int:
+        """Number of contact points carrying a force."""
+        return int(np.count_nonzero(np.any(self.point_forces(configuration) != 0.0, axis=1)))
+
+    def generalized_force(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
+        """The contact force (n,) over all mesh coordinates (zero on pinned ones)."""
+        f = np.zeros(self.body.mesh.n_coordinates)
+        f[self.coordinates] = self.law.force(*self._state(configuration))
+        return f
+
+    def add_force_sensor(self) -> int:
+        """A SensorUserFunction storing the total contact force (3,) [N] every output step
+        (``mbs.GetSensorStoredData(s)``: columns t, Fx, Fy, Fz). Returns the sensor."""
+        return self.body.add_user_sensor(
+            lambda mbs, t, s, f, configuration: list(self.total_force(t, configuration)))
+
+    def check_start(self) -> None:
+        """Raise ValueError naming the points (nodes) that penetrate an obstacle in the
+        body's initial configuration, with their depths."""
+        q = self.body.initial_coordinates()
+        pen = self.law.penetration((q - self.body.q_ref)[self.coordinates])
+        bad = np.flatnonzero(pen > 0.0)
+        if len(bad):
+            labels = self.law.points.labels()
+            order = bad[np.argsort(-pen[bad])]
+            listed = ", ".join(f"{labels[i]} {pen[i]:.3g} m" for i in order[:8])
+            more = f" and {len(bad) - 8} more" if len(bad) > 8 else ""
+            raise ValueError(f"{self.name}: the plate penetrates an obstacle at the start: {listed}{more} "
+                             f"(move the plate or the obstacle; a point may touch, g = 0)")
+
+
+# ------------------------------------------------------------------ helpers
+def _name(body, name) -> str:
+    if name is None:
+        return f"contact{body.mbs.systemData.NumberOfObjects()}"
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"contact: name must be a non-empty string, got {name!r}")
+    return name
+
+
+def _number(value, name, what, minimum: float, strict: bool = False) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: {what} must be a number, got {value!r}") from None
+    if not np.isfinite(v) or v < minimum or (strict and v == minimum):
+        need = f"> {minimum:g}" if strict else f">= {minimum:g}"
+        raise ValueError(f"{name}: {what} must be finite and {need}, got {value!r}")
+    return v
+
+
+def _areas(body) -> np.ndarray:
+    v = body.mesh.corner_vertices()
+    normal = np.cross(v[:, 1] - v[:, 0], v[:, -1] - v[:, 0])
+    return np.linalg.norm(normal, axis=1) * (0.5 if body.mesh.element.cell == "triangle" else 1.0)
+
+
+def _object_coordinates(body, W) -> tuple[list[int], np.ndarray]:
+    """Exudyn nodes of the mesh nodes whose coordinates W (3P, n) touches, in the plate's
+    order (NodePoint, then gradient node), and the mesh coordinates they carry (pinned
+    positions carry none)."""
+    mesh = body.mesh
+    cols = np.unique(W.tocoo().col)
+    touched = np.unique(np.searchsorted(mesh.offsets, cols // 3, side="right") - 1)
+    nodes, coords = [], []
+    for k in touched:                                 # setup only
+        start, stop = 3 * mesh.offsets[k], 3 * mesh.offsets[k + 1]
+        if not body.pinned_node(int(k)):
+            nodes.append(body.point_nodes[k])
+            coords.append(np.arange(start, start + 3))
+        if body.gradient_nodes[k] is not None:
+            nodes.append(body.gradient_nodes[k])
+            coords.append(np.arange(start + 3, stop))
+    return nodes, (np.concatenate(coords) if coords else np.zeros(0, np.int64))

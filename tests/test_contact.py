@@ -1,0 +1,243 @@
+"""Penalty contact of a plate with rigid obstacles: the surfaces' distances, normals and
+normal derivatives, the penalty law (its normal part conservative, its jacobian exact), the
+contact points' position operator, and in Exudyn a plate at rest on a plane (contact force =
+weight), a short drop through impact, the jacobian callback's convention and bad input."""
+import exudyn as exu
+import numpy as np
+import pytest
+
+from exudyn_ancf_tri import (Box, Cylinder, MeshKernels, Plane, PlaneStressCorrectedSVK, Sphere, add_contact,
+                             add_plate, default_settings, plate, solve_dynamic, solve_static)
+from exudyn_ancf_tri.kernels.contact import (PenaltyContact, contact_points, default_parameters, penalty_energy,
+                                             penalty_forces)
+
+LAW = PlaneStressCorrectedSVK(1e8, 0.3, 1000.0)
+RNG = np.random.default_rng(7)
+OBSTACLES = {
+    "plane": Plane([0.0, 0.0, 0.001], [0.1, 0.0, 1.0]),
+    "sphere": Sphere([0.1, 0.1, -0.3], 0.3005),
+    "cylinder": Cylinder([0.0, 0.1, 0.1026], [1.0, 0.2, 0.0], 0.1),
+    "box": Box([0.1, 0.1, -0.05], [0.08, 0.2, 0.05006]),
+    "rotated box": Box([0.1, 0.1, -0.05], [0.06, 0.07, 0.0501],
+                       rotation=np.array([[np.cos(0.3), -np.sin(0.3), 0], [np.sin(0.3), np.cos(0.3), 0], [0, 0, 1]])),
+}
+
+
+# ------------------------------------------------------------------ surfaces
+def test_signed_distances_and_normals_at_known_points():
+    g, n, _ = Plane([0, 0, 1.0], [0, 0, 2.0]).evaluate([[3.0, 4.0, 1.5], [0.0, 0.0, 0.25]])
+    assert np.allclose(g, [0.5, -0.75]) and np.allclose(n, [0, 0, 1])
+    g, n, _ = Sphere([1.0, 0, 0], 2.0).evaluate([[1.0, 0, 3.0], [1.0, -1.5, 0]])
+    assert np.allclose(g, [1.0, -0.5]) and np.allclose(n, [[0, 0, 1], [0, -1, 0]])
+    g, n, _ = Cylinder([0, 0, 0], [0, 0, 5.0], 1.0).evaluate([[3.0, 0, 7.0], [0, -0.5, -2.0]])
+    assert np.allclose(g, [2.0, -0.5]) and np.allclose(n, [[1, 0, 0], [0, -1, 0]])
+    box = Box([0, 0, 0], [1.0, 2.0, 3.0])
+    g, n, _ = box.evaluate([[0, 0, 4.0], [2.0, 3.0, 0], [2.0, 3.0, 4.0], [0.9, 0, 0], [0, -1.5, 0]])
+    assert np.allclose(g, [1.0, np.sqrt(2), np.sqrt(3), -0.1, -0.5])
+    assert np.allclose(n[:2], [[0, 0, 1], [np.sqrt(0.5), np.sqrt(0.5), 0]])
+    assert np.allclose(n[3:], [[1, 0, 0], [0, -1, 0]])
+    rot = Box([0, 0, 0], [1.0, 1.0, 1.0], rotation=[[0, -1, 0], [1, 0, 0], [0, 0, 1]])     # 90 deg about z
+    g, n, _ = rot.evaluate([[0, 0, 2.0], [1.5, 0, 0]])
+    assert np.allclose(g, [1.0, 0.5]) and np.allclose(n, [[0, 0, 1], [1, 0, 0]])
+
+
+@pytest.mark.parametrize("name", list(OBSTACLES))
+def test_normal_is_the_distance_gradient_and_its_derivative_exact(name):
+    o = OBSTACLES[name]
+    x = np.c_[RNG.uniform(0.0, 0.2, (40, 2)), RNG.uniform(-0.02, 0.02, 40)]
+    g, n, H = o.evaluate(x)
+    assert np.allclose(np.linalg.norm(n, axis=1), 1.0)
+    eps = 1e-7
+    for j in range(3):
+        dx = np.zeros(3)
+        dx[j] = eps
+        (gp, n_p, _), (gm, n_m, _) = o.evaluate(x + dx), o.evaluate(x - dx)
+        assert np.allclose((gp - gm) / (2 * eps), n[:, j], atol=1e-6)
+        assert np.allclose((n_p - n_m) / (2 * eps), H[:, :, j], atol=1e-4 * max(1.0, np.abs(H).max()))
+
+
+# ------------------------------------------------------------------ points
+@pytest.fixture(scope="module")
+def kernels():
+    return MeshKernels(plate("FNMC", 0.2, 0.2, 0.005, nm=1), LAW)
+
+
+@pytest.mark.parametrize("points", ["nodes", "nodes+centroids", "nodes+midpoints"])
+def test_contact_points_positions_and_areas(kernels, points):
+    mesh = kernels.mesh
+    cp = contact_points(kernels, points, "both")
+    q = mesh.q0 + 1e-3 * RNG.standard_normal(mesh.n_coordinates)
+    assert np.allclose(cp.positions(q), kernels.position_at(q, cp.elements, cp.parametric), atol=1e-14)
+    bottom = cp.chi == -1
+    assert np.isclose(cp.area[bottom].sum(), 0.04) and np.isclose(cp.area[~bottom].sum(), 0.04)
+    x0 = cp.positions(mesh.q0)
+    assert np.allclose(x0[bottom, 2], -0.0025) and np.allclose(x0[~bottom, 2], 0.0025)
+    nodes = cp.nodes[bottom & (cp.nodes >= 0)]
+    assert np.allclose(x0[bottom & (cp.nodes >= 0), :2], mesh.straight[nodes, :2])
+
+
+# ------------------------------------------------------------------ the law
+def _state(n):
+    return 1e-3 * RNG.standard_normal(n), 0.3 * RNG.standard_normal(n)
+
+
+def test_normal_force_is_minus_the_gradient_of_the_penalty_potential(kernels):
+    mesh = kernels.mesh
+    cp = contact_points(kernels, "nodes+midpoints")
+    pc = PenaltyContact(cp, [OBSTACLES["plane"], OBSTACLES["sphere"]], 1e7, 0.0, 0.0, 2e-4, 1e-3)
+    q = mesh.q0 + _state(mesh.n_coordinates)[0]
+    assert np.count_nonzero(pc.penetration(q)) > 3
+    Q = pc.force(q)
+    eps, dq = 1e-8, RNG.standard_normal(mesh.n_coordinates)
+    dU = (pc.energy(q + eps * dq) - pc.energy(q - eps * dq)) / (2 * eps)
+    assert np.isclose(Q @ dq, -dU, rtol=1e-6)
+
+
+def test_penalty_law_onset_is_c1_and_never_tensile():
+    k, d, delta0 = np.array([2e4]), np.array([50.0]), 1e-4
+    n, H = np.array([[0.0, 0.0, 1.0]]), np.zeros((1, 3, 3))
+    pens = np.array([0.0, 0.5e-4, 1e-4 - 1e-12, 1e-4 + 1e-12, 3e-4])
+    F = [penalty_forces(np.array([-p]), n, H, np.zeros((1, 3)), k, d, 0.0, delta0, 1e-3)[0, 2] for p in pens]
+    assert np.isclose(F[0], 0.0) and np.isclose(F[1], 0.5 * 2e4 * 0.25e-8 / 1e-4)
+    assert np.isclose(F[2], F[3]) and np.isclose(F[4], 2e4 * 2.5e-4)
+    assert np.allclose(penalty_energy(np.array([-1e-4 + 1e-12, -1e-4 - 1e-12]), k, delta0), 2e4 * 1e-8 / 6)
+    # fast separation: damping would pull, the force is clipped at zero
+    f = penalty_forces(np.array([-2e-4]), n, H, np.array([[0, 0, 10.0]]), k, d, 0.5, delta0, 1e-3)
+    assert np.all(f == 0.0)
+
+
+@pytest.mark.parametrize("name", list(OBSTACLES))
+def test_jacobian_K_and_D_by_finite_differences(kernels, name):
+    mesh = kernels.mesh
+    cp = contact_points(kernels, "nodes+midpoints")
+    pc = PenaltyContact(cp, OBSTACLES[name], 1e6, 50.0, 0.4, 1e-4, 1e-2, delta_d=3e-4)
+    u, v = _state(mesh.n_coordinates)
+    q = mesh.q0 + u
+    Q, K, D = pc.force_and_jacobian(q, v)
+    assert np.count_nonzero(pc.penetration(q)) >= 1 and np.abs(Q).max() > 0
+    eps, dq = 1e-7, RNG.standard_normal(mesh.n_coordinates)
+    fd_K = -(pc.force(q + eps * dq, v) - pc.force(q - eps * dq, v)) / (2 * eps)
+    fd_D = -(pc.force(q, v + eps * dq) - pc.force(q, v - eps * dq)) / (2 * eps)
+    assert np.linalg.norm(K @ dq - fd_K) < 1e-6 * np.linalg.norm(fd_K)
+    assert np.linalg.norm(D @ dq - fd_D) < 1e-6 * np.linalg.norm(fd_D)
+    assert not np.allclose(K.toarray(), K.toarray().T)          # friction and damping: not symmetric
+
+
+# ------------------------------------------------------------------ Exudyn
+def _model(h=0.005, z=None, **contact):
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    mesh = plate("FNMC", 0.2, 0.2, h, nm=1, origin=(0, 0, h / 2 if z is None else z))
+    body = add_plate(mbs, mesh, LAW, gravity=[0, 0, -9.81], locking_warning=False)
+    return SC, mbs, mesh, body, add_contact(body, Plane([0, 0, 0], [0, 0, 1]), **contact)
+
+
+def test_jacobian_callback_follows_exudyns_convention():
+    SC, mbs, mesh, body, c = _model(friction=0.3, stiffness=1e7)
+    m = len(c.coordinates)
+    q = np.zeros(m)
+    q[2::3] = -1e-5 * RNG.uniform(0.5, 1.5, m // 3)              # every third: a z component, pushed in
+    qt = 0.05 * RNG.standard_normal(m)
+    a, b = 2.77e-7, 5.53e-4                                    # GeneralizedAlpha's factors at h = 1e-3
+    J = c.jacobian_callback(mbs, 0.0, 0, list(q), list(qt), a, b)
+    f = lambda q_, qt_: np.asarray(c.force_callback(mbs, 0.0, 0, list(q_), list(qt_)))
+    eps, dq = 1e-9, RNG.standard_normal(m)
+    fd = -a * (f(q + eps * dq, qt) - f(q - eps * dq, qt)) / (2 * eps) \
+        - b * (f(q, qt + eps * dq) - f(q, qt - eps * dq)) / (2 * eps)
+    assert np.linalg.norm(J @ dq - fd) < 1e-6 * np.linalg.norm(fd)
+
+
+def test_plate_resting_on_a_plane_carries_its_weight():
+    h = 0.005
+    SC, mbs, mesh, body, c = _model(h)                          # bottom face on the plane, default stiffness
+    n0, n1 = mesh.node_at([0, 0, h / 2]), mesh.node_at([0.2, 0, h / 2])
+    body.fix_coordinates([mesh.coordinate_index(n0, "r", "x"), mesh.coordinate_index(n0, "r", "y"),
+                          mesh.coordinate_index(n1, "r", "y")])   # the in-plane rigid motions only
+    mbs.Assemble()
+    st = default_settings(0.005, 1e-4, solution_file=False)
+    solve_dynamic(mbs, st, progress=False, updateInitialValues=True)     # into contact ...
+    assert solve_static(mbs, st, check_supports=False)                    # ... and to rest
+    weight = body.mass_properties()["mass"] * 9.81
+    F = c.total_force()
+    assert abs(F[2] / weight - 1.0) < 1e-6 and np.allclose(F[:2], 0.0, atol=1e-9 * weight)
+    assert 0 < c.max_penetration() < 0.01 * h
+    assert c.n_active() == 17                                    # every bottom node, no top one
+    lift = np.zeros(mesh.n_coordinates)
+    lift[mesh.position_indices[:, 2]] = 1.0                      # a unit rigid translation along z
+    assert np.isclose(c.generalized_force() @ lift, F[2])
+
+
+def test_short_drop_runs_through_impact_without_inversion():
+    h = 0.005
+    SC, mbs, mesh, body, c = _model(h, z=h / 2 + 1e-3, friction=0.2)  # 1 mm above the plane
+    s = c.add_force_sensor()
+    body.set_rigid_body_velocity([0.2, 0.0, -0.5])
+    mbs.Assemble()
+    st = default_settings(0.006, 1e-4, solution_file=False)
+    st.timeIntegration.adaptiveStep = False                      # every step must converge as it is
+    assert solve_dynamic(mbs, st, progress=False)
+    F = np.asarray(mbs.GetSensorStoredData(s))
+    assert F[:, 3].max() > 10 * body.mass_properties()["mass"] * 9.81     # an impact happened
+    assert np.all(F[:, 3] >= 0.0)
+    assert np.all(F[F[:, 3] > 0, 1] <= 1e-12)                    # friction against the sliding (+x)
+    assert c.max_penetration() < 0.05 * h
+
+
+# ------------------------------------------------------------------ bad input
+def test_bad_inputs_raise_clear_errors():
+    SC, mbs, mesh, body, c = _model()
+    with pytest.raises(TypeError, match="not a known surface"):
+        add_contact(body, "floor")
+    with pytest.raises(TypeError, match="obstacle 1 is"):
+        add_contact(body, [Plane(), (0, 0, 1)])
+    with pytest.raises(ValueError, match="friction"):
+        add_contact(body, Plane(), friction=-0.1)
+    with pytest.raises(ValueError, match="stiffness"):
+        add_contact(body, Plane(), stiffness=0.0)
+    with pytest.raises(ValueError, match="stiffness"):
+        add_contact(body, Plane(), stiffness=-1e6)
+    with pytest.raises(ValueError, match="points must be one of"):
+        add_contact(body, Plane(), points="everywhere")
+    with pytest.raises(ValueError, match=r"penetrates an obstacle at the start: node \d+ \(bottom\) 0.001 m"):
+        add_contact(body, Plane([0, 0, 0.001]))
+    with pytest.raises(ValueError, match="radius"):
+        Sphere([0, 0, 0], -1.0)
+    with pytest.raises(ValueError, match="normal"):
+        Plane([0, 0, 0], [0, 0, 0])
+    with pytest.raises(ValueError, match="rotation"):
+        Box([0, 0, 0], [1, 1, 1], rotation=np.diag([1.0, 1.0, -1.0]))
+    n_objects = mbs.systemData.NumberOfObjects()
+    assert n_objects == 2                                        # the plate and the first contact only
+
+
+def test_default_parameters_are_documented_values():
+    mesh = plate("FNMC", 0.4, 0.4, 0.01, nm=2)
+    p = default_parameters(mesh, 1e8, 10.0)
+    L = np.mean(np.linalg.norm(mesh.corner_vertices() - np.roll(mesh.corner_vertices(), -1, axis=1), axis=2))
+    assert np.isclose(p["stiffness"], 1e8 / L)
+    assert np.isclose(p["damping"], np.sqrt(p["stiffness"] * 10.0))             # 2 * 0.5 * sqrt(k rho h)
+    assert np.isclose(p["delta0"], 1e-5) and np.isclose(p["delta_d"], 1e-4)
+    soft = default_parameters(mesh, 1e3, 10.0)                                  # the resting bound takes over
+    assert np.isclose(soft["stiffness"], 1000 * 10.0 * 9.81 / 0.01)
+
+
+def test_impact_of_the_issue_plate_converges_in_every_step():
+    """The issue's plate (FNMC 0.4 x 0.4 x 0.01 m, 32 triangles, E 1e8) hitting the plane at
+    0.94 m/s (a 4.5 cm drop), default contact: every GeneralizedAlpha step at h = 1e-4
+    converges (modified Newton; a jacobian renewal inside a step is allowed), without Exudyn's
+    step reduction (off here). Guards the damping ramp: with delta_d = delta0 this fails."""
+    h = 0.01
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    mesh = plate("FNMC", 0.4, 0.4, h, nm=2, origin=(0, 0, h / 2 + 7.8e-5))      # as in the drop, a step before
+    body = add_plate(mbs, mesh, LAW, gravity=[0, 0, -9.81], locking_warning=False)
+    c = add_contact(body, Plane())
+    body.set_rigid_body_velocity([0.0, 0.0, -np.sqrt(2 * 9.81 * 0.045)])
+    s = c.add_force_sensor()
+    mbs.Assemble()
+    st = default_settings(0.004, 1e-4, solution_file=False)
+    st.timeIntegration.adaptiveStep = False
+    assert solve_dynamic(mbs, st, progress=False)
+    F = np.asarray(mbs.GetSensorStoredData(s))
+    assert F[:, 3].max() > 100 * body.mass_properties()["mass"] * 9.81
+    assert np.isclose(mbs.systemData.GetTime(), 0.004)
