@@ -340,6 +340,41 @@ def test_compiled_kelvin_voigt_jacobian_equals_numpy(name, reference, shear):
 
 
 @needs_numba
+@pytest.mark.parametrize("shear", [False, True], ids=["full", "shear-rule"])
+@pytest.mark.parametrize("name", ["FNMC", "SNQ", "TNL"])
+def test_jacobian_rate_tol_drops_the_slow_elements_rate_terms_alike(name, shear):
+    """rate_tol (the time-step callbacks' Newton matrix): elements with eta max |Fdot| below it drop
+    a eta B^T C0 Bdot, the others keep it; compiled = numpy to 1e-12 with both kinds present, on both
+    threads' passes; the dropped part is there and small."""
+    import numba
+    from exudyn_ancf_tri.kernels import compiled_jacobian
+    kern = _kernels(name, "curved", "PSC", shear)
+    u, rng, eta, (a, b) = _displacement(kern.mesh), np.random.default_rng(3), 1e-3, JACOBIAN_FACTORS[1]
+    v = rng.standard_normal(kern.n)
+    v[kern.dofs[: kern.nE // 2]] *= 1e-3                       # half the elements move slowly
+    F, _ = kern._state(None, u)
+    rate = eta * np.abs(kern._velocity_gradient(v)).max(axis=(1, 2, 3))
+    tol = float(np.sqrt(rate.min() * rate.max()))
+    assert (rate < tol).any() and (rate >= tol).any()
+    J = kern.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b, rate_tol=tol)      # numpy
+    exact = kern.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b)
+    dropped = np.abs((exact - J).toarray()).max() / np.abs(exact.data).max()
+    assert 0 < dropped < 1e-2
+    before = numba.get_num_threads()
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    try:
+        for serial_below in (0, 10**9):
+            compiled.SERIAL_BELOW, saved = serial_below, compiled.SERIAL_BELOW
+            try:
+                _close(compiled_jacobian.compiled_viscoelastic_jacobian(kern, u, v, eta, a, b, tol).toarray(),
+                       J.toarray())
+            finally:
+                compiled.SERIAL_BELOW = saved
+    finally:
+        numba.set_num_threads(before)
+
+
+@needs_numba
 def test_compiled_kelvin_voigt_jacobian_inversion_names_the_same_element_and_point():
     from exudyn_ancf_tri.kernels import compiled_jacobian
     kern = _kernels("FNMC", "flat", "SVK", False, nm=2)

@@ -110,15 +110,17 @@ def fill_rows(nQ, nA, off, npos, Phi, Gq, Bq):
 
 
 @njit(fastmath={"reassoc", "contract"})
-def element_jacobian(e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b,
+def element_jacobian(e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b, rate_tol,
                      x, xd, Phi, Phi2, Sq, Gq, Bq, Bq2, SG, Ke):
     """Element e's J_e = a K_e + b D_e (3A, 3A) whole, overwritten (module docstring). G: the kernels'
     G transposed (E, Q, 3, A); F0 (E, Q, 3, 3); dV (E, Q); C = Ct[c] = Lt[c]^T diag(+-1) Lt[c] at point q,
     c = ci[e, q] (Ct (P, 6, 6), Lt (P, R, 6), npos, off as in compiled_passes.element_force_tangent).
     Work: x, xd (A, 3), Phi, Phi2 (3, R, 3, Q), Sq (6, Q), Gq / SG (A, 3Q rounded
     up to 4, zeros after 3Q), Bq, Bq2 (3A, width). Returns (points with det F <= 0 or non-finite,
-    the first such point, its det F)."""
+    the first such point, its det F). rate_tol: below eta max |Fdot| the element's rate term is dropped
+    (R2 = c1 R1, a symmetric Gram product; :func:`compiled_viscoelastic_jacobian`)."""
     nQ, nA = G.shape[1], G.shape[3]
+    rate = 0.0
     moving = False                                             # v == 0 on the element: R2 = c1 R1
     for p in range(nA):
         for i in range(3):
@@ -158,6 +160,8 @@ def element_jacobian(e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta,
                 d20 += y2 * g0
                 d21 += y2 * g1
                 d22 += y2 * g2
+            rate = max(rate, abs(d00), abs(d01), abs(d02), abs(d10), abs(d11), abs(d12), abs(d20), abs(d21),
+                       abs(d22))
         if flat:                                               # F0 = I: a plate in the xy plane
             f00, f01, f02, f10, f11, f12, f20, f21, f22 = (1.0 + h00, h01, h02, h10, 1.0 + h11, h12,
                                                            h20, h21, 1.0 + h22)
@@ -219,6 +223,13 @@ def element_jacobian(e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta,
                     Phi2[i, r, 0, q], Phi2[i, r, 1, q], Phi2[i, r, 2, q] = c1 * p0, c1 * p1, c1 * p2
         for p in range(nA):
             Gq[p, q], Gq[p, nQ + q], Gq[p, 2 * nQ + q] = g[0, p], g[1, p], g[2, p]
+    if moving and eta * rate < rate_tol:                       # slow: R2 = c1 R1 (rate term dropped)
+        moving = False
+        for i in range(3):
+            for r in range(Lt.shape[1]):
+                for J in range(3):
+                    for q in range(nQ):
+                        Phi2[i, r, J, q] = c1 * Phi[i, r, J, q]
     kp = fill_rows(nQ, nA, off, npos, Phi, Gq, Bq)
     fill_rows(nQ, nA, off, npos, Phi2, Gq, Bq2)
     s0, s1, s2, s3, s4, s5 = Sq[0], Sq[1], Sq[2], Sq[3], Sq[4], Sq[5]
@@ -234,7 +245,7 @@ def element_jacobian(e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta,
 
 
 @njit(parallel=True)
-def jacobian_pass(u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b, order, colour_ptr, nchunk,
+def jacobian_pass(u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b, rate_tol, order, colour_ptr, nchunk,
                   csr_map, data, nbad, first, det_first, x, xd, Phi, Phi2, Sq, Gq, Bq, Bq2, SG, Ke):
     """All elements, one colour at a time, nchunk chunks per colour, each scattering straight into
     data (nnz,) (race-free: no two elements of a colour share a coordinate). Work buffers: a leading
@@ -246,7 +257,7 @@ def jacobian_pass(u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b,
             for k in range(lo + (hi - lo) * t // nc, lo + (hi - lo) * (t + 1) // nc):
                 e = order[k]
                 nbad[e], first[e], det_first[e] = element_jacobian(
-                    e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b,
+                    e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b, rate_tol,
                     x[t], xd[t], Phi[t], Phi2[t], Sq[t], Gq[t], Bq[t], Bq2[t], SG[t], Ke[t])
                 scatter_matrix(e, csr_map, Ke[t], data)
     bad = 0
@@ -256,14 +267,14 @@ def jacobian_pass(u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b,
 
 
 @njit()
-def jacobian_pass_one_thread(u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b, csr_map, data,
+def jacobian_pass_one_thread(u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b, rate_tol, csr_map, data,
                              nbad, first, det_first, x, xd, Phi, Phi2, Sq, Gq, Bq, Bq2, SG, Ke):
     """:func:`jacobian_pass` on one thread, elements in order (small meshes,
     :data:`~exudyn_ancf_tri.kernels.compiled.SERIAL_BELOW`)."""
     bad = 0
     for e in range(dofs.shape[0]):
         nbad[e], first[e], det_first[e] = element_jacobian(
-            e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b,
+            e, u, v, dofs, G, F0, dV, flat, Ct, ci, Lt, off, npos, eta, a, b, rate_tol,
             x[0], xd[0], Phi[0], Phi2[0], Sq[0], Gq[0], Bq[0], Bq2[0], SG[0], Ke[0])
         scatter_matrix(e, csr_map, Ke[0], data)
         bad += nbad[e]
@@ -282,10 +293,13 @@ def _part_buffers(part, T: int, nA: int) -> tuple:
 _BUFFERS = weakref.WeakKeyDictionary()            # MeshKernels -> [buffers of each part]
 
 
-def compiled_viscoelastic_jacobian(kernels, u, v, eta: float, a: float, b: float) -> sp.csr_matrix:
+def compiled_viscoelastic_jacobian(kernels, u, v, eta: float, a: float, b: float, rate_tol: float = 0.0
+                                   ) -> sp.csr_matrix:
     """J = a K + b D csr (n, n) of :func:`~exudyn_ancf_tri.kernels.compiled_viscous.compiled_viscoelastic_force_and_tangents`
     (K = -dQ/du, D = -dQ/dv) at the displacement u (n,) and coordinate velocities v (n,), eta [s],
-    in the kernels' fixed csr pattern: one element pass, one data array (the matrix's own)."""
+    in the kernels' fixed csr pattern: one element pass, one data array (the matrix's own). rate_tol > 0:
+    an element with eta max |Fdot| < rate_tol drops its rate term a eta B^T C Bdot (the numpy
+    ``viscoelastic_jacobian(..., rate_tol=)`` alike)."""
     p = compiled.plan(kernels)
     u = np.ascontiguousarray(u, dtype=float)
     v = np.ascontiguousarray(v, dtype=float)
@@ -303,7 +317,7 @@ def compiled_viscoelastic_jacobian(kernels, u, v, eta: float, a: float, b: float
     try:
         for part, pk, work in zip(p.parts, (kernels, kernels.shear_kernels), buffers):
             args = (u, v, p.dofs, part.G, part.F0, part.dV, part.flat, part.Ct, part.ci, part.Lt, part.off,
-                    part.npos, float(eta), float(a), float(b))
+                    part.npos, float(eta), float(a), float(b), float(rate_tol))
             out = (p.csr_map, data, p.nbad, p.first, p.det)
             if one:
                 nbad = jacobian_pass_one_thread(*args, *out, *work)

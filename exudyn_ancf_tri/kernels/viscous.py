@@ -69,7 +69,7 @@ class KelvinVoigtMixin:
             return out
         return Q
 
-    def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float
+    def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float, rate_tol: float = 0.0
                                         ) -> tuple[np.ndarray, sp.csr_matrix, sp.csr_matrix]:
         """(Q, K, D) of the elastic + Kelvin-Voigt force Q(q, v) of :meth:`viscoelastic_force`:
         K = -dQ/dq (csr, not symmetric when v != 0) and D = -dQ/dv (symmetric csr), same
@@ -79,8 +79,10 @@ class KelvinVoigtMixin:
         D = eta int B^T C0 B dV (the material part of the tangent with the reference modulus),
         K = K_elastic + int G (S_v) G^T dV (x I3, geometric part of S_v) + eta int B^T C0 Bdot dV.
         Compiled (:mod:`~exudyn_ancf_tri.kernels.compiled_viscous`) where the elastic tangent is.
+        ``rate_tol`` > 0 (numpy, for :meth:`viscoelastic_jacobian`'s reference): an element with
+        eta max |Fdot| < rate_tol (over its points) leaves its rate term eta B^T C0 Bdot out of K.
         """
-        if self._use_compiled() and self._viscous_compiled():
+        if not rate_tol and self._use_compiled() and self._viscous_compiled():
             from exudyn_ancf_tri.kernels.compiled_viscous import compiled_viscoelastic_force_and_tangents
             return compiled_viscoelastic_force_and_tangents(self, self._displacement(q, u), v, eta)
         F, strain = self._state(q, u)
@@ -108,11 +110,13 @@ class KelvinVoigtMixin:
         SG = ((S * self.dV[..., None, None])[:, None] @ self._Gt[..., None])[..., 0]   # (E, A, Q, 3)
         Kgeo = self._Gt.reshape(nE, nA, nQ * 3) @ SG.reshape(nE, nA, nQ * 3).transpose(0, 2, 1)
         Kvel = eta * (C0B @ Bdot.transpose(0, 2, 1))                        # eta int B^T C0 Bdot dV
+        if rate_tol:                                                        # Newton's matrix: slow elements
+            Kvel *= (eta * np.abs(Fdot).max(axis=(1, 2, 3)) >= rate_tol)[:, None, None]
         Q = self._scatter(force)
         K = self._assemble(Kmat + Kvel + self._expand(Kgeo))
         D = self._assemble(eta * Kv)
         if self._shear:
-            Qs, Ks, Ds = self._shear.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
+            Qs, Ks, Ds = self._shear.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta, rate_tol=rate_tol)
             Q, K, D = Q + Qs, K + Ks, D + Ds
         return Q, K, D
 
@@ -122,13 +126,13 @@ class KelvinVoigtMixin:
         :meth:`viscoelastic_force_and_tangents` (K = -dQ/dq, D = -dQ/dv): Exudyn's jacobian with
         a = fODE2, b = fODE2_t. Compiled (:mod:`~exudyn_ancf_tri.kernels.compiled_jacobian`: one element
         pass, one data array) where the elastic tangent is; here a K + b D, the reference.
-        ``rate_tol``: the assumed-strain kernels drop an element's rate terms below it
-        (:data:`JACOBIAN_RATE_TOL`); here J stays exact whatever it is (the plain fused pass costs the
-        same either way: 1.2x the undamped step, benchmarks/RESULTS.md feature_costs)."""
+        ``rate_tol`` > 0: an element with eta max |Fdot| < rate_tol (Fdot at its points) drops its rate
+        term a eta B^T C0 Bdot (Newton's iteration matrix of a time step: the callbacks pass
+        :data:`JACOBIAN_RATE_TOL`; the residual stays exact); 0: J exactly."""
         if self._use_compiled() and self._viscous_compiled():
             from exudyn_ancf_tri.kernels.compiled_jacobian import compiled_viscoelastic_jacobian
-            return compiled_viscoelastic_jacobian(self, self._displacement(q, u), v, eta, a, b)
-        _, K, D = self.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta)
+            return compiled_viscoelastic_jacobian(self, self._displacement(q, u), v, eta, a, b, rate_tol)
+        _, K, D = self.viscoelastic_force_and_tangents(q, u=u, v=v, eta=eta, rate_tol=rate_tol)
         return combine_tangents(K, D, a, b)
 
 
