@@ -71,7 +71,6 @@ def test_one_isotropic_ply_is_plane_stress_corrected_svk(name):
     mesh = small_mesh(name)
     ref = MeshKernels(mesh, PlaneStressCorrectedSVK(E, NU, RHO), backend="numpy")
     lam = MeshKernels(mesh, Laminate([Ply(T, 0.0, ISO)]))
-    assert not lam._compiled_force()                                    # laminates run on numpy
     u = np.random.default_rng(1).standard_normal(mesh.n_coordinates) * 1e-3      # finite strains
     f0, K0 = ref.force_and_tangent(u=u)
     f1, K1 = lam.force_and_tangent(u=u)
@@ -227,9 +226,36 @@ def test_crushed_thickness_names_the_element():
         kern.elastic_force(q)
 
 
-def test_constant_laws_keep_the_compiled_pass():
+def test_laws_s_equals_c_e_take_the_compiled_pass():
+    """Constant laws and laminates (one C per point) compiled, strain-dependent laws on numpy."""
     pytest.importorskip("numba")
     mesh = small_mesh("FNMC-AS")
     assert MeshKernels(mesh, PlaneStressCorrectedSVK(E, NU, RHO))._compiled_force()
-    assert not MeshKernels(mesh, Laminate([Ply(T, 0.0, ISO)]), backend="compiled")._compiled_force()
+    assert MeshKernels(mesh, Laminate([Ply(T, 0.0, ISO)]), backend="compiled")._compiled_force()
     assert not MeshKernels(mesh, neo_hookean(), backend="compiled")._compiled_force()
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_compiled_laminate_equals_the_numpy_path(name):
+    """The compiled assumed-strain passes with one ply tangent per point (C = Ct[ci[e, q]], its factors
+    in the tangent's Gram rows) against numpy to 1e-12 on a curved panel at a finite state: force,
+    energy, tangent, Kelvin-Voigt force and jacobian (exact and with rate_tol)."""
+    pytest.importorskip("numba")
+    mesh = small_mesh(name, reference=cylindrical_panel(0.3))
+    lam = Laminate(ANGLE_PLY.plies, direction=(1, 1, 0))
+    fast, ref = MeshKernels(mesh, lam), MeshKernels(mesh, lam, backend="numpy")
+    assert fast._compiled_force() and not ref._compiled_force()
+    rng = np.random.default_rng(4)
+    u, v = 1e-3 * rng.standard_normal(fast.n), rng.standard_normal(fast.n)
+
+    def close(a, b):
+        a, b = (x.toarray() if hasattr(x, "toarray") else np.asarray(x) for x in (a, b))
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+
+    close(fast.elastic_force(u=u), ref.elastic_force(u=u))
+    assert fast.strain_energy(u=u) == pytest.approx(ref.strain_energy(u=u), rel=1e-12)
+    close(fast.force_and_tangent(u=u)[1], ref.force_and_tangent(u=u)[1])
+    close(fast.viscoelastic_force(u=u, v=v, eta=1e-3), ref.viscoelastic_force(u=u, v=v, eta=1e-3))
+    for tol in (0.0, 1e-3):
+        close(fast.viscoelastic_jacobian(u=u, v=v, eta=1e-3, a=1e-3, b=0.9, rate_tol=tol),
+              ref.viscoelastic_jacobian(u=u, v=v, eta=1e-3, a=1e-3, b=0.9, rate_tol=tol))

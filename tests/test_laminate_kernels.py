@@ -98,8 +98,8 @@ def test_laminate_takes_no_shear_rule():
         MeshKernels(small_mesh("TNL"), Laminate([isotropic_ply()]), shear_rule=triangle_prism_rule(1, 2))
 
 
-def test_assumed_strain_variants_take_laminates_on_the_numpy_path():
+def test_assumed_strain_variants_take_laminates():
     """A laminate on a variant (tests/test_assumed_materials.py checks it): its ply points in the rule,
-    and no compiled pass (theirs assumes one constant C)."""
+    the map built on the element's own two layers."""
     kern = MeshKernels(plate("FNMC-AS", 0.1, 0.1, 1e-3), Laminate([Ply(5e-4, 0, CF), Ply(5e-4, 90, CF)]))
-    assert not kern._compiled_force() and kern.map_rule is not kern.rule
+    assert kern.map_rule is not kern.rule and len(kern.rule.points) == 2 * len(kern.map_rule.points)

@@ -165,6 +165,10 @@ def _factor_table(law, Ct) -> tuple[np.ndarray, int]:
     return Lt, npos
 
 
+#: the factors of a law's tangent table (also the assumed-strain plan's)
+factor_table = _factor_table
+
+
 class _Plan:
     """Everything a compiled call needs for one MeshKernels: parts (main [+ shear]), dofs,
     the colouring, the csr scatter map and per-thread work buffers."""

@@ -39,10 +39,10 @@ import weakref
 import numpy as np
 
 from exudyn_ancf_tri.kernels import compiled
-from exudyn_ancf_tri.kernels.compiled import CHUNKS_PER_THREAD
+from exudyn_ancf_tri.kernels.compiled import CHUNKS_PER_THREAD, factor_table
 from exudyn_ancf_tri.kernels.compiled_assumed_tangent import TileLayout as tangent_layout
 from exudyn_ancf_tri.kernels.compiled_assumed_tangent import assumed_tangent_pass, tile_buffers
-from exudyn_ancf_tri.kernels.compiled_passes import force_buffer, njit, numba, prange, segment_starts, voigt_factor
+from exudyn_ancf_tri.kernels.compiled_passes import force_buffer, njit, numba, prange, segment_starts
 
 #: groups of elements with one map at least this large map their strains by matrix products (BLAS),
 #: in blocks of at most GEMM_BLOCK elements (the units of work of the parallel pass)
@@ -104,11 +104,11 @@ def _front(e, sl, u, dofs, GK, F0, nQ, x, Fk, Ev):
 
 
 @njit(fastmath=FAST, inline="always")
-def _maps(e, sl, whole, m, M, kr, cv, cs, X, dV, C, Ev, Es, Ss, St, part):
+def _maps(e, sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, part):
     """Slot sl (element e, map m): part 0: E* = M E (unless whole, for a group: its product) (+ cross
     terms X E_s), S* = dV C E*, returns the strain energy; part 1: S~ = M^T S* (unless whole) (+ X^T S*).
     M (U, 6, Q, Kp) over the columns kr[v] (whole vectors) of component v, four points q at a time;
-    X (U, nc, Q, Kp); Ev, St (6, E, Kp), Es, Ss (6, E, Q)."""
+    X (U, nc, Q, Kp); Ev, St (6, E, Kp), Es, Ss (6, E, Q); the law C_q = Ct[ci[e, q]] (Ct (P, 6, 6), ci (E, Q))."""
     nQ, kp = dV.shape[1], M.shape[3]
     if part == 1:
         if not whole:
@@ -162,11 +162,12 @@ def _maps(e, sl, whole, m, M, kr, cv, cs, X, dV, C, Ev, Es, Ss, St, part):
                 acc += X[m, c, q, k] * Ev[s, sl, k]
             Es[t, sl, q] += acc
     energy = 0.0
-    for v in range(6):
-        c0, c1, c2, c3, c4, c5 = C[v, 0], C[v, 1], C[v, 2], C[v, 3], C[v, 4], C[v, 5]
-        for q in range(nQ):
-            sv = dV[e, q] * (c0 * Es[0, sl, q] + c1 * Es[1, sl, q] + c2 * Es[2, sl, q] + c3 * Es[3, sl, q]
-                             + c4 * Es[4, sl, q] + c5 * Es[5, sl, q])
+    for q in range(nQ):                                        # S* = dV C_q E*, C_q = Ct[ci[e, q]]
+        C = Ct[ci[e, q]]
+        e0, e1, e2 = Es[0, sl, q], Es[1, sl, q], Es[2, sl, q]
+        e3, e4, e5 = Es[3, sl, q], Es[4, sl, q], Es[5, sl, q]
+        for v in range(6):
+            sv = dV[e, q] * (C[v, 0] * e0 + C[v, 1] * e1 + C[v, 2] * e2 + C[v, 3] * e3 + C[v, 4] * e4 + C[v, 5] * e5)
             Ss[v, sl, q] = sv
             energy += 0.5 * Es[v, sl, q] * sv
     return energy
@@ -200,7 +201,7 @@ def _back(sl, e, GK, Fk, St, P, fe):
 
 
 @njit(fastmath=FAST)
-def _chunk(t, nchunk, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, nbad, first, det_first, energy,
+def _chunk(t, nchunk, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first, det_first, energy,
            x, P, Fk, Ev, Es, Ss, St, fe_all):
     """The blocks of chunk t (of nchunk): blocks (B, 4) = (map, first slot, end slot, by products), element
     order[sl] in slot sl: F, E; E*, S*, S~ (a block by products: BLAS, else slot by slot); the forces into
@@ -210,17 +211,17 @@ def _chunk(t, nchunk, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, 
         m, a, b, whole = blocks[j, 0], blocks[j, 1], blocks[j, 2], blocks[j, 3] != 0
         for sl in range(a, b):
             e = order[sl]
-            nbad[e], first[e], det_first[e] = _front(e, sl, u, dofs, GK, F0, dV.shape[1], x[t], Fk, Ev)
+            nbad[e], first[e], det_first[e] = _front(e, sl, u, dofs, GK, F0, nQc, x[t], Fk, Ev)
         if whole:                                              # E* = E M^T, a component at a time
             for v in range(6):
                 np.dot(Ev[v, a:b], MT[m, v], Es[v, a:b])
         for sl in range(a, b):
-            energy[order[sl]] = _maps(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, C, Ev, Es, Ss, St, 0)
+            energy[order[sl]] = _maps(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 0)
         if whole:                                              # S~ = S* M
             for v in range(6):
                 np.dot(Ss[v, a:b], M[m, v], St[v, a:b])
         for sl in range(a, b):
-            _maps(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, C, Ev, Es, Ss, St, 1)
+            _maps(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 1)
             _back(sl, order[sl], GK, Fk, St, P[t], fe_all[order[sl]])
 
 
@@ -243,20 +244,20 @@ def _scatter(dofs, force, nbad, energy, fe_all):
 
 
 @njit()
-def _pass_serial(u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, force, nbad, first, det_first,
+def _pass_serial(u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, force, nbad, first, det_first,
                  energy, x, P, Fk, Ev, Es, Ss, St, fe_all):
     """All elements in one chunk (no parallel region) into fe_all (E, 3, A), then the force (n,)."""
-    _chunk(0, 1, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, nbad, first, det_first, energy,
+    _chunk(0, 1, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first, det_first, energy,
            x, P, Fk, Ev, Es, Ss, St, fe_all)
     return _scatter(dofs, force, nbad, energy, fe_all)
 
 
 @njit(parallel=True)
-def _pass_parallel(u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, force, nbad, first, det_first,
+def _pass_parallel(u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, force, nbad, first, det_first,
                    energy, x, P, Fk, Ev, Es, Ss, St, fe_all, nchunk):
     """As :func:`_pass_serial`, the elements in nchunk chunks in parallel (the same sums per element)."""
     for t in prange(nchunk):
-        _chunk(t, nchunk, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, nbad, first, det_first,
+        _chunk(t, nchunk, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first, det_first,
                energy, x, P, Fk, Ev, Es, Ss, St, fe_all)
     return _scatter(dofs, force, nbad, energy, fe_all)
 
@@ -283,12 +284,24 @@ class _AssumedPlan:
     """The arrays of one AssumedStrainKernels in the kernel's layout, and work buffers."""
 
     def __init__(self, kern):
-        C = np.asarray(kern.C, float)
-        self.C = np.ascontiguousarray(C)
-        factor = voigt_factor(C)                               # the tangent's C = Lt^T diag(+-1) Lt
-        if factor is None:
-            raise TypeError("the compiled assumed-strain kernels need a symmetric Voigt tangent")
-        self.Lt, self.npos = factor
+        # the law as a table: C_q = Ct[ci[e, q]] (a constant law: one row; a laminate: one per ply and
+        # fibre angle) and its factors Ct[p] = Lt[p]^T diag(+-1) Lt[p] (one segment layout)
+        law = kern.assumed_law
+        if law.kind == "constant":
+            self.Ct, self.ci = np.ascontiguousarray(np.asarray(law.C, float)[None]), np.zeros(kern.dV.shape, np.int64)
+        elif law.kind == "pointwise" and getattr(law.law, "table", None) is not None:
+            self.Ct = np.ascontiguousarray(np.asarray(law.law.table, float))
+            self.ci = np.ascontiguousarray(np.asarray(law.law.index), dtype=np.int64)
+        else:
+            raise TypeError(f"the compiled assumed-strain kernels need S = C E laws (one C per point); "
+                            f"{type(law.law).__name__} runs on numpy")
+        if self.ci.shape != kern.dV.shape:
+            raise TypeError(f"law index of shape {self.ci.shape} for the kernels' {kern.dV.shape} points")
+        #: the points k checked for det F <= 0: the map rule's (the element's own; under a laminate its two
+        #: layers, from which the map is carried to the ply points)
+        self.nQc = len(kern.map_rule.points)
+        self.C = self.Ct[0] if law.kind == "constant" else None    # the Kelvin-Voigt K, D pass's (constant) law
+        self.Lt, self.npos = factor_table(law.law, self.Ct)
         self.dofs = np.ascontiguousarray(kern.dofs, dtype=np.int64)
         self.GT = np.ascontiguousarray(kern.G_all.transpose(0, 1, 3, 2), dtype=float)      # (E, K, 3, A)
         self.F0 = np.ascontiguousarray(kern.F0_all, dtype=float)                          # (E, K, 3, 3)
@@ -305,7 +318,7 @@ class _AssumedPlan:
         self.X = np.ascontiguousarray(X[first], dtype=float)                             # (U, nc, Q, K)
         self.dV = np.ascontiguousarray(kern.dV, dtype=float)
         self.n, self.nE, self.nA, self.nQ = kern.n, nE, kern.nA, nQ
-        self.off, self.width = segment_starts(len(self.Lt), self.npos, nQ)
+        self.off, self.width = segment_starts(self.Lt.shape[1], self.npos, nQ)
         T = self.slots = CHUNKS_PER_THREAD * numba.config.NUMBA_NUM_THREADS
         kp = -(-nK // 4) * 4                                    # the map rows padded to whole vectors
         self.Mp = np.zeros(self.M.shape[:3] + (kp,))
@@ -345,7 +358,7 @@ class _AssumedPlan:
         self.last_u = np.full(self.n, np.nan)                  # displacement of the last pass ...
         self.last_energy = np.nan                              # ... and its strain energy [J]
         self.fixed = (self.dofs, self.GK, self.F0k, self.order, self.blocks, self.Mp, self.MT, self.kr, self.cv,
-                      self.cs, self.Xp, self.dV, self.C)       # the pass's arguments: u, fixed, force, results
+                      self.cs, self.Xp, self.dV, self.Ct, self.ci, self.nQc)   # the pass's arguments: u, fixed, force, results
         self.results = (self.nbad, self.first, self.det, self.energy_e, *self.work, self.fe_all)
         self.serial = nE * nQ < compiled.SERIAL_BELOW or numba.config.NUMBA_NUM_THREADS == 1
 
@@ -390,11 +403,11 @@ class _AssumedPlan:
         nbad, energy = self._force(u, force, threads)
         if not nbad:
             L = self.tiles
-            kp = self.off[self.npos] if self.npos < len(self.Lt) else self.width
+            kp = self.off[self.npos] if self.npos < self.Lt.shape[1] else self.width
             previous = numba.set_parallel_chunksize(1)
             try:
                 assumed_tangent_pass(self.order, L.tiles, self.GK, self.GT.shape[1], L.lo, L.w, L.moff, L.Mc, self.cv,
-                                     self.cs, L.Xc, self.dV, self.Lt, self.off, kp,
+                                     self.cs, L.Xc, self.dV, self.Lt, self.ci, self.off, kp,
                                      min(CHUNKS_PER_THREAD * threads, self.slots, len(L.tiles)), self.csr_map, data,
                                      self.work[2], self.work[6], *self.tangent_work, self.Ke_all)
             finally:

@@ -40,7 +40,7 @@ FAST = {"reassoc", "contract"}
 
 
 @njit(fastmath=FAST)
-def _front_chunk(t, nchunk, u, v, eta, rate_tol, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, nbad,
+def _front_chunk(t, nchunk, u, v, eta, rate_tol, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad,
                  first, det_first, exact, x, xd, Fd, Fk, Ev, Es, Ss, St):
     """The blocks of chunk t (of nchunk): F (Fk), Fdot (Fd) and the total S~ (St) by slot; exact[e]:
     the element keeps its rate terms (it moves and eta max |Fdot| >= rate_tol)."""
@@ -52,7 +52,7 @@ def _front_chunk(t, nchunk, u, v, eta, rate_tol, dofs, GK, F0, order, blocks, M,
             for r in range(9):                                 # an element at rest leaves Fd as it is
                 for k in range(kp):
                     Fd[sl, r, k] = 0.0
-            nbad[e], first[e], det_first[e] = front_rate(e, sl, u, v, dofs, GK, F0, dV.shape[1], eta, x[t], xd[t],
+            nbad[e], first[e], det_first[e] = front_rate(e, sl, u, v, dofs, GK, F0, nQc, eta, x[t], xd[t],
                                                          Fd[sl], Fk, Ev)
             rate = 0.0
             for r in range(9):
@@ -63,16 +63,16 @@ def _front_chunk(t, nchunk, u, v, eta, rate_tol, dofs, GK, F0, order, blocks, M,
             for c in range(6):
                 np.dot(Ev[c, a:b], MT[m, c], Es[c, a:b])
         for sl in range(a, b):
-            map_strains(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, C, Ev, Es, Ss, St, 0)
+            map_strains(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 0)
         if whole:                                              # S~ = S* M
             for c in range(6):
                 np.dot(Ss[c, a:b], M[m, c], St[c, a:b])
         for sl in range(a, b):
-            map_strains(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, C, Ev, Es, Ss, St, 1)
+            map_strains(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 1)
 
 
 @njit(fastmath=FAST)
-def _tile_jacobian(j, tiles, order, exact, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, off, kp, c1, c2, ag, Fk, Fd,
+def _tile_jacobian(j, tiles, order, exact, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, ci, off, kp, c1, c2, ag, Fk, Fd,
                    St, Bf, Sf, tmp, Bh, Bh2, Gq, SG, Ke_all):
     """J_e of tile j's elements into Ke_all[e]: B(F) and, for the exact ones, B(F') in one product."""
     m, s0, s1 = tiles[j, 0], tiles[j, 1], tiles[j, 2]
@@ -92,16 +92,16 @@ def _tile_jacobian(j, tiles, order, exact, GK, nK, lo, w, moff, Mc, cv, cs, Xc, 
         e = order[sl]
         geometric_rows(e, sl, GK, nK, St, ag, Gq, SG)
         if exact[e]:
-            gram_rows(e, (sl - s0) * W, N, nQ, mm, Sf, dV, Lt, off, 1.0, Bh)
-            gram_rows(e, (sl - s0) * W + mm, N, nQ, mm, Sf, dV, Lt, off, 1.0, Bh2)
+            gram_rows(e, (sl - s0) * W, N, nQ, mm, Sf, dV, Lt, ci, off, 1.0, Bh)
+            gram_rows(e, (sl - s0) * W + mm, N, nQ, mm, Sf, dV, Lt, ci, off, 1.0, Bh2)
             gram_full(nA, Bh, Bh2, kp, False, Gq, SG, Ke_all[e])
         else:                                                  # R2 = c1 R1: sqrt(c1) R1 in a symmetric Gram
-            gram_rows(e, (sl - s0) * W, N, nQ, mm, Sf, dV, Lt, off, np.sqrt(c1), Bh)
+            gram_rows(e, (sl - s0) * W, N, nQ, mm, Sf, dV, Lt, ci, off, np.sqrt(c1), Bh)
             gram_tiles(nA, Bh, kp, Gq, SG, Ke_all[e])
 
 
 @njit(parallel=True)
-def assumed_jacobian_pass(u, v, eta, rate_tol, a, b, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C,
+def assumed_jacobian_pass(u, v, eta, rate_tol, a, b, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc,
                           tiles, nK, lo, w, moff, Mc, Xc, Lt, off, kp, nchunk, csr_map, data, nbad, first, det_first,
                           exact, x, xd, Fd, Fk, Ev, Es, Ss, St, Bf, Sf, tmp, Bh, Bh2, Gq, SG, Ke_all):
     """J = a K + b D of all elements into the csr data (nnz,) (overwritten); returns the number of rule
@@ -109,7 +109,7 @@ def assumed_jacobian_pass(u, v, eta, rate_tol, a, b, dofs, GK, F0, order, blocks
     nbk, nT = blocks.shape[0], tiles.shape[0]
     cb = min(nchunk, nbk)
     for t in prange(cb):
-        _front_chunk(t, cb, u, v, eta, rate_tol, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, nbad,
+        _front_chunk(t, cb, u, v, eta, rate_tol, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad,
                      first, det_first, exact, x, xd, Fd, Fk, Ev, Es, Ss, St)
     bad = 0
     for e in range(nbad.shape[0]):
@@ -119,7 +119,7 @@ def assumed_jacobian_pass(u, v, eta, rate_tol, a, b, dofs, GK, F0, order, blocks
     ct = min(nchunk, nT)
     for t in prange(ct):
         for j in range(nT * t // ct, nT * (t + 1) // ct):
-            _tile_jacobian(j, tiles, order, exact, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, off, kp,
+            _tile_jacobian(j, tiles, order, exact, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, ci, off, kp,
                            a + b * eta, a * eta, a, Fk, Fd, St, Bf[t], Sf[t], tmp[t], Bh[t], Bh2[t], Gq[t], SG[t],
                            Ke_all)
     scatter_elements(csr_map, Ke_all, data)
@@ -152,9 +152,7 @@ def assumed_viscoelastic_jacobian(kern, u, v, eta: float, a: float, b: float, ra
     at the displacement u (n,) and coordinate velocities v (n,), eta [s], in the kernels' fixed csr
     pattern: equals the numpy ``kern.viscoelastic_jacobian(u=u, v=v, eta=eta, a=a, b=b, rate_tol=rate_tol)``
     (rate_tol: module docstring; 0: exactly a K + b D)."""
-    if not np.array_equal(kern.C, kern.reference_tangent):     # cannot happen: both the law's tangent at 0
-        raise TypeError("the compiled assumed-strain Kelvin-Voigt pass needs C0 = C")
-    p = compiled_assumed.plan(kern)
+    p = compiled_assumed.plan(kern)                            # S = C_q E laws: the rate's C0 is C_q
     u = np.ascontiguousarray(u, dtype=float)
     v = np.ascontiguousarray(v, dtype=float)
     for name, arr in (("coordinate", u), ("velocity", v)):
@@ -168,7 +166,7 @@ def assumed_viscoelastic_jacobian(kern, u, v, eta: float, a: float, b: float, ra
     threads = numba.get_num_threads()
     one = threads == 1 or p.serial
     nchunk = 1 if one else min(CHUNKS_PER_THREAD * threads, p.slots)
-    kp = p.off[p.npos] if p.npos < len(p.Lt) else p.width
+    kp = p.off[p.npos] if p.npos < p.Lt.shape[1] else p.width
     previous = numba.set_parallel_chunksize(1)
     if one and threads > 1:
         numba.set_num_threads(1)

@@ -62,7 +62,7 @@ def _front_rate(e, sl, u, v, dofs, GK, F0, nQ, eta, x, xd, Fd, Fk, Ev):
 
 
 @njit(fastmath=FAST)
-def _chunk_rate(t, nchunk, u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, nbad, first,
+def _chunk_rate(t, nchunk, u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first,
                 det_first, x, xd, Fd, P, Fk, Ev, Es, Ss, St, fe_all):
     """The blocks of chunk t (of nchunk), as compiled_assumed's chunk with the rate in the front."""
     nb = blocks.shape[0]
@@ -70,36 +70,36 @@ def _chunk_rate(t, nchunk, u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv
         m, a, b, whole = blocks[j, 0], blocks[j, 1], blocks[j, 2], blocks[j, 3] != 0
         for sl in range(a, b):
             e = order[sl]
-            nbad[e], first[e], det_first[e] = _front_rate(e, sl, u, v, dofs, GK, F0, dV.shape[1], eta, x[t], xd[t],
+            nbad[e], first[e], det_first[e] = _front_rate(e, sl, u, v, dofs, GK, F0, nQc, eta, x[t], xd[t],
                                                           Fd[t], Fk, Ev)
         if whole:                                              # T* = T M^T, a component at a time
             for c in range(6):
                 np.dot(Ev[c, a:b], MT[m, c], Es[c, a:b])
         for sl in range(a, b):                                 # (the energy of T*: not kept)
-            map_strains(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, C, Ev, Es, Ss, St, 0)
+            map_strains(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 0)
         if whole:                                              # S~ = S* M
             for c in range(6):
                 np.dot(Ss[c, a:b], M[m, c], St[c, a:b])
         for sl in range(a, b):
-            map_strains(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, C, Ev, Es, Ss, St, 1)
+            map_strains(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 1)
             back_force(sl, order[sl], GK, Fk, St, P[t], fe_all[order[sl]])
 
 
 @njit()
-def _rate_serial(u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, force, nbad, first, det_first,
+def _rate_serial(u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, force, nbad, first, det_first,
                  energy, x, xd, Fd, P, Fk, Ev, Es, Ss, St, fe_all):
     """All elements in one chunk, then the force (n,); returns the inverted rule points."""
-    _chunk_rate(0, 1, u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, nbad, first, det_first,
+    _chunk_rate(0, 1, u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first, det_first,
                 x, xd, Fd, P, Fk, Ev, Es, Ss, St, fe_all)
     return scatter_forces(dofs, force, nbad, energy, fe_all)[0]
 
 
 @njit(parallel=True)
-def _rate_parallel(u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, force, nbad, first,
+def _rate_parallel(u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, force, nbad, first,
                    det_first, energy, x, xd, Fd, P, Fk, Ev, Es, Ss, St, fe_all, nchunk):
     """As :func:`_rate_serial`, the blocks in nchunk chunks in parallel (the same sums per element)."""
     for t in prange(nchunk):
-        _chunk_rate(t, nchunk, u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, C, nbad, first,
+        _chunk_rate(t, nchunk, u, v, eta, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first,
                     det_first, x, xd, Fd, P, Fk, Ev, Es, Ss, St, fe_all)
     return scatter_forces(dofs, force, nbad, energy, fe_all)[0]
 

@@ -105,16 +105,18 @@ def map_columns(m, N, nQ, lo, w, moff, Mc, cv, cs, Xc, Bf, Sf, tmp):
 
 
 @njit(fastmath=FAST)
-def gram_rows(e, col, N, nQ, m, Sf, dV, Lt, off, scale, Bh):
-    """Bh[c, off[r] + q] = scale sqrt(dV_q) sum_v Lt[r, v] B*_v[q, col + c] for the 3A columns c."""
+def gram_rows(e, col, N, nQ, m, Sf, dV, Lt, ci, off, scale, Bh):
+    """Bh[c, off[r] + q] = scale sqrt(dV_q) sum_v L[r, v] B*_v[q, col + c] for the 3A columns c, with
+    L = Lt[ci[e, q]] (R, 6) the factor of the point's C (Lt (P, R, 6))."""
     for q in range(nQ):
         sw = scale * np.sqrt(dV[e, q])
         base = q * N + col
+        L = Lt[ci[e, q]]
         s0, s1, s2 = Sf[0, base:base + m], Sf[1, base:base + m], Sf[2, base:base + m]
         s3, s4, s5 = Sf[3, base:base + m], Sf[4, base:base + m], Sf[5, base:base + m]
-        for r in range(Lt.shape[0]):
-            l0, l1, l2 = sw * Lt[r, 0], sw * Lt[r, 1], sw * Lt[r, 2]
-            l3, l4, l5 = sw * Lt[r, 3], sw * Lt[r, 4], sw * Lt[r, 5]
+        for r in range(L.shape[0]):
+            l0, l1, l2 = sw * L[r, 0], sw * L[r, 1], sw * L[r, 2]
+            l3, l4, l5 = sw * L[r, 3], sw * L[r, 4], sw * L[r, 5]
             cq = off[r] + q
             for c in range(m):
                 Bh[c, cq] = l0 * s0[c] + l1 * s1[c] + l2 * s2[c] + l3 * s3[c] + l4 * s4[c] + l5 * s5[c]
@@ -136,7 +138,7 @@ def geometric_rows(e, sl, GK, nK, St, scale, Gq, SG):
 
 
 @njit(fastmath=FAST)
-def _tile_tangent(j, tiles, order, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, off, kp, Fk, St,
+def _tile_tangent(j, tiles, order, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, ci, off, kp, Fk, St,
                   Bf, Sf, tmp, Bh, Gq, SG, Ke_all):
     """The elastic tangents of tile j's elements into Ke_all[e] (3A, 3A)."""
     m, s0, s1 = tiles[j, 0], tiles[j, 1], tiles[j, 2]
@@ -148,20 +150,20 @@ def _tile_tangent(j, tiles, order, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, 
     map_columns(m, N, nQ, lo, w, moff, Mc, cv, cs, Xc, Bf, Sf, tmp)
     for sl in range(s0, s1):
         e = order[sl]
-        gram_rows(e, (sl - s0) * mm, N, nQ, mm, Sf, dV, Lt, off, 1.0, Bh)
+        gram_rows(e, (sl - s0) * mm, N, nQ, mm, Sf, dV, Lt, ci, off, 1.0, Bh)
         geometric_rows(e, sl, GK, nK, St, 1.0, Gq, SG)
         gram_tiles(nA, Bh, kp, Gq, SG, Ke_all[e])
 
 
 @njit(parallel=True)
-def assumed_tangent_pass(order, tiles, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, off, kp, nchunk, csr_map, data,
+def assumed_tangent_pass(order, tiles, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, ci, off, kp, nchunk, csr_map, data,
                          Fk, St, Bf, Sf, tmp, Bh, Gq, SG, Ke_all):
     """The tangent of all elements (tiles in nchunk chunks; work buffers with a leading chunk axis) into
     Ke_all (E, 3A, 3A), then one serial scatter into the csr data (nnz,) (overwritten)."""
     nT, m = tiles.shape[0], Ke_all.shape[1]
     for t in prange(nchunk):
         for j in range(nT * t // nchunk, nT * (t + 1) // nchunk):
-            _tile_tangent(j, tiles, order, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, off, kp, Fk, St,
+            _tile_tangent(j, tiles, order, GK, nK, lo, w, moff, Mc, cv, cs, Xc, dV, Lt, ci, off, kp, Fk, St,
                           Bf[t], Sf[t], tmp[t], Bh[t], Gq[t], SG[t], Ke_all)
     scatter_elements(csr_map, Ke_all, data)
 

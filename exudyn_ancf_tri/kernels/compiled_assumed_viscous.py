@@ -353,8 +353,8 @@ class _Buffers:
                              np.empty((T, 6, m)), np.empty((T, 6, m)))
         self.fe_all = np.empty((p.nE, 3, nA))
         self.nbad, self.first, self.det = np.zeros(p.nE, np.int64), np.zeros(p.nE, np.int64), np.zeros(p.nE)
-        Cw, Cv = np.nonzero(p.C)
-        self.Cw, self.Cv, self.Cc = Cw.astype(np.int64), Cv.astype(np.int64), np.ascontiguousarray(p.C[Cw, Cv])
+        Cw, Cv = np.nonzero(p.Ct[0])                            # (used by the K, D pass: constant laws)
+        self.Cw, self.Cv, self.Cc = Cw.astype(np.int64), Cv.astype(np.int64), np.ascontiguousarray(p.Ct[0][Cw, Cv])
         self.no_matrices = (np.empty((1, 1, 1)), np.empty((1, m, m)), np.empty((1, m, m)))
         self.matrices = None                                   # (kg_all, Km_all, Kv_all), on the first tangent
         self.csr_map = np.zeros((1, 1, 1), np.int32)
@@ -375,9 +375,9 @@ _BUFFERS = weakref.WeakKeyDictionary()                         # AssumedStrainKe
 
 def _run(kern, u, v, eta: float, tangent: bool, out=None):
     """(force (n,), K data (nnz,), D data (nnz,)); the data empty without ``tangent``."""
-    if not np.array_equal(kern.C, kern.reference_tangent):     # cannot happen: both the law's tangent at 0
-        raise TypeError("the compiled assumed-strain Kelvin-Voigt pass needs C0 = C")
     p = compiled_assumed.plan(kern)
+    if tangent and p.C is None:                                # cannot happen: kern routes these to numpy
+        raise TypeError("the compiled assumed-strain Kelvin-Voigt K, D pass needs one constant law")
     u = np.ascontiguousarray(u, dtype=float)
     v = np.ascontiguousarray(v, dtype=float)
     for name, a in (("coordinate", u), ("velocity", v)):

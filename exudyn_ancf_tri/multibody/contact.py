@@ -210,7 +210,7 @@ def _areas(body) -> np.ndarray:
     return np.linalg.norm(normal, axis=1) * (0.5 if body.mesh.element.cell == "triangle" else 1.0)
 
 
-def _object_coordinates(body, W) -> tuple[list[int], np.ndarray]:
+def object_coordinates(body, W) -> tuple[list[int], np.ndarray]:
     """Exudyn nodes of the mesh nodes whose coordinates W (3P, n) touches, in the plate's
     order (NodePoint, then gradient node), and the mesh coordinates they carry (pinned
     positions carry none)."""
@@ -227,3 +227,6 @@ def _object_coordinates(body, W) -> tuple[list[int], np.ndarray]:
             nodes.append(body.gradient_nodes[k])
             coords.append(np.arange(start + 3, stop))
     return nodes, (np.concatenate(coords) if coords else np.zeros(0, np.int64))
+
+
+_object_coordinates = object_coordinates          # the name add_contact uses

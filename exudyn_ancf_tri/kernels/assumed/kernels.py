@@ -178,10 +178,10 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
         return self.star(self.state_all(q, u)[1])
 
     def _compiled_force(self) -> bool:
-        """Whether force and energy take the compiled pass (:mod:`exudyn_ancf_tri.kernels.compiled_assumed`):
-        a law with one constant tangent (not a laminate, not a strain-dependent law: those run on numpy,
-        whatever the backend) and numba."""
-        if self.assumed_backend == "numpy" or self.assumed_law.kind != "constant":
+        """Whether force, energy, tangent and the Kelvin-Voigt force and jacobian take the compiled passes
+        (:mod:`exudyn_ancf_tri.kernels.compiled_assumed`): a law S = C E with one constant tangent or one per
+        point (a laminate) and numba; strain-dependent laws run on numpy, whatever the backend."""
+        if self.assumed_backend == "numpy" or self.assumed_law.kind == "strain":
             return False
         from exudyn_ancf_tri.kernels import compiled
         return compiled.available()
@@ -271,7 +271,7 @@ class AssumedStrainKernels(MeshKernels, variant_kernels=True):
     def viscoelastic_force_and_tangents(self, q=None, *, u=None, v, eta: float):
         """(Q (n,), K = -dQ/dq, D = -dQ/dv csr (n, n)) of :meth:`viscoelastic_force`, the kernels'
         fixed pattern; compiled where the force is."""
-        if self._compiled_force():
+        if self._compiled_force() and self.assumed_law.kind == "constant":     # (laminates: numpy here)
             from exudyn_ancf_tri.kernels.compiled_assumed_viscous import assumed_viscoelastic_force_and_tangents
             return assumed_viscoelastic_force_and_tangents(self, self._displacement(q, u), v, eta)
         F, Ev = self.state_all(q, u)
