@@ -13,7 +13,7 @@ first call, compiled kernels (the numpy path where a law has no compiled one: sa
 isotropic law's time on the same mesh, ``x / ply`` = x / n. Writes the "material_costs" section of
 benchmarks/RESULTS.md with the machine and the load.
 
-    python benchmarks/material_costs.py [--sizes 128 512] [--repeat 20] [--no-write]
+    python benchmarks/material_costs.py [--sizes 128 512] [--repeat 20] [--elements FNMC FNMC-AS] [--no-write]
 """
 from __future__ import annotations
 
@@ -51,15 +51,16 @@ def laws() -> dict:
     return out
 
 
-def measure(name, law, plies, triangles, repeat) -> dict:
+def measure(name, law, plies, triangles, repeat, element="FNMC") -> dict:
     nm, ny = SIZES[triangles]
-    mesh = plate("FNMC", L, W, H, nm=nm, ny=ny, pattern="symmetric")
+    mesh = plate(element, L, W, H, nm=nm, ny=ny, pattern="symmetric")
     kern = MeshKernels(mesh, law)
     u = bent_state(mesh) - mesh.q0
     kern.elastic_force(u=u)
     kern.force_and_tangent(u=u)
-    return dict(law=name, plies=plies, triangles=triangles, points=kern.rule.npoints,
-                path="compiled" if kern._use_compiled() else "numpy",
+    compiled_ = kern._compiled_force() if hasattr(kern, "_compiled_force") else kern._use_compiled()
+    return dict(law=name, plies=plies, triangles=triangles, points=kern.rule.npoints, element=element,
+                path="compiled" if compiled_ else "numpy",
                 force=best_of(lambda: kern.elastic_force(u=u), repeat),
                 tangent=best_of(lambda: kern.force_and_tangent(u=u), repeat))
 
@@ -67,17 +68,19 @@ def measure(name, law, plies, triangles, repeat) -> dict:
 def table(rows) -> str:
     load = os.getloadavg()
     out = [f"Machine: {machine()}; NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS')}; load average "
-           f"{load[0]:.1f} (1 min) at the end. FNMC, plate {L} x {W} x {H} m, bent state; fastest of the calls.",
-           "", "| triangles | law | points per element | path | force [ms] | x | x / ply | force + tangent [ms] | x | x / ply |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           f"{load[0]:.1f} (1 min) at the end. Plate {L} x {W} x {H} m, bent state; fastest of the calls; "
+           "x over the isotropic law on the same element and mesh.",
+           "", "| element | triangles | law | points per element | path | force [ms] | x | x / ply | force + tangent [ms] | x | x / ply |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def ref(r):
+        return next(x for x in rows if x["triangles"] == r["triangles"] and x["element"] == r["element"]
+                    and x["law"] == "PlaneStressCorrectedSVK")
     for r in rows:
-        ref = next(x for x in rows if x["triangles"] == r["triangles"] and x["law"] == "PlaneStressCorrectedSVK")
-        xf, xt = r["force"] / ref["force"], r["tangent"] / ref["tangent"]
-        out.append(f"| {r['triangles']} | {r['law']} | {r['points']} | {r['path']} | {1e3 * r['force']:.3f} | {xf:.2f} | "
-                   f"{xf / r['plies']:.2f} | {1e3 * r['tangent']:.2f} | {xt:.2f} | {xt / r['plies']:.2f} |")
-    worst = max((x["force"] / next(y for y in rows if y["triangles"] == x["triangles"]
-                                   and y["law"] == "PlaneStressCorrectedSVK")["force"]) / x["plies"]
-                for x in rows if x["law"].startswith("Laminate"))
+        xf, xt = r["force"] / ref(r)["force"], r["tangent"] / ref(r)["tangent"]
+        out.append(f"| {r['element']} | {r['triangles']} | {r['law']} | {r['points']} | {r['path']} | {1e3 * r['force']:.3f} | "
+                   f"{xf:.2f} | {xf / r['plies']:.2f} | {1e3 * r['tangent']:.2f} | {xt:.2f} | {xt / r['plies']:.2f} |")
+    worst = max(x["force"] / ref(x)["force"] / x["plies"] for x in rows if x["law"].startswith("Laminate"))
     out += ["", f"Largest laminate force ratio per ply: {worst:.2f} (goal: at most 1)."]
     return "\n".join(out)
 
@@ -86,14 +89,16 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=sorted(SIZES), choices=sorted(SIZES))
     ap.add_argument("--repeat", type=int, default=20)
+    ap.add_argument("--elements", nargs="+", default=["FNMC", "FNMC-AS"])
     ap.add_argument("--no-write", action="store_true")
     args = ap.parse_args(argv)
     rows = []
-    for triangles in args.sizes:
-        for name, (law, plies) in laws().items():
-            rows.append(measure(name, law, plies, triangles, args.repeat))
-            print(f"  {triangles} {name}: force {1e3 * rows[-1]['force']:.3f} ms ({rows[-1]['path']})",
-                  file=sys.stderr, flush=True)
+    for element in args.elements:
+        for triangles in args.sizes:
+            for name, (law, plies) in laws().items():
+                rows.append(measure(name, law, plies, triangles, args.repeat, element))
+                print(f"  {element} {triangles} {name}: force {1e3 * rows[-1]['force']:.3f} ms ({rows[-1]['path']})",
+                      file=sys.stderr, flush=True)
     text = table(rows)
     print(text)
     if not args.no_write:
