@@ -241,3 +241,21 @@ def test_impact_of_the_issue_plate_converges_in_every_step():
     F = np.asarray(mbs.GetSensorStoredData(s))
     assert F[:, 3].max() > 100 * body.mass_properties()["mass"] * 9.81
     assert np.isclose(mbs.systemData.GetTime(), 0.004)
+
+
+def test_fixed_pattern_jacobian_equals_a_k_plus_b_d():
+    """PenaltyContact.jacobian (the callbacks' one sparse product with a constant assembly map) equals
+    a K + b D of force_and_jacobian, with node and centroid points (two nonzero counts per row) and
+    two obstacles, some points in contact, sliding."""
+    mesh = plate("FNMC", 0.2, 0.2, 0.005, nm=2, origin=(0, 0, 0.0025))
+    kern = MeshKernels(mesh, LAW)
+    cp = contact_points(kern, "nodes+centroids")
+    pc = PenaltyContact(cp, [Plane([0, 0, 0.0005], [0.1, 0, 1]), Sphere([0.1, 0.1, -0.3], 0.3004)], 1e9, 3e4, 0.3,
+                        1e-6, 1e-2, delta_d=1e-5)
+    q = mesh.q0 + 1e-4 * RNG.standard_normal(mesh.n_coordinates)
+    v = 0.05 * RNG.standard_normal(mesh.n_coordinates)
+    _, K, D = pc.force_and_jacobian(q, v)
+    assert K.nnz > 0
+    J = pc.jacobian(q, v, 2.5, 0.7)
+    want = (2.5 * K + 0.7 * D).toarray()
+    assert np.abs(J.toarray() - want).max() <= 1e-12 * np.abs(want).max()

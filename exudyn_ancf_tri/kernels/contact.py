@@ -254,6 +254,35 @@ def penalty_energy(g, k, delta0) -> np.ndarray:
                     0.5 * k * (pen ** 2 - delta0 * pen + delta0 ** 2 / 3.0))
 
 
+def _assembly_map(W: sp.csr_matrix):
+    """(A (nnz, 9P) csr, indices, indptr): the csr pattern of sum_p W_p^T X_p W_p over every point p
+    (W_p: rows 3p..3p+2 of W (3P, m)) and the map that gives its data from the blocks X (P, 3, 3)
+    flattened: data = A @ X.ravel(), A[(c1, c2), 9p + 3i + j] = W[3p+i, c1] W[3p+j, c2]."""
+    C = W.tocoo()
+    P, m = W.shape[0] // 3, W.shape[1]
+    p, i = C.row // 3, C.row % 3
+    order = np.argsort(p, kind="stable")
+    p, i, c, w = p[order], i[order], C.col[order], C.data[order]
+    counts = np.bincount(p, minlength=P)
+    start = np.r_[0, np.cumsum(counts)]
+    rows, cols, src, coef = [], [], [], []
+    for n in np.unique(counts[counts > 0]):                    # points with n nonzeros: one outer product
+        pts = np.flatnonzero(counts == n)
+        idx = start[pts][:, None] + np.arange(n)               # (points, n) into the sorted nonzeros
+        I, Cc, Wv = i[idx], c[idx], w[idx]
+        rows.append(np.repeat(Cc, n, axis=1).ravel())
+        cols.append(np.tile(Cc, (1, n)).ravel())
+        src.append((9 * pts[:, None, None] + 3 * I[:, :, None] + I[:, None, :]).ravel())
+        coef.append((Wv[:, :, None] * Wv[:, None, :]).ravel())
+    rows, cols, src, coef = (np.concatenate(x) for x in (rows, cols, src, coef))
+    keys = rows.astype(np.int64) * m + cols
+    unique, pos = np.unique(keys, return_inverse=True)
+    indptr = np.searchsorted(unique // m, np.arange(m + 1)).astype(np.int32)
+    indices = (unique % m).astype(np.int32)
+    A = sp.csr_matrix((coef, (pos, src)), shape=(len(unique), 9 * P))
+    return A, indices, indptr
+
+
 def _block_diagonal(blocks: np.ndarray) -> sp.csr_matrix:
     """(m, 3, 3) -> block-diagonal csr (3m, 3m)."""
     m = len(blocks)
@@ -343,6 +372,18 @@ class PenaltyContact:
         K = (WaT @ _block_diagonal(-A[active]) @ Wa).tocsr()
         D = (WaT @ _block_diagonal(-B[active]) @ Wa).tocsr()
         return Q, K, D
+
+    def jacobian(self, q, v, a: float, b: float) -> sp.csr_matrix:
+        """a K + b D (csr, one fixed pattern: every point's W_p^T W_p whether it touches or not) of
+        :meth:`force_and_jacobian`: Exudyn's jacobian with a = fODE2, b = fODE2_t, as one sparse
+        product of the points' 3 x 3 blocks with a constant assembly map (made on the first call)."""
+        _, A, B = self.point_forces(q, v, jacobian=True)
+        if getattr(self, "_assembly", None) is None:
+            self._assembly = _assembly_map(self.W)
+        amap, indices, indptr = self._assembly
+        data = amap @ (-(a * A + b * B)).ravel()
+        m = self.W.shape[1]
+        return sp.csr_matrix((data, indices.copy(), indptr.copy()), shape=(m, m))
 
     def total_force(self, q, v=None) -> np.ndarray:
         """Total force (3,) [N] the obstacles exert on the plate."""

@@ -127,8 +127,7 @@ class Contact:
 
     def jacobian_callback(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.n_jacobian += 1
-        _, K, D = self.law.force_and_jacobian(np.asarray(q, float), np.asarray(q_t, float))
-        return (fODE2 * K + fODE2_t * D).tocsr()
+        return self.law.jacobian(np.asarray(q, float), np.asarray(q_t, float), fODE2, fODE2_t)
 
     # ------------------------------------------------------------ state
     def _state(self, configuration):

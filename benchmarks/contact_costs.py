@@ -1,0 +1,129 @@
+"""Cost of contact per time step (issue 25, goal 5: a 512-triangle plate in contact at most 2x per step
+of the same plate without contact).
+
+Plate: FNMC 0.4 x 0.4 x 0.01 m, E 1e8, nu 0.3, rho 1000 (the issue's plate), symmetric macro-elements
+(4 x 4 = 128 triangles, 8 x 8 = 512), gravity, GeneralizedAlpha at ``default_settings`` (h = 1e-4 s,
+``--steps`` steps), our kernels compiled on one thread (NUMBA_NUM_THREADS=1 set before numba loads).
+Rows, each the same plate and start:
+
+* ``free``: no contact object; the plate starts 1 mm above z = 0 and falls the whole run;
+* ``contact, far``: a ground ``Plane`` 1 m below: the contact object and its callbacks, no contact;
+* ``contact, landing``: the ground at z = 0 (default stiffness and damping, friction 0.3, points on
+  both faces at the nodes): the plate lands within the run (1 mm fall: 14 ms) and lies on it;
+* ``contact, resting``: the plate's bottom face starts on the ground, at rest (every bottom point
+  touches through the run).
+
+ms / step: wall time of ``solve_dynamic`` / steps, the fastest of ``--repeat`` interleaved runs after a
+warm-up run of each; x: over ``free`` of the same size; f / J: the plate's force / jacobian callbacks
+per step; contact ms: time in the contact object's callbacks per step (measured around them here).
+Writes the "contact_costs" section of benchmarks/RESULTS.md with the machine and the load.
+
+    python benchmarks/contact_costs.py [--sizes 128 512] [--steps 200] [--repeat 3] [--no-write]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+try:
+    from _results import machine, write_section
+except ImportError:
+    from benchmarks._results import machine, write_section
+
+SIZES = {128: 4, 512: 8}
+L, H, H_STEP = 0.4, 0.01, 1e-4
+ROWS = ("free", "contact, far", "contact, landing", "contact, resting")
+
+
+def build(row: str, triangles: int, steps: int):
+    """(mbs, settings, body, contact or None, timer [s]) of one row's model."""
+    import exudyn as exu
+    from exudyn_ancf_tri import Plane, PlaneStressCorrectedSVK, add_contact, add_plate, default_settings, plate
+    nm = SIZES[triangles]
+    z = 0.5 * H + (0.0 if row == "contact, resting" else 1e-3)            # mid-surface height
+    mesh = plate("FNMC", L, L, H, nm=nm, ny=nm, pattern="symmetric", origin=(0.0, 0.0, z))
+    mbs = exu.SystemContainer().AddSystem()
+    body = add_plate(mbs, mesh, PlaneStressCorrectedSVK(1e8, 0.3, 1000.0), gravity=[0, 0, -9.81],
+                     locking_warning=False)
+    contact, timer = None, [0.0]
+    if row != "free":
+        ground = Plane([0, 0, -1.0 if row == "contact, far" else 0.0], [0, 0, 1])
+        contact = add_contact(body, ground, friction=0.3)
+        law = contact.law
+        for attr in ("force", "force_and_jacobian"):             # the callbacks' work, timed
+            fn = getattr(law, attr)
+
+            def timed(*args, _fn=fn, **kwargs):
+                t0 = time.perf_counter()
+                try:
+                    return _fn(*args, **kwargs)
+                finally:
+                    timer[0] += time.perf_counter() - t0
+            setattr(law, attr, timed)
+    mbs.Assemble()
+    return mbs, default_settings(steps * H_STEP, H_STEP, solution_file=False), body, contact, timer
+
+
+def measure(sizes, steps: int, repeat: int) -> list[dict]:
+    import numba
+    numba.set_num_threads(1)
+    from exudyn_ancf_tri import solve_dynamic
+    best = {}
+    for triangles in sizes:
+        for row in ROWS:                                          # warm-up: compile, first calls
+            mbs, settings, *_ = build(row, triangles, 5)
+            solve_dynamic(mbs, settings, progress=False)
+        for _ in range(repeat):
+            for row in ROWS:
+                mbs, settings, body, contact, timer = build(row, triangles, steps)
+                t0 = time.perf_counter()
+                solve_dynamic(mbs, settings, progress=False)
+                wall = (time.perf_counter() - t0) / steps
+                r = dict(row=row, triangles=triangles, ms=1e3 * wall, f=body.times.n_force / steps,
+                         J=body.times.n_jacobian / steps, contact_ms=1e3 * timer[0] / steps,
+                         active=contact.n_active() if contact is not None else 0,
+                         points=len(contact.law.points) if contact is not None else 0)
+                if (row, triangles) not in best or r["ms"] < best[row, triangles]["ms"]:
+                    best[row, triangles] = r
+            print(f"  round done: {triangles} triangles", file=sys.stderr, flush=True)
+    return [best[row, t] for t in sizes for row in ROWS]
+
+
+def table(rows, steps: int, repeat: int) -> str:
+    load = os.getloadavg()
+    out = [f"Per-step cost of contact (`python benchmarks/contact_costs.py --steps {steps} --repeat {repeat}`), "
+           f"fastest of {repeat} interleaved runs after a warm-up, one thread. Machine: {machine()}; load average "
+           f"{load[0]:.1f} (1 min) at the end.",
+           f"FNMC plate {L} x {L} x {H} m, E 1e8, rho 1000, gravity, GeneralizedAlpha default_settings, h = {H_STEP} s; "
+           "ground Plane, default penalty stiffness and damping, friction 0.3, points on both faces at the nodes.",
+           "", "| triangles | row | ms / step | x free | f / J | contact ms / step | points (active at the end) |",
+           "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        free = next(x for x in rows if x["triangles"] == r["triangles"] and x["row"] == "free")
+        out.append(f"| {r['triangles']} | {r['row']} | {r['ms']:.2f} | {r['ms'] / free['ms']:.2f} | "
+                   f"{r['f']:.2f} / {r['J']:.2f} | {r['contact_ms']:.2f} | {r['points']} ({r['active']}) |")
+    return "\n".join(out)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=sorted(SIZES), choices=sorted(SIZES))
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--no-write", action="store_true")
+    args = ap.parse_args(argv)
+    text = table(measure(args.sizes, args.steps, args.repeat), args.steps, args.repeat)
+    print(text)
+    if not args.no_write:
+        write_section("contact_costs", text)
+
+
+if __name__ == "__main__":
+    main()
