@@ -259,3 +259,22 @@ def test_fixed_pattern_jacobian_equals_a_k_plus_b_d():
     J = pc.jacobian(q, v, 2.5, 0.7)
     want = (2.5 * K + 0.7 * D).toarray()
     assert np.abs(J.toarray() - want).max() <= 1e-12 * np.abs(want).max()
+
+
+def test_compiled_law_equals_the_numpy_law():
+    """The numba law (kernels/compiled_contact.py) against penalty_forces point by point, to 1e-13:
+    soft onset, damping ramp, clipping, friction, two obstacles."""
+    pytest.importorskip("numba")
+    mesh = plate("FNMC", 0.2, 0.2, 0.005, nm=2, origin=(0, 0, 0.0025))
+    cp = contact_points(MeshKernels(mesh, LAW), "nodes+centroids")
+    obstacles = [Plane([0, 0, 0.0005], [0.1, 0, 1]), Sphere([0.1, 0.1, -0.3], 0.3004)]
+    args = (cp, obstacles, 1e9, 3e4, 0.3, 2e-5, 1e-2)
+    fast, ref = PenaltyContact(*args, delta_d=1e-4), PenaltyContact(*args, delta_d=1e-4, backend="numpy")
+    assert fast.compiled and not ref.compiled
+    q = mesh.q0 + 1e-4 * RNG.standard_normal(mesh.n_coordinates)
+    v = 0.05 * RNG.standard_normal(mesh.n_coordinates)
+    got, want = fast.point_forces(q, v, jacobian=True), ref.point_forces(q, v, jacobian=True)
+    assert np.count_nonzero(np.abs(want[0]).sum(axis=1)) > 5
+    for a, b in zip(got, want):
+        assert np.abs(a - b).max() <= 1e-13 * np.abs(b).max()
+    assert np.abs(fast.force(q, v) - ref.force(q, v)).max() <= 1e-13 * np.abs(ref.force(q, v)).max()

@@ -298,7 +298,13 @@ class PenaltyContact:
     object): x = W reference + W[:, columns] q. Each point meets every obstacle (forces add)."""
 
     def __init__(self, points: ContactPoints, obstacles, stiffness: float, damping: float, friction: float,
-                 delta0: float, v_eps: float, columns=None, reference=None, delta_d: float | None = None):
+                 delta0: float, v_eps: float, columns=None, reference=None, delta_d: float | None = None,
+                 backend: str = "auto"):
+        if backend not in ("auto", "numpy"):
+            raise ValueError(f"backend must be 'auto' or 'numpy', got {backend!r}")
+        from exudyn_ancf_tri.kernels import compiled_contact
+        #: the law point by point in numba (:mod:`~exudyn_ancf_tri.kernels.compiled_contact`) where it imports
+        self.compiled = backend == "auto" and compiled_contact.available()
         self.points = points
         self.obstacles = obstacle_list(obstacles)
         self.k = float(stiffness) * points.area
@@ -333,8 +339,16 @@ class PenaltyContact:
         x = self.positions(q)
         xv = np.zeros_like(x) if v is None else self.velocities(v)
         f = np.zeros_like(x)
-        if jacobian:
+        if jacobian or self.compiled:
             A, B = np.zeros((len(x), 3, 3)), np.zeros((len(x), 3, 3))
+        if self.compiled:
+            from exudyn_ancf_tri.kernels.compiled_contact import penalty_into
+            for o in self.obstacles:
+                g, n, H = o.evaluate(x)
+                penalty_into(np.ascontiguousarray(g, float), np.ascontiguousarray(n, float),
+                             np.ascontiguousarray(np.broadcast_to(H, (len(x), 3, 3)), float), xv, self.k, self.d,
+                             self.mu, self.delta0, self.v_eps, self.delta_d, jacobian, f, A, B)
+            return (f, A, B) if jacobian else f
         for o in self.obstacles:                     # a few obstacles; every point at once
             g, n, H = o.evaluate(x)
             out = penalty_forces(g, n, H, xv, self.k, self.d, self.mu, self.delta0, self.v_eps, jacobian, self.delta_d)
