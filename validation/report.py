@@ -16,11 +16,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from exudyn_ancf_tri.results.files import read_json, write_text
 from report_materials import hyperelastic, laminate_abd, laminate_plate, laminate_twist  # noqa: F401  (sections, found by name)
+from report_contact import contact  # noqa: F401  (section, found by name)
 
 HERE = Path(__file__).resolve().parent
 STUDIES = ["rigid_body_motion", "patch_test", "convergence", "continuity", "quasi_periodic", "shell_geometry",
            "sze_cantilever", "sze_annular", "sze_pullout", "locking", "closed_shells", "rotating_blade", "obstacle_course",
-           "laminate_abd", "laminate_plate", "laminate_twist", "hyperelastic"]
+           "laminate_abd", "laminate_plate", "laminate_twist", "hyperelastic", "contact"]
 
 
 def e(x):
