@@ -278,3 +278,17 @@ def test_compiled_law_equals_the_numpy_law():
     for a, b in zip(got, want):
         assert np.abs(a - b).max() <= 1e-13 * np.abs(b).max()
     assert np.abs(fast.force(q, v) - ref.force(q, v)).max() <= 1e-13 * np.abs(ref.force(q, v)).max()
+
+
+def test_contact_period_and_energy_queries():
+    """contact_period = 2 pi sqrt(rho h / k_a) (a point's mass on its spring, any tributary area);
+    energy = the penalty potential of the pushed-in state (k_a A pen^2 / 2-type, positive)."""
+    h = 0.005
+    SC, mbs, mesh, body, c = _model(h)
+    mbs.Assemble()
+    assert c.contact_period() == pytest.approx(2 * np.pi * np.sqrt(LAW.density * h / c.stiffness), rel=1e-12)
+    assert c.energy() == 0.0                                   # resting exactly on the plane: no penetration
+    q = body.coordinates()
+    q[2::3] -= 1e-6                                            # every z (positions and slopes' z) pushed in
+    u = (q - body.q_ref)[c.coordinates]
+    assert c.law.energy(u) > 0.0

@@ -152,6 +152,21 @@ class Contact:
         """The deepest penetration [m] over the contact points."""
         return float(self.penetration(configuration).max())
 
+    def energy(self, configuration=exu.ConfigurationType.Current) -> float:
+        """The elastic penalty energy [J] stored in the contact springs (the potential of the normal
+        force; add it to ``body.energies()`` for an energy balance)."""
+        return self.law.energy(self._state(configuration)[0])
+
+    def contact_period(self) -> float:
+        """T_c = 2 pi sqrt(m_p / k_p) [s]: the shortest period of a contact point's mass (its share of
+        the plate's mass, by tributary area) on its penalty spring, undamped. An impact lasts about
+        T_c / 2; validation/contact.py measured the undamped bounce's energy error per impact at 5.3 %
+        with 7 steps per T_c (h = 1e-4 s on the default law there), 1.2 % with 13, 0.19 % with 33:
+        give an impact about 30 steps per T_c where its energy matters."""
+        mass_per_area = self.body.mass_properties()["mass"] / float(np.sum(_areas(self.body)))
+        m_p = mass_per_area * self.law.points.area             # each face's areas sum to the plate's
+        return float(np.min(2.0 * np.pi * np.sqrt(m_p / self.law.k)))
+
     def n_active(self, configuration=exu.ConfigurationType.Current) -> int:
         """Number of contact points carrying a force."""
         return int(np.count_nonzero(np.any(self.point_forces(configuration) != 0.0, axis=1)))
