@@ -32,6 +32,7 @@ from exudyn_ancf_tri.meshes import (Mesh, cylindrical_panel, map_reference, patc
 from exudyn_ancf_tri.kernels import (AssumedStrainKernels, ElementInversionError, FollowerPressure, LockingWarning,
                                      MeshKernels, resultant, solve_linear)
 from exudyn_ancf_tri.kernels.contact_surfaces import Box, Cylinder, Plane, Sphere
+from exudyn_ancf_tri.kernels.contact_triangles import TriangleMesh
 from exudyn_ancf_tri.results import animate, mesh_part, ply_results, render_png, shell_fields, von_mises, write_vtu
 
 __version__ = "0.1.0"
@@ -43,7 +44,7 @@ _MULTIBODY = ("PlateBody", "add_plate", "add_vtu_output", "default_settings", "m
               "KelvinVoigtDamping", "RayleighDamping",
               "add_line_load", "add_point_load", "add_pressure", "add_traction", "load_vector", "Modes", "plate_modes",
               "clamped_coordinates", "nodes_on_segment", "nodes_where", "rigid_diaphragm_coordinates",
-              "simply_supported_coordinates", "Contact", "add_contact")
+              "simply_supported_coordinates", "Contact", "add_contact", "explicit_step", "PlateContact", "add_plate_contact")
 
 
 def __getattr__(name):
@@ -64,5 +65,5 @@ __all__ = ["ANCF_TRIANGLES", "ELEMENTS", "VARIANTS", "element", "Rule", "table2"
            "patch_triangulation", "patch_mesh", "tensor_quad_grid", "tube", "icosphere", "cylindrical_panel",
            "twisted_plate", "spherical_cap", "map_reference", "transform_coordinates", "read_mesh", "MeshKernels",
            "AssumedStrainKernels", "ElementInversionError", "FollowerPressure", "LockingWarning", "resultant",
-           "solve_linear", "Plane", "Sphere", "Cylinder", "Box", "animate", "mesh_part", "ply_results", "render_png", "shell_fields", "von_mises", "write_vtu",
+           "solve_linear", "Plane", "Sphere", "Cylinder", "Box", "TriangleMesh", "animate", "mesh_part", "ply_results", "render_png", "shell_fields", "von_mises", "write_vtu",
            *_MULTIBODY]

@@ -186,12 +186,13 @@ SURFACES = (Plane, Sphere, Cylinder, Box)
 
 def obstacle_list(obstacles) -> list[Obstacle]:
     """One obstacle or a list/tuple of them -> a non-empty list; TypeError naming anything
-    that is not one of :data:`SURFACES`."""
+    that is not an :class:`Obstacle` (one of :data:`SURFACES`, or a
+    :class:`~exudyn_ancf_tri.kernels.contact_triangles.TriangleMesh`)."""
     items = list(obstacles) if isinstance(obstacles, (list, tuple)) else [obstacles]
     if not items:
         raise ValueError("no obstacle given")
     for i, o in enumerate(items):
         if not isinstance(o, Obstacle):
-            names = ", ".join(c.__name__ for c in SURFACES)
+            names = ", ".join([c.__name__ for c in SURFACES] + ["TriangleMesh"])   # kernels.contact_triangles
             raise TypeError(f"obstacle {i} is {type(o).__name__} ({o!r}), not a known surface ({names})")
     return items

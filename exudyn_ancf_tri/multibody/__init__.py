@@ -12,6 +12,8 @@ from exudyn_ancf_tri.multibody.reactions import add_reaction_sensor, reaction
 from exudyn_ancf_tri.multibody.initial_conditions import (set_initial_coordinates, set_initial_velocities,
                                                           set_rigid_body_velocity)
 from exudyn_ancf_tri.multibody.contact import Contact, add_contact
+from exudyn_ancf_tri.multibody.explicit_step import explicit_step
+from exudyn_ancf_tri.multibody.plate_contact import PlateContact, add_plate_contact
 from exudyn_ancf_tri.multibody.loads import add_line_load, add_point_load, add_pressure, add_traction, load_vector
 from exudyn_ancf_tri.multibody.modes import Modes, plate_modes
 from exudyn_ancf_tri.multibody.supports import (clamped_coordinates, nodes_on_segment, nodes_where,
@@ -24,4 +26,4 @@ __all__ = ["PlateBody", "add_plate", "add_vtu_output", "default_settings", "mode
            "set_rigid_body_velocity", "add_line_load",
            "add_point_load", "add_pressure", "add_traction", "load_vector", "Modes", "plate_modes", "clamped_coordinates",
            "nodes_on_segment", "nodes_where", "rigid_diaphragm_coordinates", "simply_supported_coordinates",
-           "Contact", "add_contact"]
+           "Contact", "add_contact", "PlateContact", "add_plate_contact", "explicit_step"]
