@@ -15,7 +15,8 @@ Rows, each the same plate and start:
 
 ms / step: wall time of ``solve_dynamic`` / steps, the fastest of ``--repeat`` interleaved runs after a
 warm-up run of each; x: over ``free`` of the same size; f / J: the plate's force / jacobian callbacks
-per step; contact ms: time in the contact object's callbacks per step (measured around them here).
+per step; ms / Newton iteration: ms / step over f; contact ms: time in the contact law's force and
+jacobian per step (measured around them here).
 Writes the "contact_costs" section of benchmarks/RESULTS.md with the machine and the load.
 
     python benchmarks/contact_costs.py [--sizes 128 512] [--steps 200] [--repeat 3] [--no-write]
@@ -103,12 +104,19 @@ def table(rows, steps: int, repeat: int) -> str:
            f"{load[0]:.1f} (1 min) at the end.",
            f"FNMC plate {L} x {L} x {H} m, E 1e8, rho 1000, gravity, GeneralizedAlpha default_settings, h = {H_STEP} s; "
            "ground Plane, default penalty stiffness and damping, friction 0.3, points on both faces at the nodes.",
-           "", "| triangles | row | ms / step | x free | f / J | contact ms / step | points (active at the end) |",
-           "|---|---|---|---|---|---|---|"]
+           "", "| triangles | row | ms / step | x free | f / J | ms / Newton iteration | x free | contact ms / step | "
+               "points (active at the end) |",
+           "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         free = next(x for x in rows if x["triangles"] == r["triangles"] and x["row"] == "free")
+        it, it0 = r["ms"] / r["f"], free["ms"] / free["f"]
         out.append(f"| {r['triangles']} | {r['row']} | {r['ms']:.2f} | {r['ms'] / free['ms']:.2f} | "
-                   f"{r['f']:.2f} / {r['J']:.2f} | {r['contact_ms']:.2f} | {r['points']} ({r['active']}) |")
+                   f"{r['f']:.2f} / {r['J']:.2f} | {it:.2f} | {it / it0:.2f} | {r['contact_ms']:.2f} | "
+                   f"{r['points']} ({r['active']}) |")
+    out += ["", "f: force callbacks per step = Newton iterations (and the residual checks); a plate in free fall "
+            "needs the fewest (its motion is what the predictor extrapolates), one resting on contact springs more "
+            "(it vibrates on them): 'x free' per step is both effects, per Newton iteration the cost of the "
+            "contact evaluation itself."]
     return "\n".join(out)
 
 
