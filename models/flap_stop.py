@@ -10,12 +10,12 @@ x = r (``add_clamp(..., to=hub)``), horizontal and at rest at t = 0; gravity -z.
 :class:`Box` bar across the flap's path (along y, wider than the flap) whose face meets the
 flap's bottom face at radius ``--stop-radius`` (default r + 0.8 L) when the flap has turned by
 ``--stop-angle`` deg. Penalty contact, friction ``--friction``, areal stiffness ``--stiffness``
-1e10 N/m^3: the library's default E / L_e (2e12 N/m^3 for this aluminium flap) inverts an element
-in the impact step with default_settings (h = 2e-4 s, 30 deg stop, 0.5 N m: 2.8 m/s at the stop;
-h = 1e-4 s, 10 deg, 0.2 N m as well); 1e10 at h = 2e-4 s inverts one too, at h = 1e-4 s it runs (1e9
-runs at 2e-4 s). Damping: the library's default for that stiffness. The peak force of a penalty
-impact depends on the stiffness and the step (16 triangles: 1460 N at 1e10 / 1e-4 s, 640 N at
-1e9 / 2e-4 s): the impulse, not the peak, is the robust number.
+(default 0: the library's default, 1e4 rho h g0 / h = 2.6e8 N/m^3 here; measured with it: 0 of 1500
+steps reduced, the first impact 7.6 % of h deep, peak 351 N). The library's first default, E / L_e
+(2e12 N/m^3 for this aluminium flap), inverted an element in the impact step at h = 2e-4 and 1e-4 s;
+1e10 at h = 2e-4 s inverts one too. Damping: the library's default for that stiffness. The peak force
+of a penalty impact depends on the stiffness and the step (16 triangles: 1460 N at 1e10 / 1e-4 s, 640 N
+at 1e9 / 2e-4 s): the impulse, not the peak, is the robust number.
 
 Recorded every step: ``force`` (total contact force, ``Contact.add_force_sensor``) [N],
 ``contact`` ([max penetration [m], active points, contact moment about the hub axis against the drive [N m]]),
@@ -70,8 +70,8 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--stop-angle", type=float, default=10.0, help="hub angle at which the flap meets the stop [deg]")
     ap.add_argument("--stop-radius", type=float, default=None, help="distance of the contact line from the axis [m]")
     ap.add_argument("--friction", type=float, default=0.2)
-    ap.add_argument("--stiffness", type=float, default=1e10,
-                    help="areal contact stiffness [N/m^3]; 0: the library's default, E / L_e (see the module docstring)")
+    ap.add_argument("--stiffness", type=float, default=0.0,
+                    help="areal contact stiffness [N/m^3]; 0: the library's default (see the module docstring)")
     ap.add_argument("--end-time", type=float, default=0.15, help="T [s]")
     ap.add_argument("--step", type=float, default=1e-4, help="time step h [s]")
     ap.add_argument("--spectral-radius", type=float, default=0.9, help="generalized-alpha rho_inf")

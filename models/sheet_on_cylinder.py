@@ -13,13 +13,13 @@ GeneralizedAlpha ``--spectral-radius``), then (``--static``, default on) Exudyn'
 solve from that state to remove what motion is left (the sheet's own gravity cannot be
 load-stepped statically, so it cannot start there from the flat state).
 
-Contact stiffness: the library's default k_a = E / L_e (4.2e10 N/m^3 on the default 32 triangles,
-``--stiffness 0``) with default_settings' modified Newton inverts an element in the first steps
-(32 triangles, h = 2e-3 s: step 14; 96 triangles, 6.9e10: step 20, and at h = 5e-4 s step 5; 1e10
-too, and 1e9 at h = 5e-3 s on 64); full Newton (``--newton full``) runs at the default stiffness
-(0.1 s on 32 triangles) but costs a jacobian per iteration. Even at 1e8 the default run needs
-Exudyn's step reduction in 27 of its 500 steps (5.4 %, from t = 0.43 s on, as the sheet comes to rest). The default here, k_a = 1e8 N/m^3, is 7x the
-resting bound 1000 rho h g / h of the library's formula (weight penetration at most 0.7 % of h).
+Contact stiffness: the library's default (``--stiffness 0``, the default here): 1e4 rho h g0 / h =
+1.4e8 N/m^3 (the weight presses 1e-4 h in). Measured with it on 32 triangles: the run completes and
+the static solve converges, but Exudyn's step reduction takes 37 of the 500 steps (7.4 %, as the sheet
+comes to rest; the issue's goal is 1 %). The library's first default, E / L_e (4.2e10 N/m^3 here),
+inverted an element in the first steps with default_settings' modified Newton (32 triangles, h = 2e-3 s:
+step 14; 96 triangles, 6.9e10: step 20, and at h = 5e-4 s step 5); full Newton (``--newton full``) ran
+there but costs a jacobian per iteration.
 
 Why a polymer, not the 0.5 mm steel: a cantilever part of length a bends the sheet by q a^2 / (2 D)
 at the cylinder; it wraps the cylinder only where that exceeds 1 / R. Steel 0.5 mm over 0.3 m:
@@ -74,8 +74,8 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--spectral-radius", type=float, default=0.8, help="generalized-alpha rho_inf")
     ap.add_argument("--newton", default="modified", choices=["full", "modified"],
                     help="default_settings' modified Newton or full Newton (see the module docstring)")
-    ap.add_argument("--stiffness", type=float, default=1e8,
-                    help="areal contact stiffness [N/m^3]; 0: the library's default, E / L_e (see the module docstring)")
+    ap.add_argument("--stiffness", type=float, default=0.0,
+                    help="areal contact stiffness [N/m^3]; 0: the library's default (see the module docstring)")
     ap.add_argument("--static", action=argparse.BooleanOptionalAction, default=True,
                     help="a static solve from the end of the damped run")
     ap.add_argument("--out", default=None, help="results JSON file")

@@ -214,11 +214,11 @@ def test_default_parameters_are_documented_values():
     mesh = plate("FNMC", 0.4, 0.4, 0.01, nm=2)
     p = default_parameters(mesh, 1e8, 10.0)
     L = np.mean(np.linalg.norm(mesh.corner_vertices() - np.roll(mesh.corner_vertices(), -1, axis=1), axis=2))
-    assert np.isclose(p["stiffness"], 1e8 / L)
+    assert np.isclose(p["stiffness"], 1e4 * 10.0 * 9.81 / 0.01)                 # the weight: 1e-4 h in
     assert np.isclose(p["damping"], np.sqrt(p["stiffness"] * 10.0))             # 2 * 0.5 * sqrt(k rho h)
     assert np.isclose(p["delta0"], 1e-5) and np.isclose(p["delta_d"], 1e-4)
-    soft = default_parameters(mesh, 1e3, 10.0)                                  # the resting bound takes over
-    assert np.isclose(soft["stiffness"], 1000 * 10.0 * 9.81 / 0.01)
+    soft = default_parameters(mesh, 1e5, 10.0)                                  # a soft law: the cap E / L_e
+    assert np.isclose(soft["stiffness"], 1e5 / L)
 
 
 def test_impact_of_the_issue_plate_converges_in_every_step():

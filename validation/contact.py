@@ -4,8 +4,8 @@ energy of an undamped bounce.
 
 Plate (a, b, c, e): FNMC 0.4 x 0.4 x 0.01 m, 2 x 2 macro-elements (32 triangles; rest: also 4 x 4),
 PlaneStressCorrectedSVK(E = 1e8 Pa, nu = 0.3, rho = 1000 kg/m^3), gravity 9.81 m/s^2, the contact
-points and law of ``add_contact`` (mesh nodes, both faces; default stiffness k_a = E / L_e =
-8.8e8 N/m^3 and damping c_a = 9.4e4 N s/m^3 of this plate unless stated), Exudyn GeneralizedAlpha
+points and law of ``add_contact`` (mesh nodes, both faces; default stiffness k_a = 1e4 rho h g / h =
+9.8e7 N/m^3 and damping c_a = 3.1e4 N s/m^3 of this plate unless stated), Exudyn GeneralizedAlpha
 (``default_settings``: spectral radius 1, modified Newton), Exudyn's step reduction off.
 
 (a) Drop: E x 1000 (1e11 Pa; also x 1e4, x 1e5), the base plate's contact law (k_a, c_a, onset, damping ramp), the
@@ -35,13 +35,13 @@ carrying a force (resolution: one node spacing over R); tip: the free end's posi
 default step 1e-4 s; total energy = kinetic + gravity potential + strain + penalty energy, before
 and after each impact, at steps 1e-4 ... 1e-5 s.
 
-Measured: (a) E x 1e3: rise +1.6 %, duration +4.4 % (the plate bends: not yet rigid against this
-contact spring); E x 1e5: +0.08 %, -0.3 % (h = 1e-6 s, one step = 0.3 %). (b) mu 0.2 at 0.5 s:
-+0.53 % against Coulomb, -0.01 % against the regularized ODE; mu 0.8: 5.19 mm, 0.996 of the creep
-bound. (c) F / weight - 1 = 1e-9, penetration 0.02 % of h. (d) 40 x 1: theta_c 45.6 deg against
-the elastica's 43.9 (one point spacing), tip within 0.14 % of L/2; 10 x 1 does not wrap at all.
-(e) h = 1e-4 s (5 steps in contact): 5.3 % gained at the first impact, up to 11 % later; 2e-5: 0.19 %
-lost; 1e-5: 0.04 %.
+Measured (the default law of issue 25's end, k_a = 1e4 rho h g / h): (a) E x 1e3: rise +2.1 %, duration
++34 % (the plate bends and its corners touch again: not yet rigid against this contact spring); E x 1e4:
++0.23 %, +1.7 %; E x 1e5: +0.02 %, -0.05 % (h = 1e-6 s, one step = 0.13 %). (b) mu 0.2 at 0.5 s: +0.5 %
+against Coulomb, -0.03 % against the regularized ODE; mu 0.8: 5.19 mm, 0.996 of the creep bound. (c)
+F / weight - 1 = 1e-10, penetration 0.05 % of h. (d) 40 x 1: theta_c 45.6 deg against the elastica's
+43.9 (one point spacing), tip within 0.15 % of L/2; 10 x 1 does not wrap at all. (e) h = 1e-4 s (about 8
+steps in contact): 1.1 % gained at the first impact, up to 1.8 % later; 5e-5: 0.15 %; 2e-5: 0.015 %.
 
     python validation/contact.py [--quick]
 """
@@ -376,8 +376,8 @@ def drape_summary(cases: dict) -> dict:
 # ------------------------------------------------------------------ study
 def cases_of(quick: bool) -> dict:
     drop_step = 2e-6 if quick else 1e-6
-    cases = {"drop-stiff": dict(kind="drop", E_factor=1e3, step=drop_step, end=4.5e-4, damping=None, rigid=True),
-             "drop-stiffer": dict(kind="drop", E_factor=1e5, step=drop_step, end=4.5e-4, damping=None, rigid=True),
+    cases = {"drop-stiff": dict(kind="drop", E_factor=1e3, step=drop_step, end=1.2e-3, damping=None, rigid=True),
+             "drop-stiffer": dict(kind="drop", E_factor=1e5, step=drop_step, end=1.2e-3, damping=None, rigid=True),
              "energy-1e-04": dict(kind="energy", E_factor=1.0, step=1e-4, end=0.003 if quick else 0.4, damping=0.0),
              "energy-2e-05": dict(kind="energy", E_factor=1.0, step=2e-5, end=0.003, damping=0.0),
              "rest-2": dict(kind="rest", nm=2)}
@@ -387,7 +387,7 @@ def cases_of(quick: bool) -> dict:
         cases["drape-16"] = dict(kind="drape", nm=16, load_steps=10)
         return cases
     cases["rest-4"] = dict(kind="rest", nm=4)
-    cases["drop-stiff-1e4"] = dict(kind="drop", E_factor=1e4, step=drop_step, end=4.5e-4, damping=None, rigid=True)
+    cases["drop-stiff-1e4"] = dict(kind="drop", E_factor=1e4, step=drop_step, end=1.2e-3, damping=None, rigid=True)
     for step in (5e-5, 1e-5):
         cases[f"energy-{step:.0e}"] = dict(kind="energy", E_factor=1.0, step=step, end=0.003, damping=0.0)
     for nm in (10, 20, 30, 40, 60):
@@ -433,7 +433,7 @@ def plot(summary: dict, cases: dict) -> dict:
     for a in ax:
         a.legend(fontsize=7)
     figs["contact_dynamics.png"] = captioned(fig, "FNMC 0.4 x 0.4 x 0.01 m, 32 triangles, rho 1000, the contact law of "
-                                             "add_contact (k_a 8.8e8 N/m^3 of the E = 1e8 plate), GeneralizedAlpha "
+                                             "add_contact (k_a 9.8e7 N/m^3 of the E = 1e8 plate), GeneralizedAlpha "
                                              "spectral radius 1, modified Newton; drop at 0.94 m/s from touching")
     fig, ax = plt.subplots(figsize=(8, 5.5))
     ref = sheet_reference()

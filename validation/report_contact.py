@@ -84,22 +84,26 @@ up to the end of the first impact; spectral radius 1, the setting with no numeri
 {figs}
 
 **Difference.** Where a check misses its 1 % goal the table says by how much. (a) At E x 1000 the plate is
-not yet rigid against this contact spring: the contact frequency sqrt(k_a A / m) = 9.4e3 rad/s lies near its
-lowest free-free bending frequencies, and the nodal point forces (tributary areas) are not the consistent load of
-a uniform pressure, so the impact excites bending: the rise is 1.6 % high and the contact 4.4 % long. At E x 1e4
-and 1e5 the gaps close (at 1e5 the rise within 0.1 %, the duration within the one-step resolution): the contact
-code and the rigid ODE agree, the E x 1000 plate is what differs. (b) Sliding: the regularized friction is below
-Coulomb while |v_t| is comparable to v_eps, which leaves a distance excess that decays as 2 mu g cos a v_eps /
-(a'^2 t) (a' the Coulomb acceleration; 0.66 % at 0.5 s): ours meets the regularized ODE to 0.01 % and Coulomb
-to 0.5 % at 0.5 s (1 % is reached from about 0.3 s on). Sticking is a creep at v_c, 10 mm/s at the default
-v_eps = 1e-2 m/s (0.996 of the bound v_c t at 0.5 s): a smaller friction_velocity lowers it in proportion.
-(c) The weight is carried to 1e-9 with the deepest point 0.02 % of h in (the default stiffness). (d) The coarse
-sheets are stiffer in this large-deflection bending (their tips lie 26 % and 2.3 % of L/2 off the elastica's at
-10 and 20 elements; 10 x 1 does not wrap at all), and a stiffer sheet wraps less; at 40 x 1 and finer the tip
-lies within a fraction of a percent of the elastica's, and theta_c within a point spacing (it is read off the
-outermost loaded point: the lift-off carries a concentrated force, which the next point beyond the exact angle
-takes). (e) Spectral radius 1 removes no energy, but the trapezoidal rule conserves a linear spring's energy,
-not that of the penalty's stiffening law integrated over a few steps: at the default step 1e-4 s the impact
-spans five steps and the first impact GAINS 5.3 % (later ones, with the plate vibrating and landing unevenly,
-change it by 1-11 %); 1 % is met from about h = 2e-5 s (0.19 %; 1e-5 s: 0.04 %), some 25 steps per contact.
+not yet rigid against this contact spring: the contact frequency sqrt(k_a A / m) = 3.1e3 rad/s (the default
+k_a = 1e4 rho h g / h = 9.8e7 N/m^3) lies near its lowest free-free bending frequencies, and the nodal point forces
+(tributary areas) are not the consistent load of a uniform pressure, so the impact excites bending: the rise is
+2.1 % high and, with corners touching again while the plate rings, the force ends 34 % later. At E x 1e4 the gaps
+close to 0.2 % / 1.7 %, at 1e5 to 0.02 % / 0.05 % (one step): the contact code and the rigid ODE agree, the
+E x 1000 plate is what differs. (With the first default k_a = E / L_e = 8.8e8 N/m^3, 9.4e3 rad/s, the E x 1000
+plate was 1.6 % / 4.4 % off.) (b) Sliding: the regularized friction is below Coulomb while |v_t| is comparable
+to v_eps, which leaves a distance excess that decays as 2 mu g cos a v_eps / (a'^2 t) (a' the Coulomb
+acceleration; 0.66 % at 0.5 s): ours meets the regularized ODE to 0.03 % and Coulomb to 0.5 % at 0.5 s (1 % is
+reached from about 0.3 s on). Sticking is a creep at v_c, 10 mm/s at the default v_eps = 1e-2 m/s (0.996 of the
+bound v_c t at 0.5 s): a smaller friction_velocity lowers it in proportion. (c) The weight is carried to 1e-10
+with the deepest point 0.05 % of h in (the default stiffness: 1e-4 h from the weight, plus the onset). (d) The
+coarse sheets are stiffer in this large-deflection bending (their tips lie 26 % and 2.3 % of L/2 off the
+elastica's at 10 and 20 elements; 10 x 1 does not wrap at all), and a stiffer sheet wraps less; at 40 x 1 and
+finer the tip lies within a fraction of a percent of the elastica's, and theta_c within a point spacing (it is
+read off the outermost loaded point: the lift-off carries a concentrated force, which the next point beyond the
+exact angle takes). (e) Spectral radius 1 removes no energy, but the trapezoidal rule conserves a linear
+spring's energy, not that of the penalty's stiffening law integrated over a few steps: at the default step
+1e-4 s an impact spans about eight steps (0.79 ms: about half the contact period 2 pi sqrt(rho h / k_a) =
+2.0 ms, shortened by the damping) and the first impact gains 1.1 % (later ones, with the plate vibrating and landing
+unevenly, change it by up to 1.8 %); 1 % is met at h = 5e-5 s (0.15 %) and below (2e-5 s: 0.015 %). (With
+the first default the impact spanned five steps and gained 5.3 %.)
 """

@@ -28,11 +28,15 @@ k = k_a A_p, d = c_a A_p (areal stiffness k_a [N/m^3], areal damping c_a [N s/m^
 jacobian blocks df/dx, df/dv (3 x 3 per point) are exact for this law; the generalized force
 is Q = W^T f, with K = -dQ/dq = W^T (-df/dx) W and D = -dQ/dq_t = W^T (-df/dv) W.
 
-Defaults (:func:`default_parameters`): k_a = E / L_e (E: the law's in-plane modulus, L_e: the
-mean element edge length: a contact spring softer than the plate's own through-thickness
-stiffness E / h by h / L_e) and at least 1000 rho h g0 / h (g0 = 9.81 m/s^2: the weight's
-penetration rho h g0 / k_a is then at most 0.1 % of h, plus delta0 / 2 from the onset);
-delta0 = 1e-3 h; delta_d = 1e-2 h;
+Defaults (:func:`default_parameters`): k_a = min(1e4 rho h g0 / h, E / L_e) (g0 = 9.81 m/s^2, E the
+law's in-plane modulus, L_e the mean element edge length): the weight's penetration rho h g0 / k_a is
+1e-4 h (plus delta0 / 2 of the onset), and a point's contact period T_c = 2 pi sqrt(rho h / k_a) =
+2 pi sqrt(h / (1e4 g0)) (2.0 ms at h = 1 cm, 0.9 ms at 2 mm), so that an impact lasts tens of the
+usual steps: an impact at speed v goes about v T_c / (2 pi) deep (0.3 mm = 3 % of h at 0.94 m/s on
+h = 1 cm). The cap E / L_e (a soft law on a coarse mesh) keeps the contact spring softer than the
+plate's own through-thickness stiffness at the element scale. The first default, max(E / L_e, 1000
+rho h g0 / h), made T_c 12 us on a 2 mm aluminium flap and inverted elements at impact (models/flap_stop.py,
+models/sheet_on_cylinder.py); delta0 = 1e-3 h; delta_d = 1e-2 h;
 c_a = 2 zeta sqrt(k_a rho h), zeta = 0.5 of critical for a point's mass on its own spring;
 v_eps = 1e-2 m/s (1e-3 m/s made Newton fail at an impact with sliding, h = 1e-4 s, full Newton too).
 
@@ -62,8 +66,8 @@ POINT_SETS = ("nodes", "nodes+centroids", "nodes+midpoints")
 DAMPING_RATIO, ONSET_DEPTH, FRICTION_VELOCITY = 0.5, 1e-3, 1e-2
 #: default depth / thickness over which the damping ramps in
 DAMPING_DEPTH = 1e-2
-#: the resting-penetration bound of the default stiffness: k_a >= RESTING_FACTOR rho h g0 / h
-RESTING_FACTOR, STANDARD_GRAVITY = 1000.0, 9.81
+#: the default stiffness k_a = min(RESTING_FACTOR rho h g0 / h, E / L_e): the weight presses a point in by h / RESTING_FACTOR
+RESTING_FACTOR, STANDARD_GRAVITY = 1e4, 9.81
 
 
 @dataclass(frozen=True)
@@ -198,7 +202,7 @@ def default_parameters(mesh, modulus: float, mass_per_area: float, damping_ratio
     and friction regularization v_eps [m/s] (formulas in the module docstring); modulus E [Pa],
     mass per area rho h [kg/m^2]."""
     h = float(np.mean(mesh.thickness))
-    k = max(modulus / mean_edge_length(mesh), RESTING_FACTOR * mass_per_area * STANDARD_GRAVITY / h)
+    k = min(RESTING_FACTOR * mass_per_area * STANDARD_GRAVITY / h, modulus / mean_edge_length(mesh))
     return {"stiffness": k, "damping": 2.0 * damping_ratio * np.sqrt(k * mass_per_area),
             "delta0": ONSET_DEPTH * h, "delta_d": DAMPING_DEPTH * h, "v_eps": FRICTION_VELOCITY}
 

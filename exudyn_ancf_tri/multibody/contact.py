@@ -41,8 +41,9 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
 
     friction: Coulomb coefficient mu >= 0 (regularized below ``friction_velocity`` [m/s]).
     stiffness: areal penalty stiffness k_a [N/m^3] (a point's spring: k_a times its tributary
-    area); default max(E / L_e, 1000 rho h g0 / h) (E the law's modulus, L_e the mean edge
-    length, g0 = 9.81; see :mod:`~exudyn_ancf_tri.kernels.contact`). damping: areal damping
+    area); default min(1e4 rho h g0 / h, E / L_e) (g0 = 9.81; E the law's modulus where it has
+    one, L_e the mean edge length): the weight presses a point in by 1e-4 h and an impact lasts
+    about half of ``contact_period()`` = 2 pi sqrt(h / (1e4 g0)) (see :mod:`~exudyn_ancf_tri.kernels.contact`). damping: areal damping
     c_a [N s/m^3], default half of critical for each point's mass on its spring, 2 * 0.5 *
     sqrt(k_a rho h). points: "nodes", "nodes+centroids" or "nodes+midpoints"; side: "both"
     (default), "bottom", "top" or "mid" (chi = -1 / +1 / 0). onset: depth of the C1 quadratic
@@ -56,10 +57,8 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
     h = float(np.mean(body.mesh.thickness))
     mass_per_area = body.mass_properties()["mass"] / float(np.sum(_areas(body)))
     if stiffness is None:
-        E = kc.law_modulus(body.kernels.material)
-        if E is None:
-            raise ValueError(f"{name}: no modulus known for {type(body.kernels.material).__name__}; give stiffness=")
-        defaults = kc.default_parameters(body.mesh, E, mass_per_area)
+        E = kc.law_modulus(body.kernels.material)              # None (a laminate): no cap
+        defaults = kc.default_parameters(body.mesh, np.inf if E is None else E, mass_per_area)
     else:
         k = _number(stiffness, name, "stiffness", minimum=0.0, strict=True)
         defaults = {"stiffness": k, "damping": 2.0 * kc.DAMPING_RATIO * np.sqrt(k * mass_per_area),

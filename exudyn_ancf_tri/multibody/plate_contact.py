@@ -52,10 +52,8 @@ def add_plate_contact(body_a, body_b=None, *, friction: float = 0.0, stiffness: 
     if stiffness is None:
         k = []
         for b, m in zip(bodies, m_area):
-            E = kc.law_modulus(b.kernels.material)
-            if E is None:
-                raise ValueError(f"{name}: no modulus known for {type(b.kernels.material).__name__}; give stiffness=")
-            k.append(kc.default_parameters(b.mesh, E, m)["stiffness"])
+            E = kc.law_modulus(b.kernels.material)              # None (a laminate): no cap
+            k.append(kc.default_parameters(b.mesh, np.inf if E is None else E, m)["stiffness"])
         k = min(k)
     else:
         k = float(stiffness)
