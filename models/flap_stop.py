@@ -45,7 +45,7 @@ from exudyn.utilities import InertiaCylinder
 from exudyn_ancf_tri import (Box, KelvinVoigtDamping, PlaneStressCorrectedSVK, add_clamp, add_contact, add_plate,
                              default_settings, plate, solve_dynamic)
 from exudyn_ancf_tri.results.files import atomic_path, write_json
-from models.plate_drop import G, StepLog
+from models.step_log import G, StepLog
 from models.spinning_blade import ramp
 
 HUB_THICKNESS = 0.02          # m, steel disc

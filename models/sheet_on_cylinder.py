@@ -51,7 +51,7 @@ import numpy as np
 from exudyn_ancf_tri import (Cylinder, PlaneStressCorrectedSVK, RayleighDamping, add_contact, add_plate,
                              default_settings, plate, solve_dynamic, solve_static)
 from exudyn_ancf_tri.results.files import atomic_path, write_json
-from models.plate_drop import G, StepLog
+from models.step_log import G, StepLog
 
 
 def parser() -> argparse.ArgumentParser:

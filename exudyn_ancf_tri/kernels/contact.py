@@ -287,6 +287,9 @@ def _assembly_map(W: sp.csr_matrix):
     return A, indices, indptr
 
 
+_NO_BLOCKS = np.zeros((1, 3, 3))                   # the compiled law's block arguments when none are asked for
+
+
 def _block_diagonal(blocks: np.ndarray) -> sp.csr_matrix:
     """(m, 3, 3) -> block-diagonal csr (3m, 3m)."""
     m = len(blocks)
@@ -343,8 +346,10 @@ class PenaltyContact:
         x = self.positions(q)
         xv = np.zeros_like(x) if v is None else self.velocities(v)
         f = np.zeros_like(x)
-        if jacobian or self.compiled:
+        if jacobian:
             A, B = np.zeros((len(x), 3, 3)), np.zeros((len(x), 3, 3))
+        elif self.compiled:                          # the compiled law writes no blocks without jacobian
+            A = B = _NO_BLOCKS
         if self.compiled:
             from exudyn_ancf_tri.kernels.compiled_contact import penalty_into
             for o in self.obstacles:

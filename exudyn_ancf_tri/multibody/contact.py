@@ -24,12 +24,11 @@ plate penetrating an obstacle at the start) raises before anything is added to t
 from __future__ import annotations
 
 import exudyn as exu
-import exudyn.itemInterface as ei
 import numpy as np
-import scipy.sparse as sp
 
 from exudyn_ancf_tri.kernels import contact as kc
 from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
+from exudyn_ancf_tri.multibody.node_objects import add_node_object, node_coordinates, nodes_of_coordinates
 
 
 def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | None = None,
@@ -72,20 +71,15 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
         cp = kc.contact_points(body.kernels, points, side)
     except ValueError as exc:
         raise ValueError(f"{name}: {exc}") from None
-    nodes, coords = _object_coordinates(body, cp.W)
+    nodes, coords = object_coordinates(body, cp.W)
     if not len(coords):
         raise ValueError(f"{name}: every contact point sits on pinned nodes; nothing can move")
     law = kc.PenaltyContact(cp, items, defaults["stiffness"], c, mu, delta0, v_eps, columns=coords,
                             reference=body.q_ref, delta_d=delta_d)
     contact = Contact(body, name, law, coords)
     contact.check_start()
-    contact.object_number = body.mbs.AddObject(ei.ObjectGenericODE2(
-        nodeNumbers=[int(k) for k in nodes],
-        massMatrix=exu.MatrixContainer(sp.csr_matrix((len(coords), len(coords)))),     # no mass
-        forceUserFunction=contact.force_callback,
-        jacobianUserFunction=contact.jacobian_callback,
-        name=name,
-        visualization=ei.VObjectGenericODE2(show=False)))
+    contact.object_number = add_node_object(body.mbs, name, nodes, len(coords), contact.force_callback,
+                                            contact.jacobian_callback)
     return contact
 
 
@@ -224,22 +218,7 @@ def _areas(body) -> np.ndarray:
 
 
 def object_coordinates(body, W) -> tuple[list[int], np.ndarray]:
-    """Exudyn nodes of the mesh nodes whose coordinates W (3P, n) touches, in the plate's
-    order (NodePoint, then gradient node), and the mesh coordinates they carry (pinned
-    positions carry none)."""
-    mesh = body.mesh
-    cols = np.unique(W.tocoo().col)
-    touched = np.unique(np.searchsorted(mesh.offsets, cols // 3, side="right") - 1)
-    nodes, coords = [], []
-    for k in touched:                                 # setup only
-        start, stop = 3 * mesh.offsets[k], 3 * mesh.offsets[k + 1]
-        if not body.pinned_node(int(k)):
-            nodes.append(body.point_nodes[k])
-            coords.append(np.arange(start, start + 3))
-        if body.gradient_nodes[k] is not None:
-            nodes.append(body.gradient_nodes[k])
-            coords.append(np.arange(start + 3, stop))
-    return nodes, (np.concatenate(coords) if coords else np.zeros(0, np.int64))
+    """Exudyn nodes of the mesh nodes whose coordinates W (3P, n) touches and the mesh coordinates
+    they carry (:func:`~.node_objects.node_coordinates`)."""
+    return node_coordinates(body, nodes_of_coordinates(body.mesh, np.unique(W.tocoo().col)))
 
-
-_object_coordinates = object_coordinates          # the name add_contact uses

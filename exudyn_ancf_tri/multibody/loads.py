@@ -37,12 +37,11 @@ from __future__ import annotations
 
 from typing import Callable
 
-import exudyn as exu
-import exudyn.itemInterface as ei
 import numpy as np
 import scipy.sparse as sp
 
 from exudyn_ancf_tri.kernels import load_vectors as lv
+from exudyn_ancf_tri.multibody.node_objects import add_node_object, node_coordinates, nodes_of_coordinates
 
 
 # ------------------------------------------------------------------ public
@@ -89,7 +88,7 @@ def add_pressure(body, pressure, elements=None, *, follower: bool = False, degre
         g = _checked(name, lambda: lv.pressure_load(body.kernels, 1.0, elements, degree))
         return _add_vector_load(body, name, sp.csr_matrix(g[:, None]), lambda t: np.atleast_1d(value(t)))
     els = _checked(name, lambda: lv.element_set(body.mesh, elements))
-    nodes, coords = _object_coordinates(body, np.unique(body.mesh.connectivity[els]))
+    nodes, coords = node_coordinates(body, body.mesh.connectivity[els])
     if not len(coords):
         raise ValueError(f"{name}: every node of the loaded elements is pinned; the load would act on ground only")
     fp = lv.FollowerPressure(body.kernels, els, degree, coordinates=coords, reference=body.q_ref)
@@ -172,28 +171,9 @@ def _checked(name, build):
 
 
 # ------------------------------------------------------------------ objects
-def _object_coordinates(body, mesh_nodes) -> tuple[list[int], np.ndarray]:
-    """Exudyn nodes of the given mesh nodes, in the plate object's order (NodePoint, then
-    gradient node), and the mesh coordinates (m,) they carry, in Exudyn's order. Pinned
-    positions (NodePointGround) carry none and are left out."""
-    mesh = body.mesh
-    nodes, coords = [], []
-    for k in np.sort(np.asarray(mesh_nodes, int)):
-        start, stop = 3 * mesh.offsets[k], 3 * mesh.offsets[k + 1]
-        if not body.pinned_node(int(k)):
-            nodes.append(body.point_nodes[k])
-            coords.append(np.arange(start, start + 3))
-        if body.gradient_nodes[k] is not None:
-            nodes.append(body.gradient_nodes[k])
-            coords.append(np.arange(start + 3, stop))
-    return nodes, (np.concatenate(coords) if coords else np.zeros(0, np.int64))
-
-
 def _add_vector_load(body, name, W: sp.csr_matrix, value):
     """A dead load f = W @ value(t), W (n, k): on the nodes whose coordinates W touches."""
-    rows = np.unique(W.tocoo().row)
-    touched = np.unique(np.searchsorted(body.mesh.offsets, rows // 3, side="right") - 1)
-    nodes, coords = _object_coordinates(body, touched)
+    nodes, coords = node_coordinates(body, nodes_of_coordinates(body.mesh, np.unique(W.tocoo().row)))
     W_local = W[coords].toarray() if len(coords) else np.zeros((0, W.shape[1]))    # (m, k)
     if not np.any(W_local):
         raise ValueError(f"{name}: the load acts on pinned positions only (it would go to ground)")
@@ -202,13 +182,7 @@ def _add_vector_load(body, name, W: sp.csr_matrix, value):
 
 
 def _add_object(body, name, nodes, m, cb):
-    return body.mbs.AddObject(ei.ObjectGenericODE2(
-        nodeNumbers=[int(k) for k in nodes],
-        massMatrix=exu.MatrixContainer(sp.csr_matrix((m, m))),      # a load has no mass
-        forceUserFunction=cb.force,
-        jacobianUserFunction=cb.jacobian,
-        name=name,
-        visualization=ei.VObjectGenericODE2(show=False)))
+    return add_node_object(body.mbs, name, nodes, m, cb.force, cb.jacobian)
 
 
 class _LoadCallbacks:

@@ -18,13 +18,13 @@ Example::
 from __future__ import annotations
 
 import exudyn as exu
-import exudyn.itemInterface as ei
 import numpy as np
 import scipy.sparse as sp
 
 from exudyn_ancf_tri.kernels import contact as kc
 from exudyn_ancf_tri.kernels.contact_pairs import PlatePairs
 from exudyn_ancf_tri.multibody.contact import object_coordinates
+from exudyn_ancf_tri.multibody.node_objects import add_node_object
 
 
 def add_plate_contact(body_a, body_b=None, *, friction: float = 0.0, stiffness: float | None = None,
@@ -77,13 +77,8 @@ def add_plate_contact(body_a, body_b=None, *, friction: float = 0.0, stiffness: 
                      kc.FRICTION_VELOCITY, columns=columns, reference=reference, delta_d=kc.DAMPING_DEPTH * h)
     contact = PlateContact(bodies, name, law, columns, k, c)
     contact.check_start()
-    contact.object_number = body_a.mbs.AddObject(ei.ObjectGenericODE2(
-        nodeNumbers=[int(n) for n in nodes],
-        massMatrix=exu.MatrixContainer(sp.csr_matrix((len(columns), len(columns)))),     # no mass
-        forceUserFunction=contact.force_callback,
-        jacobianUserFunction=contact.jacobian_callback,
-        name=name,
-        visualization=ei.VObjectGenericODE2(show=False)))
+    contact.object_number = add_node_object(body_a.mbs, name, nodes, len(columns), contact.force_callback,
+                                            contact.jacobian_callback)
     return contact
 
 
