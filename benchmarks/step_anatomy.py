@@ -83,6 +83,7 @@ CASES = {
     "cantilever FNMC 512": lambda s: cantilevers("FNMC", 16, 4, 1, False, s),
     "cantilever FNMC 512, threads 2": lambda s: cantilevers("FNMC", 16, 4, 1, False, s),
     "cantilever FNMC-AS 64": lambda s: cantilevers("FNMC-AS", 4, 2, 1, False, s),
+    "cantilever FNMC-AS 512": lambda s: cantilevers("FNMC-AS", 16, 4, 1, False, s),
     "two plates, 2 x 64, two bodies": lambda s: cantilevers("FNMC", 4, 2, 2, False, s),
     "two plates, 2 x 64, one body": lambda s: cantilevers("FNMC", 4, 2, 2, True, s),
     "pendulum FNMC-AS 32": pendulum,

@@ -589,4 +589,9 @@ MUTANTS = [
            [("            out[:, :, k, s] = np.einsum(\"epij,epj->epi\", M[which[:, k + s]], E[:, k + s])\n",
              "            out[:, :, k, s] = np.einsum(\"epij,epj->epi\", M[which[:, k]], E[:, k])\n")],
            "ply results: each ply's top surface evaluated at its bottom", ["tests/test_ply_results.py"]),
+    Mutant("virtual-points-weight", P + "kernels/assumed_virtual_points.py",
+           [("    return Rp, np.repeat(c[:, None], r, axis=1)\n", "    return Rp, np.repeat(1.0001 * c[:, None], r, axis=1)\n")],
+           "assumed-strain virtual points weighted 1e-4 off the rule's dV",
+           ["tests/test_assumed_strain.py::test_compiled_tangent_equals_the_numpy_path",
+            "tests/test_assumed_virtual_points.py"]),
 ]

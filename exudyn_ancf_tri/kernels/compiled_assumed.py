@@ -9,7 +9,8 @@ is missing), in one pass per element over the rule's and the tying points k = 1.
     S*_q = dV_q C E*_q,   S~_k,v = sum_q M[v, q, k] S*_q,v  (+ X^T)  back to the points k
     f_a -= sum_k F_k S~_k G_ka,   U = sum_q E*_q . S*_q / 2
 
-with the fixed maps M (6, E, Q, K) and the cross terms of :class:`AssumedStrainKernels`; the
+with the fixed maps M (6, E, Q, K) (or their r < Q virtual points, the same results:
+:mod:`~exudyn_ancf_tri.kernels.assumed_virtual_points`) and the cross terms of :class:`AssumedStrainKernels`; the
 tangent K = sum_q B*_q^T (dV C) B*_q + (G_ka . S~_k G_kb) I3 with B*_q = M B (upper block triangle,
 mirrored in the element buffer: exactly symmetric) as the Gram products of
 :func:`compiled_passes.gram_tiles` (:mod:`~exudyn_ancf_tri.kernels.compiled_assumed_tangent`).
@@ -39,6 +40,7 @@ import weakref
 import numpy as np
 
 from exudyn_ancf_tri.kernels import compiled
+from exudyn_ancf_tri.kernels.assumed_virtual_points import virtual_points
 from exudyn_ancf_tri.kernels.compiled import CHUNKS_PER_THREAD, factor_table
 from exudyn_ancf_tri.kernels.compiled_assumed_tangent import TileLayout as tangent_layout
 from exudyn_ancf_tri.kernels.compiled_assumed_tangent import assumed_tangent_pass, tile_buffers
@@ -202,27 +204,33 @@ def _back(sl, e, GK, Fk, St, P, fe):
 
 @njit(fastmath=FAST)
 def _chunk(t, nchunk, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first, det_first, energy,
-           x, P, Fk, Ev, Es, Ss, St, fe_all):
+           x, P, Fk4, Ev4, Es4, Ss4, St4, fe_all, local):
     """The blocks of chunk t (of nchunk): blocks (B, 4) = (map, first slot, end slot, by products), element
     order[sl] in slot sl: F, E; E*, S*, S~ (a block by products: BLAS, else slot by slot); the forces into
-    fe_all (E, 3, A). A block is done the same way whatever the chunks: the sums do not depend on them."""
+    fe_all (E, 3, A). A block is done the same way whatever the chunks: the sums do not depend on them.
+    The work buffers Fk4 (G, S, 9, Kp), Ev4, St4 (G, 6, S, Kp), Es4, Ss4 (G, 6, S, nP): ``local``: chunk t's
+    own (G the chunks, S the largest block, slot sl of a block at sl - its first), else one set by slot
+    (G = 1, S = E: kept for the tangent)."""
     nb = blocks.shape[0]
+    g = np.int64(t) if local else np.int64(0)          # one integer type (prange may give t unsigned)
+    Fk, Ev, Es, Ss, St = Fk4[g], Ev4[g], Es4[g], Ss4[g], St4[g]
     for j in range(nb * t // nchunk, nb * (t + 1) // nchunk):
         m, a, b, whole = blocks[j, 0], blocks[j, 1], blocks[j, 2], blocks[j, 3] != 0
+        o = a if local else 0
         for sl in range(a, b):
             e = order[sl]
-            nbad[e], first[e], det_first[e] = _front(e, sl, u, dofs, GK, F0, nQc, x[t], Fk, Ev)
+            nbad[e], first[e], det_first[e] = _front(e, sl - o, u, dofs, GK, F0, nQc, x[t], Fk, Ev)
         if whole:                                              # E* = E M^T, a component at a time
             for v in range(6):
-                np.dot(Ev[v, a:b], MT[m, v], Es[v, a:b])
+                np.dot(Ev[v, a - o:b - o], MT[m, v], Es[v, a - o:b - o])
         for sl in range(a, b):
-            energy[order[sl]] = _maps(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 0)
+            energy[order[sl]] = _maps(order[sl], sl - o, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 0)
         if whole:                                              # S~ = S* M
             for v in range(6):
-                np.dot(Ss[v, a:b], M[m, v], St[v, a:b])
+                np.dot(Ss[v, a - o:b - o], M[m, v], St[v, a - o:b - o])
         for sl in range(a, b):
-            _maps(order[sl], sl, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 1)
-            _back(sl, order[sl], GK, Fk, St, P[t], fe_all[order[sl]])
+            _maps(order[sl], sl - o, whole, m, M, kr, cv, cs, X, dV, Ct, ci, Ev, Es, Ss, St, 1)
+            _back(sl - o, order[sl], GK, Fk, St, P[t], fe_all[order[sl]])
 
 
 @njit()
@@ -245,20 +253,20 @@ def _scatter(dofs, force, nbad, energy, fe_all):
 
 @njit()
 def _pass_serial(u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, force, nbad, first, det_first,
-                 energy, x, P, Fk, Ev, Es, Ss, St, fe_all):
+                 energy, x, P, Fk, Ev, Es, Ss, St, fe_all, local):
     """All elements in one chunk (no parallel region) into fe_all (E, 3, A), then the force (n,)."""
     _chunk(0, 1, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first, det_first, energy,
-           x, P, Fk, Ev, Es, Ss, St, fe_all)
+           x, P, Fk, Ev, Es, Ss, St, fe_all, local)
     return _scatter(dofs, force, nbad, energy, fe_all)
 
 
 @njit(parallel=True)
 def _pass_parallel(u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, force, nbad, first, det_first,
-                   energy, x, P, Fk, Ev, Es, Ss, St, fe_all, nchunk):
+                   energy, x, P, Fk, Ev, Es, Ss, St, fe_all, local, nchunk):
     """As :func:`_pass_serial`, the elements in nchunk chunks in parallel (the same sums per element)."""
     for t in prange(nchunk):
         _chunk(t, nchunk, u, dofs, GK, F0, order, blocks, M, MT, kr, cv, cs, X, dV, Ct, ci, nQc, nbad, first, det_first,
-               energy, x, P, Fk, Ev, Es, Ss, St, fe_all)
+               energy, x, P, Fk, Ev, Es, Ss, St, fe_all, local)
     return _scatter(dofs, force, nbad, energy, fe_all)
 
 
@@ -318,7 +326,6 @@ class _AssumedPlan:
         self.X = np.ascontiguousarray(X[first], dtype=float)                             # (U, nc, Q, K)
         self.dV = np.ascontiguousarray(kern.dV, dtype=float)
         self.n, self.nE, self.nA, self.nQ = kern.n, nE, kern.nA, nQ
-        self.off, self.width = segment_starts(self.Lt.shape[1], self.npos, nQ)
         T = self.slots = CHUNKS_PER_THREAD * numba.config.NUMBA_NUM_THREADS
         kp = -(-nK // 4) * 4                                    # the map rows padded to whole vectors
         self.Mp = np.zeros(self.M.shape[:3] + (kp,))
@@ -331,7 +338,18 @@ class _AssumedPlan:
         self.F0k[:, :, :nK] = self.F0.reshape(nE, nK, 9).transpose(0, 2, 1)
         self.Xp = np.zeros(self.X.shape[:3] + (kp,))
         self.Xp[..., :nK] = self.X
-        self.MT = np.ascontiguousarray(self.Mp.transpose(0, 1, 3, 2))                       # (U, 6, Kp, Q)
+        # the passes' points: the maps' virtual points where they apply (fewer, the same results), else
+        # the rule's; Mq (U, 6, nP, Kp), dVq / ciq (E, nP). The numpy path and the Kelvin-Voigt K, D pass
+        # (compiled_assumed_viscous) keep the rule's (Mp, dV, ci).
+        vp = virtual_points(self.Mp, self.X, self.dV, self.mi, law.kind == "constant")
+        if vp is None:
+            self.Mq, self.dVq, self.ciq = self.Mp, self.dV, self.ci
+        else:
+            self.Mq, self.dVq = vp
+            self.ciq = np.zeros(self.dVq.shape, np.int64)
+        self.nP = self.dVq.shape[1]
+        self.off, self.width = segment_starts(self.Lt.shape[1], self.npos, self.nP)
+        self.MT = np.ascontiguousarray(self.Mq.transpose(0, 1, 3, 2))                       # (U, 6, Kp, nP)
         used = np.abs(self.Mp).max(axis=(0, 2)) > 0                                       # (6, Kp)
         self.kr = np.zeros((6, 2), np.int64)                   # each component's columns of M, whole vectors
         for v in range(6):
@@ -348,7 +366,7 @@ class _AssumedPlan:
             blocks += [(m, c0, c1, size >= GEMM_MIN) for c0, c1 in zip(cut[:-1], cut[1:])]
         self.blocks = np.array(blocks, np.int64).reshape(-1, 4)
         self.work = (np.zeros((T, ap, 3)), np.zeros((T, 9, kp)), np.zeros((nE, 9, kp)), np.zeros((6, nE, kp)),
-                     np.zeros((6, nE, nQ)), np.zeros((6, nE, nQ)), np.zeros((6, nE, kp)))     # x, P; F, E, E*, S*, S~
+                     np.zeros((6, nE, self.nP)), np.zeros((6, nE, self.nP)), np.zeros((6, nE, kp)))  # x, P; F, E, E*, S*, S~
         self.fe_all = np.empty((nE, 3, kern.nA))
         self.nbad = np.zeros(nE, np.int64)
         self.first = np.zeros(nE, np.int64)
@@ -357,20 +375,31 @@ class _AssumedPlan:
         self.Ke_all = None                                     # tangent buffers, on the first tangent
         self.last_u = np.full(self.n, np.nan)                  # displacement of the last pass ...
         self.last_energy = np.nan                              # ... and its strain energy [J]
-        self.fixed = (self.dofs, self.GK, self.F0k, self.order, self.blocks, self.Mp, self.MT, self.kr, self.cv,
-                      self.cs, self.Xp, self.dV, self.Ct, self.ci, self.nQc)   # the pass's arguments: u, fixed, force, results
-        self.results = (self.nbad, self.first, self.det, self.energy_e, *self.work, self.fe_all)
+        self.fixed = (self.dofs, self.GK, self.F0k, self.order, self.blocks, self.Mq, self.MT, self.kr, self.cv,
+                      self.cs, self.Xp, self.dVq, self.Ct, self.ciq, self.nQc)   # the pass's arguments: u, fixed, force, results
+        # a force alone works in each chunk's own buffers of one block (in cache: the whole-mesh ones
+        # streamed through memory cost the FNMC-AS force on 512 triangles 2.3 against 1.4 ms between
+        # Exudyn's solves); a tangent's force in the whole-mesh ones it reads (results_tangent)
+        S = int((self.blocks[:, 2] - self.blocks[:, 1]).max()) if len(self.blocks) else 1
+        x, P, Fk, Ev, Es, Ss, St = self.work
+        own = (np.zeros((T, S, 9, kp)), np.zeros((T, 6, S, kp)), np.zeros((T, 6, S, self.nP)),
+               np.zeros((T, 6, S, self.nP)), np.zeros((T, 6, S, kp)))
+        self.results = (self.nbad, self.first, self.det, self.energy_e, x, P, *own, self.fe_all, True)
+        self.results_tangent = (self.nbad, self.first, self.det, self.energy_e, x, P, Fk[None], Ev[None], Es[None],
+                                Ss[None], St[None], self.fe_all, False)
         self.serial = nE * nQ < compiled.SERIAL_BELOW or numba.config.NUMBA_NUM_THREADS == 1
 
-    def _force(self, u, force, threads):
+    def _force(self, u, force, threads, tangent=False):
         """The force pass into force (n,): (inverted points, strain energy); no parallel region on one
-        thread or a small mesh (the blocks are the same: only the chunks differ)."""
+        thread or a small mesh (the blocks are the same: only the chunks differ). ``tangent``: F and S~
+        kept by slot in self.work for the tangent pass."""
         self.last_u[0] = np.nan
+        results = self.results_tangent if tangent else self.results
         if threads == 1 or self.serial:
-            return _pass_serial(u, *self.fixed, force, *self.results)
+            return _pass_serial(u, *self.fixed, force, *results)
         previous = numba.set_parallel_chunksize(1)
         try:
-            return _pass_parallel(u, *self.fixed, force, *self.results,
+            return _pass_parallel(u, *self.fixed, force, *results,
                                   min(CHUNKS_PER_THREAD * threads, self.slots, len(self.blocks)))
         finally:
             numba.set_parallel_chunksize(previous)
@@ -400,14 +429,14 @@ class _AssumedPlan:
             self.Ke_all = np.empty((self.nE, m, m))
         force, data = np.empty(self.n), np.empty(kern.nnz)
         threads = numba.get_num_threads()
-        nbad, energy = self._force(u, force, threads)
+        nbad, energy = self._force(u, force, threads, tangent=True)
         if not nbad:
             L = self.tiles
             kp = self.off[self.npos] if self.npos < self.Lt.shape[1] else self.width
             previous = numba.set_parallel_chunksize(1)
             try:
                 assumed_tangent_pass(self.order, L.tiles, self.GK, self.GT.shape[1], L.lo, L.w, L.moff, L.Mc, self.cv,
-                                     self.cs, L.Xc, self.dV, self.Lt, self.ci, self.off, kp,
+                                     self.cs, L.Xc, self.dVq, self.Lt, self.ciq, self.off, kp,
                                      min(CHUNKS_PER_THREAD * threads, self.slots, len(L.tiles)), self.csr_map, data,
                                      self.work[2], self.work[6], *self.tangent_work, self.Ke_all)
             finally:

@@ -130,7 +130,7 @@ class _Buffers:
     """Work buffers of :func:`assumed_jacobian_pass` for one plan (made once)."""
 
     def __init__(self, kern, p):
-        T, nE, nQ, m = p.slots, p.nE, p.nQ, 3 * p.nA
+        T, nE, nQ, m = p.slots, p.nE, p.nP, 3 * p.nA
         ap, kp = p.GK.shape[2], p.GK.shape[3]
         self.layout = TileLayout(p)
         self.front = (np.zeros((T, ap, 3)), np.zeros((T, ap, 3)), np.zeros((nE, 9, kp)), np.zeros((nE, 9, kp)),

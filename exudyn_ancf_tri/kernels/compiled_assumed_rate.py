@@ -108,7 +108,7 @@ class RateWork:
     """The work buffers of the pass for one compiled_assumed plan p."""
 
     def __init__(self, p):
-        T, nE, nQ = p.slots, p.nE, p.nQ
+        T, nE, nQ = p.slots, p.nE, p.nP                     # the passes' points (compiled_assumed)
         ap, kp = p.GK.shape[2], p.GK.shape[3]
         self.buffers = (np.zeros((T, ap, 3)), np.zeros((T, ap, 3)), np.zeros((T, 9, kp)), np.zeros((T, 9, kp)),
                         np.zeros((nE, 9, kp)), np.zeros((6, nE, kp)), np.zeros((6, nE, nQ)), np.zeros((6, nE, nQ)),

@@ -40,17 +40,17 @@ class TileLayout:
 
     def __init__(self, p):
         nK = p.GT.shape[1]
-        used = np.abs(p.Mp[:, :, :, :nK]).max(axis=(0, 2)) > 0                   # (6, K)
+        used = np.abs(p.Mq[:, :, :, :nK]).max(axis=(0, 2)) > 0                   # (6, K)
         self.lo, self.w = np.zeros(6, np.int64), np.zeros(6, np.int64)
         for v in range(6):
             cols = np.flatnonzero(used[v])
             if cols.size:
                 self.lo[v], self.w[v] = cols[0], cols[-1] + 1 - cols[0]
-        self.moff = np.r_[0, np.cumsum(self.w * p.nQ)].astype(np.int64)
-        U = p.Mp.shape[0]
+        self.moff = np.r_[0, np.cumsum(self.w * p.nP)].astype(np.int64)
+        U = p.Mq.shape[0]
         self.Mc = np.zeros((U, max(int(self.moff[-1]), 1)))
         for v in range(6):
-            blockv = p.Mp[:, v, :, self.lo[v]:self.lo[v] + self.w[v]]            # (U, Q, w)
+            blockv = p.Mq[:, v, :, self.lo[v]:self.lo[v] + self.w[v]]            # (U, nP, w)
             self.Mc[:, self.moff[v]:self.moff[v + 1]] = blockv.reshape(U, -1)
         self.Xc = np.ascontiguousarray(p.Xp[:, :, :, :nK])                         # (U, nc, Q, K)
         tiles = []
@@ -184,7 +184,7 @@ def scatter_elements(csr_map, Ke_all, data):
 def tile_buffers(p, layout: TileLayout, chunks: int, fields: int):
     """Work buffers of the tile passes: (Bf, Sf, tmp, Bh, Gq, SG), each with a leading chunk axis;
     ``fields`` operators per element (1: the tangent, 2: with the rate's)."""
-    nA, nQ, nK = p.nA, p.nQ, p.GT.shape[1]
+    nA, nQ, nK = p.nA, p.nP, p.GT.shape[1]
     N = TILE * 3 * nA * fields
     k3 = -(-3 * nK // 4) * 4
     return (np.zeros((chunks, 6, nK * N)), np.zeros((chunks, 6, nQ * N)), np.zeros((chunks, nQ * N)),
