@@ -65,7 +65,8 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--beta", type=float, default=2e-3,
                     help="Rayleigh stiffness-proportional damping of the plate [s] (zeta = beta omega / 2)")
     ap.add_argument("--end-time", type=float, default=0.6, help="T [s]")
-    ap.add_argument("--step", type=float, default=1e-4, help="time step h [s]")
+    ap.add_argument("--step", type=float, default=None,
+                    help="time step h [s] (default: the contact's recommended_step(), T_c / 40: 5.0e-5 s here)")
     ap.add_argument("--write-period", type=float, default=None, help="output period [s] (default: every step; an impact lasts about 1 ms)")
     ap.add_argument("--no-step-reduction", action="store_true",
                     help="Exudyn's adaptiveStep off: a failed Newton stops the run")
@@ -186,6 +187,8 @@ def plot(results: dict, path: str) -> None:
 def main(argv=None) -> dict:
     args = parser().parse_args(argv)
     mbs, body, floor, sensors, log, first = build(args)
+    if args.step is None:                    # the impacts' step: under 0.2 % energy error per undamped bounce
+        args.step = float(f"{floor.recommended_step():.3g}")
     st = default_settings(args.end_time, args.step, write_period=args.write_period, solution_file=False)
     st.timeIntegration.adaptiveStep = not args.no_step_reduction
     t0, status, error = time.perf_counter(), "completed", None

@@ -62,7 +62,7 @@ def kernels():
     return MeshKernels(plate("FNMC", 0.2, 0.2, 0.005, nm=1), LAW)
 
 
-@pytest.mark.parametrize("points", ["nodes", "nodes+centroids", "nodes+midpoints"])
+@pytest.mark.parametrize("points", ["nodes", "nodes+centroids", "nodes+midpoints", "quadrature"])
 def test_contact_points_positions_and_areas(kernels, points):
     mesh = kernels.mesh
     cp = contact_points(kernels, points, "both")
@@ -74,6 +74,27 @@ def test_contact_points_positions_and_areas(kernels, points):
     assert np.allclose(x0[bottom, 2], -0.0025) and np.allclose(x0[~bottom, 2], 0.0025)
     nodes = cp.nodes[bottom & (cp.nodes >= 0)]
     assert np.allclose(x0[bottom & (cp.nodes >= 0), :2], mesh.straight[nodes, :2])
+
+
+@pytest.mark.parametrize("element", ["FNMC", "TN2", "SNQ", "RECT"])
+def test_quadrature_points_load_a_uniform_pressure_consistently(element):
+    """points="quadrature": sum_p A_p W_p^T e_z (mid-surface points) is the consistent load
+    int S^T e_z dA = M t_z / (rho h) (t_z: the rigid translation in z), so a flat plate pressed
+    evenly moves as a rigid body; the nodes with equal area shares put the whole load on the
+    nodal positions and miss it by far (what bent the stiff plate landing flat: REPORT Sec. 18)."""
+    mesh = plate(element, 0.2, 0.1, 0.005, nm=2, ny=1)
+    kern = MeshKernels(mesh, LAW)
+    t_z = np.zeros(mesh.n_coordinates)
+    t_z[3 * mesh.offsets[:-1] + 2] = 1.0                           # every node's position z: the translation in z
+    consistent = kern.mass_matrix() @ t_z / (LAW.density * 0.005)
+    for points, tol in (("quadrature", 1e-12), ("nodes", None)):
+        cp = contact_points(kern, points, "mid")
+        load = cp.W.T @ np.kron(cp.area, [0.0, 0.0, 1.0])
+        err = np.abs(load - consistent).max() / np.abs(consistent).max()
+        if tol:
+            assert err < tol and np.isclose(cp.area.sum(), 0.02)
+        else:
+            assert err > 1e-3                                       # FNMC 0.36, SNQ 2.0, TN2 0.0037, RECT 0.017
 
 
 # ------------------------------------------------------------------ the law
@@ -111,11 +132,12 @@ def test_jacobian_K_and_D_by_finite_differences(kernels, name):
     mesh = kernels.mesh
     cp = contact_points(kernels, "nodes+midpoints")
     pc = PenaltyContact(cp, OBSTACLES[name], 1e6, 50.0, 0.4, 1e-4, 1e-2, delta_d=3e-4)
-    u, v = _state(mesh.n_coordinates)
+    rng = np.random.default_rng(list(OBSTACLES).index(name))       # its own draw: not the order of the tests
+    u, v = 1e-3 * rng.standard_normal(mesh.n_coordinates), 0.3 * rng.standard_normal(mesh.n_coordinates)
     q = mesh.q0 + u
     Q, K, D = pc.force_and_jacobian(q, v)
     assert np.count_nonzero(pc.penetration(q)) >= 1 and np.abs(Q).max() > 0
-    eps, dq = 1e-7, RNG.standard_normal(mesh.n_coordinates)
+    eps, dq = 1e-7, rng.standard_normal(mesh.n_coordinates)
     fd_K = -(pc.force(q + eps * dq, v) - pc.force(q - eps * dq, v)) / (2 * eps)
     fd_D = -(pc.force(q, v + eps * dq) - pc.force(q, v - eps * dq)) / (2 * eps)
     assert np.linalg.norm(K @ dq - fd_K) < 1e-6 * np.linalg.norm(fd_K)
@@ -287,6 +309,10 @@ def test_contact_period_and_energy_queries():
     SC, mbs, mesh, body, c = _model(h)
     mbs.Assemble()
     assert c.contact_period() == pytest.approx(2 * np.pi * np.sqrt(LAW.density * h / c.stiffness), rel=1e-12)
+    assert c.recommended_step() == pytest.approx(c.contact_period() / 40, rel=1e-15)
+    assert c.recommended_step(100) == pytest.approx(c.contact_period() / 100, rel=1e-15)
+    with pytest.raises(ValueError, match="steps_per_period must be > 0"):
+        c.recommended_step(0)
     assert c.energy() == 0.0                                   # resting exactly on the plane: no penetration
     q = body.coordinates()
     q[2::3] -= 1e-6                                            # every z (positions and slopes' z) pushed in

@@ -5,6 +5,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -14,7 +15,7 @@ from models import flap_stop, plate_drop, sheet_on_cylinder  # noqa: E402
 def test_plate_dropped_flat_comes_to_rest_carrying_its_weight():
     """A 1 mm drop of the issue plate: at rest the contact force is the weight within 1e-3,
     the deepest point is under 1 % of h in, and every step converged without step reduction."""
-    r = plate_drop.main(["--height", "0.001", "--end-time", "0.3"])
+    r = plate_drop.main(["--height", "0.001", "--end-time", "0.3", "--step", "1e-4"])   # resting: no impact step needed
     s, n = r["meta"]["summary"], r["meta"]["newton"]
     assert abs(s["final_force_over_weight"] - 1.0) < 1e-3
     assert s["max_penetration_over_h"] < 0.01 and 0 < s["final_penetration_over_h"] < 0.01
@@ -26,6 +27,7 @@ def test_tilted_plate_lands_on_its_low_edge_first():
     """Tilted 30 deg about x, the edge y = 0 lowest: the first points touching are nodes of that
     edge (bottom face), and only they."""
     r = plate_drop.main(["--angle", "30", "--height", "0.002", "--end-time", "0.03", "--beta", "0"])
+    assert r["meta"]["step"] == pytest.approx(5.02e-5)                 # the default: Contact.recommended_step()
     first = r["meta"]["first_contact"]
     assert first, "no contact in the run"
     nodes = np.asarray(first["nodes"])

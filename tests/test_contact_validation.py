@@ -27,18 +27,22 @@ def committed():
     return json.loads((VALIDATION / "results" / "contact" / "summary.json").read_text())
 
 
-def _drop(s, E):
-    return next(r for r in s["drop"] if np.isclose(r["E"], E))
+def _drops(s, E, points):
+    return next(r for r in s["drop"] if np.isclose(r["E"], E) and r["points"] == points)
 
 
 def test_a_stiff_plate_bounces_like_the_rigid_body(quick):
-    r = _drop(quick, 1e13)
-    assert r["completed"] and r["separated"]
-    assert abs(r["rise_error"]) < 5e-3                               # measured +0.02 %
-    assert abs(r["duration"] - r["duration_ref"]) <= 2 * r["step"]   # first to last step: two steps' resolution
-    soft = _drop(quick, 1e11)                                        # E x 1e3: its bending shows (REPORT)
-    assert abs(r["rise_error"]) < soft["rise_error"] < 0.05          # the stiffer plate is the rigid body's
-    assert abs(r["duration_error"]) < soft["duration_error"]
+    """points="quadrature" (consistent load: the flat plate lands without bending): E x 1e3 and x 1e5
+    bounce as the rigid body within 1 % (measured quick: +0.00 % rise, duration within a step); the
+    nodes (equal area shares) bend the E x 1e3 plate: its contact lasts 34 % longer."""
+    for E in (1e11, 1e13):
+        r = _drops(quick, E, "quadrature")
+        assert r["completed"] and r["separated"]
+        assert abs(r["rise_error"]) < 1e-2
+        assert abs(r["duration"] - r["duration_ref"]) <= 2 * r["step"]   # first to last step: two steps' resolution
+        assert abs(r["duration_error"]) < 1e-2
+    nodes = _drops(quick, 1e11, "nodes")
+    assert nodes["duration_error"] > 0.1 and nodes["rise_error"] > 5e-3
 
 
 def test_b_incline_slides_with_the_regularized_friction_and_sticks_to_its_creep(quick):
@@ -70,7 +74,9 @@ def test_d_drape_wraps_the_cylinder(quick):
 def test_e_undamped_bounce_energy(quick):
     e = {r["step"]: r for r in quick["energy"]}
     assert len(e[2e-5]["impacts"]) == 1 and abs(e[2e-5]["max_loss"]) < 0.01     # measured 0.19 %
-    assert e[1e-4]["impacts"][0]["loss"] < -0.005                                # the default step gains (1.1 %, REPORT)
+    assert e[1e-4]["impacts"][0]["loss"] < -0.005                                # 20 steps per T_c gain 1.1 % (REPORT)
+    (default,) = [r for step, r in e.items() if 4.9e-5 < step < 5.1e-5]            # Contact.recommended_step(): T_c / 40
+    assert abs(default["impacts"][0]["loss"]) < 0.01                               # measured 0.15 % (0.4 s run)
 
 
 def test_elastica_reference_balances_the_moment():
@@ -90,7 +96,9 @@ def test_elastica_reference_balances_the_moment():
 def test_committed_full_results(committed):
     """The full run's numbers REPORT.md states (validation/results/contact)."""
     assert not committed["quick"]
-    assert abs(_drop(committed, 1e13)["rise_error"]) < 5e-3
+    for E in (1e11, 1e12, 1e13):                                        # (a): the quadrature points, within 1 %
+        r = _drops(committed, E, "quadrature")
+        assert abs(r["rise_error"]) < 1e-2 and abs(r["duration_error"]) < 1e-2
     slide = {r["mu"]: r for r in committed["slide"]}
     assert abs(slide[0.2]["vs_coulomb"]) < 0.01 and abs(slide[0.2]["vs_regularized"]) < 2e-3
     assert slide[0.8]["distance"] <= slide[0.8]["creep_bound"]
@@ -100,3 +108,5 @@ def test_committed_full_results(committed):
     assert finest["tip_vs_elastica"] < 0.01
     e = {r["step"]: r for r in committed["energy"]}
     assert abs(e[2e-5]["max_loss"]) < 0.01
+    (default,) = [r for step, r in e.items() if 4.9e-5 < step < 5.1e-5 and step != 5e-5]   # recommended_step
+    assert abs(default["max_loss"]) < 0.01                                # every impact of the 0.4 s run

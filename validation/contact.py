@@ -8,7 +8,8 @@ points and law of ``add_contact`` (mesh nodes, both faces; default stiffness k_a
 9.8e7 N/m^3 and damping c_a = 3.1e4 N s/m^3 of this plate unless stated), Exudyn GeneralizedAlpha
 (``default_settings``: spectral radius 1, modified Newton), Exudyn's step reduction off.
 
-(a) Drop: E x 1000 (1e11 Pa; also x 1e4, x 1e5), the base plate's contact law (k_a, c_a, onset, damping ramp), the
+(a) Drop: E x 1000 (1e11 Pa; also x 1e4, x 1e5), the base plate's contact law (k_a, c_a, onset, damping ramp) at
+``points="quadrature"`` (and E x 1000 at the nodes), the
 plate flat and touching (g = 0) at 0.94 m/s downwards (a 4.5 cm fall). Reference: the rigid plate,
 a 1-DOF ODE m z'' = -m g + sum_p F_p(z, z') over the same points with
 ``kernels.contact.penalty_forces`` (solve_ivp Radau, rtol 1e-11, contact end as an event). Bounce
@@ -31,17 +32,17 @@ the inextensible Euler-Bernoulli elastica (the sheet follows the cylinder at mid
 R + h/2 up to the lift-off angle theta_c, where the hanging part's moment is E I / (R + h/2);
 shooting, brentq) and the finest mesh. Contact angle: polar angle of the outermost bottom point
 carrying a force (resolution: one node spacing over R); tip: the free end's position.
-(e) Energy: the base plate (E = 1e8) with damping = 0 and no friction dropped as in (a), at the
-default step 1e-4 s; total energy = kinetic + gravity potential + strain + penalty energy, before
-and after each impact, at steps 1e-4 ... 1e-5 s.
+(e) Energy: the base plate (E = 1e8) with damping = 0 and no friction dropped as in (a) (nodes), at the
+default step ``Contact.recommended_step()`` = T_c / 40 = 5.02e-5 s; total energy = kinetic + gravity potential +
+strain + penalty energy, before and after each impact, also at steps 1e-4 ... 1e-5 s.
 
-Measured (the default law of issue 25's end, k_a = 1e4 rho h g / h): (a) E x 1e3: rise +2.1 %, duration
-+34 % (the plate bends and its corners touch again: not yet rigid against this contact spring); E x 1e4:
-+0.23 %, +1.7 %; E x 1e5: +0.02 %, -0.05 % (h = 1e-6 s, one step = 0.13 %). (b) mu 0.2 at 0.5 s: +0.5 %
-against Coulomb, -0.03 % against the regularized ODE; mu 0.8: 5.19 mm, 0.996 of the creep bound. (c)
-F / weight - 1 = 1e-10, penetration 0.05 % of h. (d) 40 x 1: theta_c 45.6 deg against the elastica's
-43.9 (one point spacing), tip within 0.15 % of L/2; 10 x 1 does not wrap at all. (e) h = 1e-4 s (about 8
-steps in contact): 1.1 % gained at the first impact, up to 1.8 % later; 5e-5: 0.15 %; 2e-5: 0.015 %.
+Measured (the default law, k_a = 1e4 rho h g / h): (a) quadrature points: E x 1e3, 1e4 and 1e5 all +0.00 % rise,
+-0.05 % duration (one step); the nodes at E x 1e3: +2.1 %, +34 % (they load the nodal positions only: the impact
+bends the plate and its corners touch again). (b) mu 0.2 at 0.5 s: +0.5 % against Coulomb, -0.03 % against the
+regularized ODE; mu 0.8: 5.19 mm, 0.996 of the creep bound. (c) F / weight - 1 = 1e-10, penetration 0.05 % of h.
+(d) 40 x 1: theta_c 45.6 deg against the elastica's 43.9 (one point spacing), tip within 0.15 % of L/2; 10 x 1
+does not wrap at all. (e) recommended_step 5.02e-5 s: at most 0.21 % per impact over 0.4 s (six impacts);
+h = 1e-4 s (20 steps per contact period): 1.1 % gained at the first impact, up to 1.8 % later; 2e-5: 0.015 %.
 
     python validation/contact.py [--quick]
 """
@@ -161,7 +162,8 @@ def rigid_drop(m, v0, k_a, c_a, delta0, delta_d, points_z, areas, end):
 
 def drop_case(p: dict) -> dict:
     law = base_contact_law()
-    contact = dict(stiffness=law["stiffness"], damping=law["damping"] if p["damping"] is None else p["damping"])
+    contact = dict(stiffness=law["stiffness"], damping=law["damping"] if p["damping"] is None else p["damping"],
+                   points=p.get("points", "nodes"))
     SC, mbs, body, c, Ms, trans = _plate_model(PLATE["E"] * p["E_factor"], **contact)
     s = _history_sensor(body, c, Ms, trans)
     body.set_rigid_body_velocity([0.0, 0.0, -V_DROP])
@@ -191,7 +193,8 @@ def drop_summary(c: dict) -> dict:
     duration = float(t[i1] - t[i0])
     rise = float(z[-1] - z[0] + vz[-1] ** 2 / (2 * G0))
     r = c["rigid"]
-    return dict(step=c["params"]["step"], E=PLATE["E"] * c["params"]["E_factor"], completed=c["completed"],
+    return dict(step=c["params"]["step"], E=PLATE["E"] * c["params"]["E_factor"], points=c["params"].get("points", "nodes"),
+                completed=c["completed"],
                 duration=duration, duration_ref=r["duration"], duration_error=duration / r["duration"] - 1,
                 rise=rise, rise_ref=r["rise"], rise_error=rise / r["rise"] - 1, restitution=float(np.sqrt(r["rise"] / (V_DROP ** 2 / (2 * G0)))),
                 separated=bool(i1 < len(t) - 1), seconds=c["seconds"])
@@ -376,9 +379,15 @@ def drape_summary(cases: dict) -> dict:
 # ------------------------------------------------------------------ study
 def cases_of(quick: bool) -> dict:
     drop_step = 2e-6 if quick else 1e-6
-    cases = {"drop-stiff": dict(kind="drop", E_factor=1e3, step=drop_step, end=1.2e-3, damping=None, rigid=True),
-             "drop-stiffer": dict(kind="drop", E_factor=1e5, step=drop_step, end=1.2e-3, damping=None, rigid=True),
+    law = base_contact_law()
+    default_step = 2 * np.pi * np.sqrt(RHO * PLATE["h"] / law["stiffness"]) / 40    # Contact.recommended_step()
+    quad = "quadrature"
+    cases = {"drop-stiff": dict(kind="drop", E_factor=1e3, step=drop_step, end=1.2e-3, damping=None, rigid=True, points=quad),
+             "drop-stiff-nodes": dict(kind="drop", E_factor=1e3, step=drop_step, end=1.2e-3, damping=None, rigid=True),
+             "drop-stiffer": dict(kind="drop", E_factor=1e5, step=drop_step, end=1.2e-3, damping=None, rigid=True, points=quad),
              "energy-1e-04": dict(kind="energy", E_factor=1.0, step=1e-4, end=0.003 if quick else 0.4, damping=0.0),
+             "energy-default": dict(kind="energy", E_factor=1.0, step=float(f"{default_step:.3g}"),
+                                    end=0.003 if quick else 0.4, damping=0.0),
              "energy-2e-05": dict(kind="energy", E_factor=1.0, step=2e-5, end=0.003, damping=0.0),
              "rest-2": dict(kind="rest", nm=2)}
     for mu in (0.2, 0.8):                            # h = 1e-3 inverts an element at 0.06 s (mu 0.2)
@@ -387,7 +396,8 @@ def cases_of(quick: bool) -> dict:
         cases["drape-16"] = dict(kind="drape", nm=16, load_steps=10)
         return cases
     cases["rest-4"] = dict(kind="rest", nm=4)
-    cases["drop-stiff-1e4"] = dict(kind="drop", E_factor=1e4, step=drop_step, end=1.2e-3, damping=None, rigid=True)
+    cases["drop-stiff-1e4"] = dict(kind="drop", E_factor=1e4, step=drop_step, end=1.2e-3, damping=None, rigid=True,
+                                   points=quad)
     for step in (5e-5, 1e-5):
         cases[f"energy-{step:.0e}"] = dict(kind="energy", E_factor=1.0, step=step, end=0.003, damping=0.0)
     for nm in (10, 20, 30, 40, 60):
@@ -415,8 +425,9 @@ def plot(summary: dict, cases: dict) -> dict:
         p = c["params"]
         if p["kind"] == "drop":
             s, r = c["series"], c["rigid"]
-            ax[0].plot(1e3 * np.asarray(s["t"]), s["Fz"], "-", lw=1.5, label=f"plate E x {p['E_factor']:g}, h = {p['step']:g} s")
-            if p["E_factor"] == 1e3:                 # one rigid reference: the same law for every plate
+            ax[0].plot(1e3 * np.asarray(s["t"]), s["Fz"], "-", lw=1.5,
+                       label=f"plate E x {p['E_factor']:g}, {p.get('points', 'nodes')}, h = {p['step']:g} s")
+            if p["E_factor"] == 1e3 and p.get("points") == "quadrature":     # the rigid reference of those points
                 ax[0].plot(1e3 * np.asarray(r["t"]), r["F"], "k--", lw=1, label="rigid 1-DOF (solve_ivp)")
         elif p["kind"] == "energy":
             s = c["series"]

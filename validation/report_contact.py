@@ -11,9 +11,9 @@ def contact(s, folder):
     st = s["setup"]
     law = st["contact"]
     drop = "\n".join(
-        f"| E = {r['E']:.0e} Pa | {r['step']:g} | {1e3 * r['rise_ref']:.4f} | {1e3 * r['rise']:.4f} | {_pc(r['rise_error'])} | "
-        f"{1e3 * r['duration_ref']:.4f} | {1e3 * r['duration']:.4f} | {_pc(r['duration_error'])} |"
-        for r in sorted(s["drop"], key=lambda r: r["E"]))
+        f"| E = {r['E']:.0e} Pa | {r.get('points', 'nodes')} | {r['step']:g} | {1e3 * r['rise_ref']:.4f} | {1e3 * r['rise']:.4f} | "
+        f"{_pc(r['rise_error'])} | {1e3 * r['duration_ref']:.4f} | {1e3 * r['duration']:.4f} | {_pc(r['duration_error'])} |"
+        for r in sorted(s["drop"], key=lambda r: (r["E"], r.get("points", "nodes"))))
     slide = "\n".join(
         f"| {r['mu']:g} | {r['time']:g} | {r['step']:g} | {r['coulomb']:.5f} | {r['regularized']:.5f} | {r['distance']:.5f} | "
         f"{_pc(r['vs_coulomb'])} | {_pc(r['vs_regularized'])} | "
@@ -36,17 +36,19 @@ def contact(s, folder):
 
 Plate: FNMC {st['plate']['L']} x {st['plate']['L']} x {st['plate']['h']} m, {st['plate']['nm']} x {st['plate']['nm']}
 macro-elements (32 triangles), PlaneStressCorrectedSVK E = {st['plate']['E']:g} Pa, nu = {st['plate']['nu']}, rho = 1000;
-`add_contact` with its points (mesh nodes, both faces) and law: k_a = {law['stiffness']:.3g} N/m^3, c_a = {law['damping']:.3g}
+`add_contact` with its points (mesh nodes, both faces; (a): also `points="quadrature"`) and law: k_a = {law['stiffness']:.3g} N/m^3, c_a = {law['damping']:.3g}
 N s/m^3, onset {law['delta0']:g} m, damping ramp {law['delta_d']:g} m, v_eps = {law['v_eps']:g} m/s (the defaults of the
 E = 1e8 plate); Exudyn GeneralizedAlpha (`default_settings`: spectral radius 1, modified Newton), step reduction off.
 
-**(a) Stiff plate against a rigid body.** Dropped flat from touching at {st['v_drop']:.3f} m/s. Reference: the rigid
+**(a) Stiff plate against a rigid body.** Dropped flat from touching at {st['v_drop']:.3f} m/s, the contact points
+the mesh nodes (equal shares of each element's area) or `points="quadrature"` (6 points of a degree-4 area rule per
+triangle with their weights' areas: a uniform pressure's consistent load). Reference: the rigid
 plate, m z'' = -m g + sum of the same per-point law over the same points (solve_ivp Radau, rtol 1e-11). Bounce:
 rise of the centre of mass above the start (ballistic after separation) [mm]; contact duration: first to last step
 with a non-zero force [ms] (resolution one step) against the reference's exact one:
 
-| plate | step [s] | rise, rigid | rise, ours | error | duration, rigid | ours | error |
-|---|---|---|---|---|---|---|---|
+| plate | points | step [s] | rise, rigid | rise, ours | error | duration, rigid | ours | error |
+|---|---|---|---|---|---|---|---|---|
 {drop}
 
 **(b) Incline** ({st['slope_deg']:g} deg, tan a = 0.577; distance of the centre of mass along the slope [m]; references:
@@ -83,14 +85,15 @@ up to the end of the first impact; spectral radius 1, the setting with no numeri
 
 {figs}
 
-**Difference.** Where a check misses its 1 % goal the table says by how much. (a) At E x 1000 the plate is
-not yet rigid against this contact spring: the contact frequency sqrt(k_a A / m) = 3.1e3 rad/s (the default
-k_a = 1e4 rho h g / h = 9.8e7 N/m^3) lies near its lowest free-free bending frequencies, and the nodal point forces
-(tributary areas) are not the consistent load of a uniform pressure, so the impact excites bending: the rise is
-2.1 % high and, with corners touching again while the plate rings, the force ends 34 % later. At E x 1e4 the gaps
-close to 0.2 % / 1.7 %, at 1e5 to 0.02 % / 0.05 % (one step): the contact code and the rigid ODE agree, the
-E x 1000 plate is what differs. (With the first default k_a = E / L_e = 8.8e8 N/m^3, 9.4e3 rad/s, the E x 1000
-plate was 1.6 % / 4.4 % off.) (b) Sliding: the regularized friction is below Coulomb while |v_t| is comparable
+**Difference.** Where a check misses its 1 % goal the table says by how much. (a) With the nodes as contact
+points the E x 1000 plate is not yet rigid against this contact spring: the contact frequency sqrt(k_a A / m) =
+3.1e3 rad/s (the default k_a = 1e4 rho h g / h = 9.8e7 N/m^3) lies near its lowest free-free bending frequencies,
+and the nodal point forces (equal area shares) are not the consistent load of a uniform pressure (they load the
+nodal positions only, none of the slopes), so the impact excites bending: the rise is 2.1 % high and, with corners
+touching again while the plate rings, the force ends 34 % later. The quadrature points load it consistently
+(tests/test_contact.py: sum A_p W_p^T n = int S^T n dA to 1e-14 on FNMC, TN2, SNQ and the rectangle), a flat impact
+then decelerates every point alike and the E x 1000 plate bounces as the rigid body: +0.00 % rise, -0.05 % duration
+(one step), as E x 1e4 and 1e5 do. (b) Sliding: the regularized friction is below Coulomb while |v_t| is comparable
 to v_eps, which leaves a distance excess that decays as 2 mu g cos a v_eps / (a'^2 t) (a' the Coulomb
 acceleration; 0.66 % at 0.5 s): ours meets the regularized ODE to 0.03 % and Coulomb to 0.5 % at 0.5 s (1 % is
 reached from about 0.3 s on). Sticking is a creep at v_c, 10 mm/s at the default v_eps = 1e-2 m/s (0.996 of the
@@ -101,9 +104,10 @@ elastica's at 10 and 20 elements; 10 x 1 does not wrap at all), and a stiffer sh
 finer the tip lies within a fraction of a percent of the elastica's, and theta_c within a point spacing (it is
 read off the outermost loaded point: the lift-off carries a concentrated force, which the next point beyond the
 exact angle takes). (e) Spectral radius 1 removes no energy, but the trapezoidal rule conserves a linear
-spring's energy, not that of the penalty's stiffening law integrated over a few steps: at the default step
-1e-4 s an impact spans about eight steps (0.79 ms: about half the contact period 2 pi sqrt(rho h / k_a) =
-2.0 ms, shortened by the damping) and the first impact gains 1.1 % (later ones, with the plate vibrating and landing
-unevenly, change it by up to 1.8 %); 1 % is met at h = 5e-5 s (0.15 %) and below (2e-5 s: 0.015 %). (With
-the first default the impact spanned five steps and gained 5.3 %.)
+spring's energy, not that of the penalty's stiffening law integrated over a few steps: at h = 1e-4 s an impact
+spans 12 steps (0.79 ms: about half the contact period 2 pi sqrt(rho h / k_a) = 2.0 ms, shortened by the damping),
+20 steps per contact period, and the first impact gains 1.1 % (later ones, with the plate vibrating and landing
+unevenly, change it by up to 1.8 %). The library's step for impacts, `Contact.recommended_step()` = T_c / 40
+(5.02e-5 s here; models/plate_drop.py's default), meets 1 %: 0.16 % at the first impact and at most 0.21 % over
+the six impacts of 0.4 s; 2e-5 s: 0.015 %. The error falls as about h^3.
 """

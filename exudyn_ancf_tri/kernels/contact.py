@@ -3,7 +3,8 @@ penalty law and its analytic jacobian (numpy and scipy.sparse; no exudyn).
 
 Contact points (:func:`contact_points`) are material points of the plate: every mesh node
 (corners, and the centroid or mid-side nodes where the element has them), optionally with
-element centroids or edge midpoints, each on the bottom (chi = -1), top (chi = +1) or both
+element centroids or edge midpoints, or (``"quadrature"``) the points of an area rule in every
+element with their weights' areas (a uniform pressure then loads the plate consistently), each on the bottom (chi = -1), top (chi = +1) or both
 faces of the plate (default ``side="both"``: a plate lying on the ground touches with its
 bottom face, an obstacle pressing from above meets the top face; the face away from an
 obstacle is h away from it and stays inactive). A point's position is linear in the mesh
@@ -60,8 +61,8 @@ from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
 
 #: sides of the plate a point set can lie on: thickness coordinates chi
 SIDES = {"bottom": (-1.0,), "top": (1.0,), "both": (-1.0, 1.0), "mid": (0.0,)}
-#: point sets: the mesh nodes, plus element centroids or edge midpoints
-POINT_SETS = ("nodes", "nodes+centroids", "nodes+midpoints")
+#: point sets: the mesh nodes, plus element centroids or edge midpoints; or the points of an area rule
+POINT_SETS = ("nodes", "nodes+centroids", "nodes+midpoints", "quadrature")
 #: default damping ratio of a contact point on its spring, onset depth / thickness, friction regularization [m/s]
 DAMPING_RATIO, ONSET_DEPTH, FRICTION_VELOCITY = 0.5, 1e-3, 1e-2
 #: default depth / thickness over which the damping ramps in
@@ -104,6 +105,9 @@ def contact_points(kernels, points: str = "nodes", side: str = "both") -> Contac
     if side not in SIDES:
         raise ValueError(f"side must be one of {tuple(SIDES)}, got {side!r}")
     mesh, etype = kernels.mesh, kernels.element
+    if points == "quadrature":
+        el, par, node_id, area = _rule_points(mesh, etype)
+        return _on_sides(kernels, el, par, node_id, area, side)
     conn = mesh.connectivity
     nE, nn = conn.shape
     local = etype.node_points()                                        # (nn, nvars)
@@ -146,7 +150,32 @@ def contact_points(kernels, points: str = "nodes", side: str = "both") -> Contac
     share = np.broadcast_to((_element_areas(mesh) / per_element)[:, None], owners.shape)
     valid = owners >= 0
     area = np.bincount(owners[valid], weights=share[valid], minlength=n_pts)
-    # the same points on each face
+    return _on_sides(kernels, el, par, node_id, area, side)
+
+
+def _rule_points(mesh, etype):
+    """(element, parametric point, node -1, area) of the "quadrature" set: every element's points of
+    an area rule exact to degree 4 (triangles: Dunavant's 6 points; quads: Gauss 3 x 3), each with
+    its weight's share of the element's area, so that a uniform pressure's load sum_p A_p S(p)^T is
+    the consistent one, int S^T dA, of elements up to quartic: the load that moves a flat plate as
+    a rigid body (nodes with equal shares load the nodal positions only, and a flat impact bends it)."""
+    from exudyn_ancf_tri.core.quadrature import gauss_legendre, triangle_rule
+    if etype.cell == "triangle":
+        bary, w = triangle_rule(4)
+        local, share = np.c_[bary, np.zeros(len(w))], 2.0 * w
+    else:
+        x, w = gauss_legendre(3)
+        u, wu = (x + 1) / 2, w / 2
+        local = np.array([[a, b, 0.0] for b in u for a in u])
+        share = np.outer(wu, wu).ravel()
+    nE, nq = mesh.connectivity.shape[0], len(share)
+    return (np.repeat(np.arange(nE), nq), np.tile(local, (nE, 1)), np.full(nE * nq, -1),
+            (_element_areas(mesh)[:, None] * share[None]).ravel())
+
+
+def _on_sides(kernels, el, par, node_id, area, side) -> ContactPoints:
+    """The points (el, par (P, nvars), node_id, area) on each face of ``side``, with their W."""
+    mesh = kernels.mesh
     chis = SIDES[side]
     el_all = np.tile(el, len(chis))
     par_all = np.tile(par, (len(chis), 1))

@@ -31,6 +31,12 @@ from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
 from exudyn_ancf_tri.multibody.node_objects import add_node_object, node_coordinates, nodes_of_coordinates
 
 
+#: check_start lets through depths below START_TOLERANCE h (round-off of a touching point)
+START_TOLERANCE = 1e-9
+#: recommended_step's default: steps per contact period (under 0.2 % energy error per undamped impact)
+STEPS_PER_CONTACT_PERIOD = 40
+
+
 def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | None = None,
                 damping: float | None = None, points: str = "nodes", side: str = "both",
                 onset: float | None = None, damping_depth: float | None = None, friction_velocity: float = kc.FRICTION_VELOCITY,
@@ -44,7 +50,10 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
     one, L_e the mean edge length): the weight presses a point in by 1e-4 h and an impact lasts
     about half of ``contact_period()`` = 2 pi sqrt(h / (1e4 g0)) (see :mod:`~exudyn_ancf_tri.kernels.contact`). damping: areal damping
     c_a [N s/m^3], default half of critical for each point's mass on its spring, 2 * 0.5 *
-    sqrt(k_a rho h). points: "nodes", "nodes+centroids" or "nodes+midpoints"; side: "both"
+    sqrt(k_a rho h). points: "nodes", "nodes+centroids", "nodes+midpoints" or "quadrature" (6 points of
+    an area rule per triangle, 3 x 3 per quad, each with its weight's area: a uniform pressure loads
+    the plate consistently, so a flat plate landing flat is not bent by its contact; the node sets
+    load the nodal positions only); side: "both"
     (default), "bottom", "top" or "mid" (chi = -1 / +1 / 0). onset: depth of the C1 quadratic
     onset delta0 [m], default 1e-3 h. Returns a :class:`Contact`."""
     name = _name(body, name)
@@ -153,12 +162,19 @@ class Contact:
     def contact_period(self) -> float:
         """T_c = 2 pi sqrt(m_p / k_p) [s]: the shortest period of a contact point's mass (its share of
         the plate's mass, by tributary area) on its penalty spring, undamped. An impact lasts about
-        T_c / 2; validation/contact.py measured the undamped bounce's energy error per impact at 5.3 %
-        with 7 steps per T_c (h = 1e-4 s on the default law there), 1.2 % with 13, 0.19 % with 33:
-        give an impact about 30 steps per T_c where its energy matters."""
+        T_c / 2. See :meth:`recommended_step`."""
         mass_per_area = self.body.mass_properties()["mass"] / float(np.sum(_areas(self.body)))
         m_p = mass_per_area * self.law.points.area             # each face's areas sum to the plate's
         return float(np.min(2.0 * np.pi * np.sqrt(m_p / self.law.k)))
+
+    def recommended_step(self, steps_per_period: float = STEPS_PER_CONTACT_PERIOD) -> float:
+        """A time step [s] for impacts: contact_period() / steps_per_period (default 40). The
+        undamped bounce of validation/contact.py (default law, T_c = 2.0 ms) gains 1.1 % of its energy
+        per impact at 20 steps per T_c (h = 1e-4 s), 0.15 % at 40 (5e-5 s), 0.015 % at 100 (2e-5 s):
+        the error falls as about h^3. A plate that only rests or slides needs no such step."""
+        if not steps_per_period > 0:
+            raise ValueError(f"{self.name}: steps_per_period must be > 0, got {steps_per_period!r}")
+        return self.contact_period() / float(steps_per_period)
 
     def n_active(self, configuration=exu.ConfigurationType.Current) -> int:
         """Number of contact points carrying a force."""
@@ -178,10 +194,11 @@ class Contact:
 
     def check_start(self) -> None:
         """Raise ValueError naming the points (nodes) that penetrate an obstacle in the
-        body's initial configuration, with their depths."""
+        body's initial configuration, with their depths; a depth below 1e-9 h (the round-off of
+        interpolating a point that touches) is let through."""
         q = self.body.initial_coordinates()
         pen = self.law.penetration((q - self.body.q_ref)[self.coordinates])
-        bad = np.flatnonzero(pen > 0.0)
+        bad = np.flatnonzero(pen > START_TOLERANCE * float(np.mean(self.body.mesh.thickness)))
         if len(bad):
             labels = self.law.points.labels()
             order = bad[np.argsort(-pen[bad])]
