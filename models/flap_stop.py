@@ -11,7 +11,7 @@ x = r (``add_clamp(..., to=hub)``), horizontal and at rest at t = 0; gravity -z.
 flap's bottom face at radius ``--stop-radius`` (default r + 0.8 L) when the flap has turned by
 ``--stop-angle`` deg. Penalty contact, friction ``--friction``, areal stiffness ``--stiffness``
 (default 0: the library's default, 1e4 rho h g0 / h = 2.6e8 N/m^3 here; measured with it: 0 of 1500
-steps reduced, the first impact 7.6 % of h deep, peak 351 N). The library's first default, E / L_e
+steps reduced, the first impact 8.6 % of h deep, peak 332 N). The library's first default, E / L_e
 (2e12 N/m^3 for this aluminium flap), inverted an element in the impact step at h = 2e-4 and 1e-4 s;
 1e10 at h = 2e-4 s inverts one too. Damping: the library's default for that stiffness. The peak force
 of a penalty impact depends on the stiffness and the step (16 triangles: 1460 N at 1e10 / 1e-4 s, 640 N

@@ -14,9 +14,12 @@ solve from that state to remove what motion is left (the sheet's own gravity can
 load-stepped statically, so it cannot start there from the flat state).
 
 Contact stiffness: the library's default (``--stiffness 0``, the default here): 1e4 rho h g0 / h =
-1.4e8 N/m^3 (the weight presses 1e-4 h in). Measured with it on 32 triangles: the run completes and
-the static solve converges, but Exudyn's step reduction takes 37 of the 500 steps (7.4 %, as the sheet
-comes to rest; the issue's goal is 1 %). The library's first default, E / L_e (4.2e10 N/m^3 here),
+1.4e8 N/m^3 (the weight presses 1e-4 h in). Measured with it on 32 triangles: the run completes, none
+of the 500 steps needs Exudyn's step reduction (2331 Newton iterations) and the static solve converges.
+Before solve_dynamic's contact tolerance (multibody/contact_tolerance.py: Newton's absolute goal 1e-8 of
+the weight instead of Exudyn's 1e-10 N, under this sheet's residual round-off of 1.1-1.6e-10 N) Exudyn
+halved 33-37 of the steps as the sheet came to rest, and the static solve failed in some runs. The
+library's first default, E / L_e (4.2e10 N/m^3 here),
 inverted an element in the first steps with default_settings' modified Newton (32 triangles, h = 2e-3 s:
 step 14; 96 triangles, 6.9e10: step 20, and at h = 5e-4 s step 5); full Newton (``--newton full``) ran
 there but costs a jacobian per iteration.

@@ -127,6 +127,29 @@ def test_penalty_law_onset_is_c1_and_never_tensile():
     assert np.all(f == 0.0)
 
 
+def test_damping_is_capped_by_the_elastic_force_at_first_touch():
+    """An impact at 1 m/s: the damping force d v = 50 N would jump in at touch; capped at ``cap``
+    times f_e it grows from zero with the penetration (no jump), then is d w v once f_e is large;
+    the capped branch's jacobian (F = (1 + cap) f_e: no velocity term) by finite differences."""
+    k, d, delta0 = np.array([2e7]), np.array([50.0]), 1e-7
+    n, H, v = np.array([[0.0, 0.0, 1.0]]), np.zeros((1, 3, 3)), np.array([[0.0, 0.0, -1.0]])
+    F = lambda pen, vz=-1.0: penalty_forces(np.array([-pen]), n, H, np.array([[0, 0, vz]]), k, d, 0.0, delta0, 1e-3,  # noqa: E731
+                                            delta_d=delta0, cap=1.0)[0, 2]
+    fe = lambda pen: k[0] * (pen - 0.5 * delta0)                                  # noqa: E731
+    assert F(1e-9) < 1e-3 * 50.0                                                 # no jump at first touch
+    assert F(1e-6) == pytest.approx(2 * fe(1e-6))                                # capped: 2 f_e < f_e + d v
+    assert F(1e-5) == pytest.approx(fe(1e-5) + 50.0)                             # past it: f_e + d v
+    unc = penalty_forces(np.array([-1e-6]), n, H, v, k, d, 0.0, delta0, 1e-3, delta_d=delta0, cap=np.inf)[0, 2]
+    assert unc == pytest.approx(fe(1e-6) + 50.0)                                 # without the cap it jumps
+    _, A, B = penalty_forces(np.array([-1e-6]), n, H, v, k, d, 0.3, delta0, 1e-3, True, delta0, 1.0)
+    eps = 1e-12
+    fz = lambda z, vz=-1.0: penalty_forces(np.array([-1e-6 + z]), n, H, np.array([[0, 0, vz]]), k, d, 0.3,  # noqa: E731
+                                           delta0, 1e-3, delta_d=delta0, cap=1.0)[0]
+    np.testing.assert_allclose(A[0, :, 2], (fz(eps) - fz(-eps)) / (2 * eps), rtol=1e-6)
+    np.testing.assert_allclose(B[0, :, 2], (fz(0, -1 + 1e-6) - fz(0, -1 - 1e-6)) / 2e-6, atol=1e-6)
+    assert np.all(B[0, 2] == 0.0)                                                # capped: no damping derivative
+
+
 @pytest.mark.parametrize("name", list(OBSTACLES))
 def test_jacobian_K_and_D_by_finite_differences(kernels, name):
     mesh = kernels.mesh
@@ -238,7 +261,7 @@ def test_default_parameters_are_documented_values():
     L = np.mean(np.linalg.norm(mesh.corner_vertices() - np.roll(mesh.corner_vertices(), -1, axis=1), axis=2))
     assert np.isclose(p["stiffness"], 1e4 * 10.0 * 9.81 / 0.01)                 # the weight: 1e-4 h in
     assert np.isclose(p["damping"], np.sqrt(p["stiffness"] * 10.0))             # 2 * 0.5 * sqrt(k rho h)
-    assert np.isclose(p["delta0"], 1e-5) and np.isclose(p["delta_d"], 1e-4)
+    assert np.isclose(p["delta0"], 1e-7) and np.isclose(p["delta_d"], 1e-7)    # 1e-5 h: the rest (1e-4 h) is linear
     soft = default_parameters(mesh, 1e5, 10.0)                                  # a soft law: the cap E / L_e
     assert np.isclose(soft["stiffness"], 1e5 / L)
 
@@ -285,7 +308,7 @@ def test_fixed_pattern_jacobian_equals_a_k_plus_b_d():
 
 def test_compiled_law_equals_the_numpy_law():
     """The numba law (kernels/compiled_contact.py) against penalty_forces point by point, to 1e-13:
-    soft onset, damping ramp, clipping, friction, two obstacles."""
+    soft onset, damping ramp and cap, clipping, friction, two obstacles."""
     pytest.importorskip("numba")
     mesh = plate("FNMC", 0.2, 0.2, 0.005, nm=2, origin=(0, 0, 0.0025))
     cp = contact_points(MeshKernels(mesh, LAW), "nodes+centroids")
@@ -293,10 +316,15 @@ def test_compiled_law_equals_the_numpy_law():
     args = (cp, obstacles, 1e9, 3e4, 0.3, 2e-5, 1e-2)
     fast, ref = PenaltyContact(*args, delta_d=1e-4), PenaltyContact(*args, delta_d=1e-4, backend="numpy")
     assert fast.compiled and not ref.compiled
-    q = mesh.q0 + 1e-4 * RNG.standard_normal(mesh.n_coordinates)
-    v = 0.05 * RNG.standard_normal(mesh.n_coordinates)
+    rng = np.random.default_rng(11)                                  # its own draw: not the order of the tests
+    q = mesh.q0 + 1e-4 * rng.standard_normal(mesh.n_coordinates)
+    v = 0.05 * rng.standard_normal(mesh.n_coordinates)
+    v[2::3] -= 40.0 * rng.random(mesh.n_coordinates // 3)           # z down at random speeds: capped points too
     got, want = fast.point_forces(q, v, jacobian=True), ref.point_forces(q, v, jacobian=True)
     assert np.count_nonzero(np.abs(want[0]).sum(axis=1)) > 5
+    free = PenaltyContact(*args, delta_d=1e-4, backend="numpy", cap=np.inf).point_forces(q, v)
+    differs = np.abs(free - want[0]).sum(axis=1) > 1e-9 * np.abs(want[0]).max()
+    assert differs.any() and (~differs & (np.abs(want[0]).sum(axis=1) > 0)).any()   # capped points and others
     for a, b in zip(got, want):
         assert np.abs(a - b).max() <= 1e-13 * np.abs(b).max()
     assert np.abs(fast.force(q, v) - ref.force(q, v)).max() <= 1e-13 * np.abs(ref.force(q, v)).max()
@@ -318,3 +346,32 @@ def test_contact_period_and_energy_queries():
     q[2::3] -= 1e-6                                            # every z (positions and slopes' z) pushed in
     u = (q - body.q_ref)[c.coordinates]
     assert c.law.energy(u) > 0.0
+
+
+def test_solves_with_contact_use_an_absolute_tolerance_of_the_weight():
+    """With a contact in the model and Exudyn's default absolute tolerance 1e-10 N, the solve
+    wrappers use 1e-8 of the contacting plates' weight (m g) while they run and restore the
+    setting; a tolerance the user set is left alone; a model without contact keeps 1e-10."""
+    from exudyn_ancf_tri.multibody.contact_tolerance import contact_absolute_tolerance, contact_tolerances, weight
+    SC, mbs, mesh, body, c = _model(friction=0.3)
+    mbs.Assemble()
+    W = body.mass_properties()["mass"] * 9.81
+    assert weight(body) == pytest.approx(W, rel=1e-12)
+    assert contact_absolute_tolerance(mbs) == pytest.approx(1e-8 * W, rel=1e-12)
+    s = default_settings(1e-3, 1e-4, solution_file=False)
+    newton = s.timeIntegration.newton
+    assert newton.absoluteTolerance == 1e-10
+    with contact_tolerances(mbs, newton):
+        assert newton.absoluteTolerance == pytest.approx(1e-8 * W)
+    assert newton.absoluteTolerance == 1e-10
+    newton.absoluteTolerance = 3e-9                                  # the user's choice
+    with contact_tolerances(mbs, newton):
+        assert newton.absoluteTolerance == 3e-9
+    newton.absoluteTolerance = 1e-10
+    seen = []
+    mbs.SetPreStepUserFunction(lambda mbs_, t: seen.append(newton.absoluteTolerance) or True)
+    assert solve_dynamic(mbs, s, progress=False) and newton.absoluteTolerance == 1e-10
+    assert seen and np.allclose(seen, 1e-8 * W)                     # in force during the run
+    bare = exu.SystemContainer().AddSystem()
+    add_plate(bare, plate("FNMC", 0.2, 0.2, 0.005, nm=1), LAW, gravity=[0, 0, -9.81])
+    assert contact_absolute_tolerance(bare) is None

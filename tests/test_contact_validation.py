@@ -34,7 +34,7 @@ def _drops(s, E, points):
 def test_a_stiff_plate_bounces_like_the_rigid_body(quick):
     """points="quadrature" (consistent load: the flat plate lands without bending): E x 1e3 and x 1e5
     bounce as the rigid body within 1 % (measured quick: +0.00 % rise, duration within a step); the
-    nodes (equal area shares) bend the E x 1e3 plate: its contact lasts 34 % longer."""
+    nodes (equal area shares) bend the E x 1e3 plate: its contact lasts 8 % longer (full run)."""
     for E in (1e11, 1e13):
         r = _drops(quick, E, "quadrature")
         assert r["completed"] and r["separated"]
@@ -42,7 +42,7 @@ def test_a_stiff_plate_bounces_like_the_rigid_body(quick):
         assert abs(r["duration"] - r["duration_ref"]) <= 2 * r["step"]   # first to last step: two steps' resolution
         assert abs(r["duration_error"]) < 1e-2
     nodes = _drops(quick, 1e11, "nodes")
-    assert nodes["duration_error"] > 0.1 and nodes["rise_error"] > 5e-3
+    assert nodes["duration_error"] > 0.04 and nodes["rise_error"] > 5e-3
 
 
 def test_b_incline_slides_with_the_regularized_friction_and_sticks_to_its_creep(quick):
@@ -74,9 +74,9 @@ def test_d_drape_wraps_the_cylinder(quick):
 def test_e_undamped_bounce_energy(quick):
     e = {r["step"]: r for r in quick["energy"]}
     assert len(e[2e-5]["impacts"]) == 1 and abs(e[2e-5]["max_loss"]) < 0.01     # measured 0.19 %
-    assert e[1e-4]["impacts"][0]["loss"] < -0.005                                # 20 steps per T_c gain 1.1 % (REPORT)
+    assert e[1e-4]["impacts"][0]["loss"] < -0.005                                # 20 steps per T_c gain 1.5 % (REPORT)
     (default,) = [r for step, r in e.items() if 4.9e-5 < step < 5.1e-5]            # Contact.recommended_step(): T_c / 40
-    assert abs(default["impacts"][0]["loss"]) < 0.01                               # measured 0.15 % (0.4 s run)
+    assert abs(default["impacts"][0]["loss"]) < 0.01                               # measured 0.37 % (full run)
 
 
 def test_elastica_reference_balances_the_moment():

@@ -89,25 +89,26 @@ up to the end of the first impact; spectral radius 1, the setting with no numeri
 points the E x 1000 plate is not yet rigid against this contact spring: the contact frequency sqrt(k_a A / m) =
 3.1e3 rad/s (the default k_a = 1e4 rho h g / h = 9.8e7 N/m^3) lies near its lowest free-free bending frequencies,
 and the nodal point forces (equal area shares) are not the consistent load of a uniform pressure (they load the
-nodal positions only, none of the slopes), so the impact excites bending: the rise is 2.1 % high and, with corners
-touching again while the plate rings, the force ends 34 % later. The quadrature points load it consistently
-(tests/test_contact.py: sum A_p W_p^T n = int S^T n dA to 1e-14 on FNMC, TN2, SNQ and the rectangle), a flat impact
-then decelerates every point alike and the E x 1000 plate bounces as the rigid body: +0.00 % rise, -0.05 % duration
-(one step), as E x 1e4 and 1e5 do. (b) Sliding: the regularized friction is below Coulomb while |v_t| is comparable
+nodal positions only, none of the slopes), so the impact excites bending: the rise is 0.96 % high and the force
+ends 8.2 % later (with the earlier law, no damping cap and a 1e-2 h ramp: 2.1 % and 34 %). The quadrature points
+load it consistently (tests/test_contact.py: sum A_p W_p^T n = int S^T n dA to 1e-14 on FNMC, TN2, SNQ and the
+rectangle), a flat impact then decelerates every point alike and the E x 1000 plate bounces as the rigid body:
++0.00 % rise, -0.04 % duration (one step), as E x 1e4 and 1e5 do. (b) Sliding: the regularized friction is below Coulomb while |v_t| is comparable
 to v_eps, which leaves a distance excess that decays as 2 mu g cos a v_eps / (a'^2 t) (a' the Coulomb
-acceleration; 0.66 % at 0.5 s): ours meets the regularized ODE to 0.03 % and Coulomb to 0.5 % at 0.5 s (1 % is
-reached from about 0.3 s on). Sticking is a creep at v_c, 10 mm/s at the default v_eps = 1e-2 m/s (0.996 of the
-bound v_c t at 0.5 s): a smaller friction_velocity lowers it in proportion. (c) The weight is carried to 1e-10
-with the deepest point 0.05 % of h in (the default stiffness: 1e-4 h from the weight, plus the onset). (d) The
+acceleration; 0.66 % at 0.5 s): ours meets the regularized ODE to 0.01 % and Coulomb to 0.5 % at 0.5 s (1 % is
+reached from about 0.3 s on). Sticking is a creep at v_c, 10 mm/s at the default v_eps = 1e-2 m/s (0.994 of the
+bound v_c t at 0.5 s): a smaller friction_velocity lowers it in proportion. (c) The weight is carried to 3e-14
+with the deepest point 0.02 % of h in (the default stiffness: 1e-4 h from the weight; the onset, 1e-5 h, is
+passed). (d) The
 coarse sheets are stiffer in this large-deflection bending (their tips lie 26 % and 2.3 % of L/2 off the
 elastica's at 10 and 20 elements; 10 x 1 does not wrap at all), and a stiffer sheet wraps less; at 40 x 1 and
 finer the tip lies within a fraction of a percent of the elastica's, and theta_c within a point spacing (it is
 read off the outermost loaded point: the lift-off carries a concentrated force, which the next point beyond the
 exact angle takes). (e) Spectral radius 1 removes no energy, but the trapezoidal rule conserves a linear
-spring's energy, not that of the penalty's stiffening law integrated over a few steps: at h = 1e-4 s an impact
-spans 12 steps (0.79 ms: about half the contact period 2 pi sqrt(rho h / k_a) = 2.0 ms, shortened by the damping),
-20 steps per contact period, and the first impact gains 1.1 % (later ones, with the plate vibrating and landing
-unevenly, change it by up to 1.8 %). The library's step for impacts, `Contact.recommended_step()` = T_c / 40
-(5.02e-5 s here; models/plate_drop.py's default), meets 1 %: 0.16 % at the first impact and at most 0.21 % over
-the six impacts of 0.4 s; 2e-5 s: 0.015 %. The error falls as about h^3.
+spring's energy, not that of the penalty switching on and off within a step: at h = 1e-4 s an impact
+spans 12 steps (0.79 ms: about half the contact period 2 pi sqrt(rho h / k_a) = 2.0 ms), 20 steps per contact
+period, and the first impact gains 1.5 % (later ones, with the plate vibrating and landing unevenly, change
+it by up to 1.8 %). The library's step for impacts, `Contact.recommended_step()` = T_c / 40 (5.02e-5 s here;
+models/plate_drop.py's default), meets 1 %: 0.37 % at the first impact and at most 0.51 % over the five
+impacts of 0.4 s; 2e-5 s: 0.035 %, 1e-5 s: 0.009 % (about h^2).
 """

@@ -12,7 +12,7 @@ from exudyn_ancf_tri.kernels.compiled_passes import njit, numba
 
 
 @njit(fastmath={"contract"})
-def penalty_into(g, n, H, v, k, d, mu, delta0, v_eps, delta_d, jacobian, f, A, B):
+def penalty_into(g, n, H, v, k, d, mu, delta0, v_eps, delta_d, cap, jacobian, f, A, B):
     """Adds the contact force of every point to f (P, 3) and, with ``jacobian``, df/dx to A and df/dv
     to B (P, 3, 3); arguments as :func:`~exudyn_ancf_tri.kernels.contact.penalty_forces`."""
     for p in range(g.shape[0]):
@@ -31,7 +31,9 @@ def penalty_into(g, n, H, v, k, d, mu, delta0, v_eps, delta_d, jacobian, f, A, B
         n0, n1, n2 = n[p, 0], n[p, 1], n[p, 2]
         v0, v1, v2 = v[p, 0], v[p, 1], v[p, 2]
         gdot = n0 * v0 + n1 * v1 + n2 * v2
-        F = fe - dp * w * gdot
+        damp = -dp * w * gdot
+        capped = damp > cap * fe                               # the damping force at most cap times the elastic
+        F = fe + (cap * fe if capped else damp)
         if not F > 0.0:
             continue                                           # clipped: no pull, zero derivatives
         t0, t1, t2 = v0 - gdot * n0, v1 - gdot * n1, v2 - gdot * n2
@@ -47,7 +49,10 @@ def penalty_into(g, n, H, v, k, d, mu, delta0, v_eps, delta_d, jacobian, f, A, B
         Hp = H[p]
         vH = (v0 * Hp[0, 0] + v1 * Hp[1, 0] + v2 * Hp[2, 0], v0 * Hp[0, 1] + v1 * Hp[1, 1] + v2 * Hp[2, 1],
               v0 * Hp[0, 2] + v1 * Hp[1, 2] + v2 * Hp[2, 2])
-        a, dwo = dfe - dp * dw * gdot, dp * w
+        if capped:
+            a, dwo = (1.0 + cap) * dfe, 0.0
+        else:
+            a, dwo = dfe - dp * dw * gdot, dp * w
         dFdx = (-a * n0 - dwo * vH[0], -a * n1 - dwo * vH[1], -a * n2 - dwo * vH[2])
         dFdv = (-dwo * n0, -dwo * n1, -dwo * n2)
         for i in range(3):

@@ -18,11 +18,15 @@ outward normal, pen = max(-g, 0), gdot = n . v:
 - elastic normal force f_e(pen) = k (pen - delta0 / 2) beyond pen = delta0, and the C1 onset
   k pen^2 / (2 delta0) below it (potential U = k pen^3 / (6 delta0), resp. k (pen^2 - delta0 pen
   + delta0^2 / 3) / 2): f_e = -dU/dx, the normal part is conservative;
-- damping -d w(pen) gdot with the ramp w = min(pen / delta_d, 1) (no jump at first touch);
-  delta_d = 1e-2 h by default: with delta_d = delta0 the damping force jumped in over 1e-5 m and
-  every implicit step of first impact failed (the drop below, k_a from 1e7 to 9e8 N/m^3, full
-  Newton too); with 1e-2 h every step converges;
-- the normal force F = max(f_e - d w gdot, 0) n: never tensile (zero derivatives where clipped);
+- damping -d w(pen) gdot with the ramp w = min(pen / delta_d, 1), capped at ``cap`` (1) times f_e:
+  F = f_e + min(-d w gdot, cap f_e). The cap keeps the damping force from jumping in at first touch
+  (it grows with f_e from zero), which the ramp alone did only when it was deep: with delta_d =
+  delta0 = 1e-5 m and no cap every implicit step of first impact failed (the drop below, k_a from
+  1e7 to 9e8 N/m^3, full Newton too); the earlier defaults ramped over 1e-2 h, so that a plate at
+  rest (1e-4 h in) kept 1-5 % of its damping and went on rocking on its springs (7.7-8 Newton
+  iterations a step at rest, benchmarks/contact_costs.py). With the cap the ramp is short and a
+  resting plate has its whole damping;
+- the normal force F = max(F, 0) n: never tensile (zero derivatives where clipped);
 - regularized Coulomb friction f_t = -mu F v_t / sqrt(|v_t|^2 + v_eps^2), v_t = v - gdot n.
 
 k = k_a A_p, d = c_a A_p (areal stiffness k_a [N/m^3], areal damping c_a [N s/m^3]). The
@@ -31,24 +35,23 @@ is Q = W^T f, with K = -dQ/dq = W^T (-df/dx) W and D = -dQ/dq_t = W^T (-df/dv) W
 
 Defaults (:func:`default_parameters`): k_a = min(1e4 rho h g0 / h, E / L_e) (g0 = 9.81 m/s^2, E the
 law's in-plane modulus, L_e the mean element edge length): the weight's penetration rho h g0 / k_a is
-1e-4 h (plus delta0 / 2 of the onset), and a point's contact period T_c = 2 pi sqrt(rho h / k_a) =
+1e-4 h (plus delta0 / 2 of the onset: 1e-4 h is in the linear part), and a point's contact period T_c = 2 pi sqrt(rho h / k_a) =
 2 pi sqrt(h / (1e4 g0)) (2.0 ms at h = 1 cm, 0.9 ms at 2 mm), so that an impact lasts tens of the
 usual steps: an impact at speed v goes about v T_c / (2 pi) deep (0.3 mm = 3 % of h at 0.94 m/s on
 h = 1 cm). The cap E / L_e (a soft law on a coarse mesh) keeps the contact spring softer than the
 plate's own through-thickness stiffness at the element scale. The first default, max(E / L_e, 1000
 rho h g0 / h), made T_c 12 us on a 2 mm aluminium flap and inverted elements at impact (models/flap_stop.py,
-models/sheet_on_cylinder.py); delta0 = 1e-3 h; delta_d = 1e-2 h;
+models/sheet_on_cylinder.py); delta0 = 1e-5 h; delta_d = 1e-5 h, cap 1 (before issue 25's second
+session: delta0 = 1e-3 h, delta_d = 1e-2 h, no cap);
 c_a = 2 zeta sqrt(k_a rho h), zeta = 0.5 of critical for a point's mass on its own spring;
 v_eps = 1e-2 m/s (1e-3 m/s made Newton fail at an impact with sliding, h = 1e-4 s, full Newton too).
 
-Measured (FNMC 0.4 x 0.4 x 0.01 m, 32 triangles, E 1e8, nu 0.3, rho 1000; L_e = 0.114 m, so
-k_a = 8.8e8 N/m^3, c_a = 9.4e4 N s/m^3): at rest on a plane (static, in-plane motions held) the
-contact force equals the weight to 1e-9 and the deepest point penetrates 1.9e-6 m = 0.019 % of h
-(at the lower bound k_a = 9.8e6: 0.19 %). Dropped flat from 4.5 cm, GeneralizedAlpha
-(solve_dynamic / default_settings: spectral radius 1, modified Newton), h = 1e-4, 0.2 s: every one
-of the 2000 steps converged with Exudyn's step reduction off (5358 Newton iterations, 9
-jacobians), 4.6-5.8 s wall on 2 shared cores, 0.64 % of h deepest at impact, the centre bouncing
-back to 2.0 cm; h = 1e-3 inverts an element at impact (one step goes 0.94 mm deep).
+Measured with these defaults (FNMC 0.4 x 0.4 x 0.01 m, 32 triangles, E 1e8, nu 0.3, rho 1000: k_a =
+9.8e7 N/m^3, c_a = 3.1e4 N s/m^3; validation/REPORT.md Sec. 18, models/plate_drop.py): at rest on a
+plane (static, in-plane motions held) the contact force equals the weight to 3e-14 and the deepest point
+penetrates 0.02 % of h; dropped flat from 4.5 cm (Rayleigh beta 2e-3 s, friction 0.3, GeneralizedAlpha at
+``Contact.recommended_step()`` = 5.02e-5 s, 0.6 s) every one of the 11952 steps converged without Exudyn's
+step reduction, 2.6 % of h deepest at impact, the centre bouncing back 7.0 mm (16 %) and resting from 0.22 s.
 """
 from __future__ import annotations
 
@@ -64,9 +67,11 @@ SIDES = {"bottom": (-1.0,), "top": (1.0,), "both": (-1.0, 1.0), "mid": (0.0,)}
 #: point sets: the mesh nodes, plus element centroids or edge midpoints; or the points of an area rule
 POINT_SETS = ("nodes", "nodes+centroids", "nodes+midpoints", "quadrature")
 #: default damping ratio of a contact point on its spring, onset depth / thickness, friction regularization [m/s]
-DAMPING_RATIO, ONSET_DEPTH, FRICTION_VELOCITY = 0.5, 1e-3, 1e-2
+DAMPING_RATIO, ONSET_DEPTH, FRICTION_VELOCITY = 0.5, 1e-5, 1e-2
 #: default depth / thickness over which the damping ramps in
-DAMPING_DEPTH = 1e-2
+DAMPING_DEPTH = 1e-5
+#: the damping force is at most DAMPING_CAP times the elastic one (inf: no cap)
+DAMPING_CAP = 1.0
 #: the default stiffness k_a = min(RESTING_FACTOR rho h g0 / h, E / L_e): the weight presses a point in by h / RESTING_FACTOR
 RESTING_FACTOR, STANDARD_GRAVITY = 1e4, 9.81
 
@@ -237,12 +242,14 @@ def default_parameters(mesh, modulus: float, mass_per_area: float, damping_ratio
 
 
 # ------------------------------------------------------------------ the law
-def penalty_forces(g, n, H, v, k, d, mu, delta0, v_eps, jacobian: bool = False, delta_d: float | None = None):
+def penalty_forces(g, n, H, v, k, d, mu, delta0, v_eps, jacobian: bool = False, delta_d: float | None = None,
+                   cap: float = DAMPING_CAP):
     """Contact force f (P, 3) [N] on points with signed distance g (P,), outward normal n
     (P, 3), dn/dx H (P, 3, 3), velocity v (P, 3); per-point stiffness k (P,) [N/m] and damping
     d (P,) [N s/m]; friction coefficient mu, onset depth delta0 [m], v_eps [m/s], damping
-    ramp depth delta_d [m] (default delta0). With
-    ``jacobian``: also df/dx and df/dv (P, 3, 3). Points out of contact get exact zeros."""
+    ramp depth delta_d [m] (default delta0), the damping force at most ``cap`` times the elastic
+    one (module docstring). With ``jacobian``: also df/dx and df/dv (P, 3, 3). Points out of
+    contact get exact zeros."""
     pen = np.maximum(-g, 0.0)
     soft = pen < delta0
     fe = np.where(soft, 0.5 * k * pen ** 2 / delta0, k * (pen - 0.5 * delta0))
@@ -252,7 +259,10 @@ def penalty_forces(g, n, H, v, k, d, mu, delta0, v_eps, jacobian: bool = False, 
     w = np.where(ramp, pen / delta_d, 1.0)
     dw = np.where(ramp, 1.0 / delta_d, 0.0) * (pen > 0.0)
     gdot = np.einsum("pi,pi->p", n, v)
-    F_raw = fe - d * w * gdot
+    damp = -d * w * gdot
+    limit = np.full_like(fe, np.inf) if np.isinf(cap) else cap * fe
+    capped = damp > limit                                      # the damping force at most cap times the elastic
+    F_raw = fe + np.where(capped, limit, damp)
     on = F_raw > 0.0
     F = np.where(on, F_raw, 0.0)
     f = F[:, None] * n
@@ -266,8 +276,11 @@ def penalty_forces(g, n, H, v, k, d, mu, delta0, v_eps, jacobian: bool = False, 
     # dF/dx = -(fe' - d w' gdot) n^T - d w v^T H ; dF/dv = -d w n^T (zero where clipped)
     vH = np.einsum("pi,pij->pj", v, H)
     a = np.where(on, dfe - d * dw * gdot, 0.0)
-    dFdx = -a[:, None] * n - np.where(on, d * w, 0.0)[:, None] * vH
-    dFdv = -np.where(on, d * w, 0.0)[:, None] * n
+    if capped.any():                                           # capped: F = (1 + cap) f_e, no velocity term
+        a = np.where(on & capped, (1.0 + cap) * dfe, a)
+    dwo = np.where(on & ~capped, d * w, 0.0)
+    dFdx = -a[:, None] * n - dwo[:, None] * vH
+    dFdv = -dwo[:, None] * n
     dfdx = n[:, :, None] * dFdx[:, None, :] + F[:, None, None] * H
     dfdv = n[:, :, None] * dFdv[:, None, :]
     if mu:
@@ -335,7 +348,7 @@ class PenaltyContact:
 
     def __init__(self, points: ContactPoints, obstacles, stiffness: float, damping: float, friction: float,
                  delta0: float, v_eps: float, columns=None, reference=None, delta_d: float | None = None,
-                 backend: str = "auto"):
+                 backend: str = "auto", cap: float | None = None):
         if backend not in ("auto", "numpy"):
             raise ValueError(f"backend must be 'auto' or 'numpy', got {backend!r}")
         from exudyn_ancf_tri.kernels import compiled_contact
@@ -347,6 +360,7 @@ class PenaltyContact:
         self.d = float(damping) * points.area
         self.mu, self.delta0, self.v_eps = float(friction), float(delta0), float(v_eps)
         self.delta_d = self.delta0 if delta_d is None else float(delta_d)
+        self.cap = DAMPING_CAP if cap is None else float(cap)
         self.columns = None if columns is None else np.asarray(columns, int)
         self.W = (points.W if columns is None else points.W[:, self.columns]).tocsr()
         self.WT = self.W.T.tocsr()
@@ -385,11 +399,12 @@ class PenaltyContact:
                 g, n, H = o.evaluate(x)
                 penalty_into(np.ascontiguousarray(g, float), np.ascontiguousarray(n, float),
                              np.ascontiguousarray(np.broadcast_to(H, (len(x), 3, 3)), float), xv, self.k, self.d,
-                             self.mu, self.delta0, self.v_eps, self.delta_d, jacobian, f, A, B)
+                             self.mu, self.delta0, self.v_eps, self.delta_d, self.cap, jacobian, f, A, B)
             return (f, A, B) if jacobian else f
         for o in self.obstacles:                     # a few obstacles; every point at once
             g, n, H = o.evaluate(x)
-            out = penalty_forces(g, n, H, xv, self.k, self.d, self.mu, self.delta0, self.v_eps, jacobian, self.delta_d)
+            out = penalty_forces(g, n, H, xv, self.k, self.d, self.mu, self.delta0, self.v_eps, jacobian, self.delta_d,
+                                 self.cap)
             if jacobian:
                 f += out[0]
                 A += out[1]

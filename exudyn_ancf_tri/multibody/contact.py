@@ -29,6 +29,7 @@ import numpy as np
 from exudyn_ancf_tri.kernels import contact as kc
 from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
 from exudyn_ancf_tri.multibody.node_objects import add_node_object, node_coordinates, nodes_of_coordinates
+from exudyn_ancf_tri.multibody.registry import register_contact
 
 
 #: check_start lets through depths below START_TOLERANCE h (round-off of a touching point)
@@ -55,7 +56,11 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
     the plate consistently, so a flat plate landing flat is not bent by its contact; the node sets
     load the nodal positions only); side: "both"
     (default), "bottom", "top" or "mid" (chi = -1 / +1 / 0). onset: depth of the C1 quadratic
-    onset delta0 [m], default 1e-3 h. Returns a :class:`Contact`."""
+    onset delta0 [m], default 1e-5 h; damping_depth: the depth delta_d [m] over which the damping
+    ramps in, default 1e-5 h (the damping force is also capped at the elastic force, so that it does
+    not jump in at first touch; :mod:`~exudyn_ancf_tri.kernels.contact`). Returns a :class:`Contact`;
+    the model's solves then use a Newton tolerance of its own
+    (:mod:`~exudyn_ancf_tri.multibody.contact_tolerance`)."""
     name = _name(body, name)
     try:
         items = obstacle_list(obstacles)
@@ -89,6 +94,7 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
     contact.check_start()
     contact.object_number = add_node_object(body.mbs, name, nodes, len(coords), contact.force_callback,
                                             contact.jacobian_callback)
+    register_contact(body.mbs, contact)
     return contact
 
 
@@ -103,6 +109,7 @@ class Contact:
 
     def __init__(self, body, name: str, law: kc.PenaltyContact, coordinates: np.ndarray):
         self.body, self.name, self.law, self.coordinates = body, name, law, coordinates
+        self.bodies = [body]
         self.object_number = -1
         self.n_force = self.n_jacobian = 0
         area = law.points.area

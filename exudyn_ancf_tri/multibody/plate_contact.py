@@ -25,6 +25,7 @@ from exudyn_ancf_tri.kernels import contact as kc
 from exudyn_ancf_tri.kernels.contact_pairs import PlatePairs
 from exudyn_ancf_tri.multibody.contact import object_coordinates
 from exudyn_ancf_tri.multibody.node_objects import add_node_object
+from exudyn_ancf_tri.multibody.registry import register_contact
 
 
 def add_plate_contact(body_a, body_b=None, *, friction: float = 0.0, stiffness: float | None = None,
@@ -35,8 +36,8 @@ def add_plate_contact(body_a, body_b=None, *, friction: float = 0.0, stiffness: 
     "nodes+midpoints"). stiffness: areal k_a [N/m^3], default the smaller of the two bodies'
     :func:`~exudyn_ancf_tri.kernels.contact.default_parameters`; damping: areal c_a
     [N s/m^3], default half of critical for the reduced mass per area m_A m_B / (m_A + m_B)
-    on k_a (self-contact: m / 2); friction: Coulomb mu >= 0. Onset 1e-3 h, damping ramp
-    1e-2 h (h the smaller thickness), friction regularization 1e-2 m/s."""
+    on k_a (self-contact: m / 2); friction: Coulomb mu >= 0. Onset 1e-5 h, damping ramp
+    1e-5 h (h the smaller thickness) and capped at the elastic force, friction regularization 1e-2 m/s."""
     bodies = [body_a] if body_b is None or body_b is body_a else [body_a, body_b]
     if name is None:
         name = f"plate_contact{body_a.mbs.systemData.NumberOfObjects()}"
@@ -79,6 +80,7 @@ def add_plate_contact(body_a, body_b=None, *, friction: float = 0.0, stiffness: 
     contact.check_start()
     contact.object_number = add_node_object(body_a.mbs, name, nodes, len(columns), contact.force_callback,
                                             contact.jacobian_callback)
+    register_contact(body_a.mbs, contact)
     return contact
 
 

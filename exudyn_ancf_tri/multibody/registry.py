@@ -9,6 +9,7 @@ support check, the model's VTU series):
     CONNECTORS_KEY  list of the clamp / hinge / prescribed-motion connectors
                     (connections.py's frame connectors, with their callback counts)
     SERIES_KEY      list of the whole-model VTU series (model_output.add_vtu_output)
+    CONTACTS_KEY    list of the contacts (add_contact, add_plate_contact)
 
 The other functions classify the items of ``mbs`` by what Exudyn says about them: rigid
 bodies, and the objects that add algebraic equations.
@@ -66,3 +67,17 @@ def constraint_objects(mbs) -> list[int]:
         return ("Joint" in kind or "Constraint" in kind
                 or kind in ("ConnectorCoordinate", "ConnectorCoordinateVector", "ConnectorDistance"))
     return [i for i in range(sd.NumberOfObjects()) if algebraic(str(mbs.GetObject(i)["objectType"]))]
+
+
+CONTACTS_KEY = "exudyn_ancf_tri_contacts"              # mbs.sys entry: the contacts (add_contact, add_plate_contact)
+
+
+def register_contact(mbs, contact) -> None:
+    """Keep a contact (a Contact or PlateContact, with its ``bodies``) in ``mbs``, for the solve
+    wrappers' Newton tolerance (:mod:`~exudyn_ancf_tri.multibody.contact_tolerance`)."""
+    mbs.sys.setdefault(CONTACTS_KEY, []).append(contact)
+
+
+def contacts(mbs) -> list:
+    """The contacts added to ``mbs``, in order."""
+    return list(mbs.sys.get(CONTACTS_KEY, []))

@@ -24,6 +24,7 @@ import numpy as np
 
 from exudyn_ancf_tri.kernels.kinematics import ElementInversionError
 from exudyn_ancf_tri.multibody.allocations import AllocationCheck
+from exudyn_ancf_tri.multibody.contact_tolerance import contact_tolerances
 from exudyn_ancf_tri.multibody.initial_accelerations import initial_accelerations as start_accelerations
 from exudyn_ancf_tri.multibody.initial_accelerations import nominal_step
 from exudyn_ancf_tri.multibody.progress import progress_lines
@@ -132,7 +133,11 @@ def solve_dynamic(mbs, settings, progress=True, initial_accelerations: str = "st
     constrained M^-1 f, which throws thin plates off when a load or a damped velocity is
     present at the start (:mod:`~exudyn_ancf_tri.multibody.initial_accelerations`). With
     ``computeInitialAccelerations = False`` the run starts from zero accelerations, as Exudyn's.
-    An element inversion comes with what to try: the step used, and the start in the first steps."""
+    An element inversion comes with what to try: the step used, and the start in the first steps.
+    With contacts in the model (``add_contact``, ``add_plate_contact``) and Exudyn's default absolute
+    tolerance 1e-10 N in ``settings``, Newton's absolute tolerance is 1e-8 of the contacting plates'
+    weight during the solve (:mod:`~exudyn_ancf_tri.multibody.contact_tolerance`: a plate at rest on
+    an obstacle is held by the absolute goal, and the default lay under the residual's round-off)."""
     check_explicit_solver(mbs, settings)
     check_loads(mbs)
     threshold = xsolver.solverCheckMemoryAllocationsThreshold
@@ -141,7 +146,7 @@ def solve_dynamic(mbs, settings, progress=True, initial_accelerations: str = "st
     try:
         with start_accelerations(mbs, settings, initial_accelerations, solver_type,
                                  restore=not kwargs.get("updateInitialValues", False)) as start[0], \
-                progress_lines(mbs, settings, progress):
+                progress_lines(mbs, settings, progress), contact_tolerances(mbs, settings.timeIntegration.newton):
             allocations = AllocationCheck(mbs)        # after the start's own solve: the run's alone
             if allocations.enabled:           # Exudyn's check off for this call: ours runs below
                 xsolver.solverCheckMemoryAllocationsThreshold = float("inf")
@@ -223,12 +228,14 @@ def start_from_static(mbs, settings, **kwargs) -> None:
 
 def solve_static(mbs, settings, *, check_supports: bool = True, **kwargs) -> bool:
     """``mbs.SolveStatic`` with the same error translation as :func:`solve_dynamic`, after
-    :func:`check_static_supports` (``check_supports=False`` skips it)."""
+    :func:`check_static_supports` (``check_supports=False`` skips it); with contacts in the model,
+    Newton's absolute tolerance as in :func:`solve_dynamic`."""
     check_loads(mbs)
     if check_supports:
         check_static_supports(mbs, settings)
     try:
-        return mbs.SolveStatic(settings, **kwargs)
+        with contact_tolerances(mbs, settings.staticSolver.newton):
+            return mbs.SolveStatic(settings, **kwargs)
     except Exception as exc:
         cause = _root_cause(exc)
         if isinstance(cause, (ElementInversionError, FloatingPointError)) and cause is not exc:
