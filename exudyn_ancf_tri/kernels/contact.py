@@ -60,12 +60,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from exudyn_ancf_tri.kernels.contact_points import (POINT_SETS, SIDES, ContactPoints, contact_points,  # noqa: F401
+                                                    position_operator)
 from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
 
-#: sides of the plate a point set can lie on: thickness coordinates chi
-SIDES = {"bottom": (-1.0,), "top": (1.0,), "both": (-1.0, 1.0), "mid": (0.0,)}
-#: point sets: the mesh nodes, plus element centroids or edge midpoints; or the points of an area rule
-POINT_SETS = ("nodes", "nodes+centroids", "nodes+midpoints", "quadrature")
 #: default damping ratio of a contact point on its spring, onset depth / thickness, friction regularization [m/s]
 DAMPING_RATIO, ONSET_DEPTH, FRICTION_VELOCITY = 0.5, 1e-5, 1e-2
 #: default depth / thickness over which the damping ramps in
@@ -77,137 +75,17 @@ RESTING_FACTOR, STANDARD_GRAVITY = 1e4, 9.81
 
 
 @dataclass(frozen=True)
-class ContactPoints:
-    """Material points of a plate used for contact: element (P,), parametric points
-    (P, nvars), mesh node (P,; -1 where the point is not a node), thickness coordinate chi
-    (P,), tributary area (P,) [m^2] and the position operator W (3P, n): x = (W q).reshape(P, 3)."""
-    elements: np.ndarray
-    parametric: np.ndarray
-    nodes: np.ndarray
-    chi: np.ndarray
-    area: np.ndarray
-    W: sp.csr_matrix
+class Pose:
+    """A frame moving in space: origin position (3,) [m], rotation (3, 3) (local -> global), origin
+    velocity (3,) [m/s] and angular velocity (3,) [rad/s] in global axes."""
+    position: np.ndarray
+    rotation: np.ndarray
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
 
-    def __len__(self):
-        return len(self.elements)
-
-    def positions(self, q) -> np.ndarray:
-        """Positions (P, 3) [m] at absolute mesh coordinates q (n,)."""
-        return (self.W @ np.asarray(q, float)).reshape(-1, 3)
-
-    def labels(self) -> list[str]:
-        """A readable name of every point: 'node 12 (bottom)', 'element 3 point (top)'."""
-        face = {-1.0: "bottom", 1.0: "top", 0.0: "mid"}
-        return [(f"node {k}" if k >= 0 else f"element {e} point") + f" ({face.get(float(c), f'chi {c:g}')})"
-                for k, e, c in zip(self.nodes, self.elements, self.chi)]
-
-
-def contact_points(kernels, points: str = "nodes", side: str = "both") -> ContactPoints:
-    """The contact points of the plate of ``kernels`` (a MeshKernels): ``points`` one of
-    :data:`POINT_SETS`, ``side`` one of :data:`SIDES` (see the module docstring)."""
-    if points not in POINT_SETS:
-        raise ValueError(f"points must be one of {POINT_SETS}, got {points!r}")
-    if side not in SIDES:
-        raise ValueError(f"side must be one of {tuple(SIDES)}, got {side!r}")
-    mesh, etype = kernels.mesh, kernels.element
-    if points == "quadrature":
-        el, par, node_id, area = _rule_points(mesh, etype)
-        return _on_sides(kernels, el, par, node_id, area, side)
-    conn = mesh.connectivity
-    nE, nn = conn.shape
-    local = etype.node_points()                                        # (nn, nvars)
-    nodes, first = np.unique(conn.ravel(), return_index=True)          # every node, in its first element
-    el, par, node_id = [first // nn], [local[first % nn]], [nodes]
-    per_element = np.full(nE, nn)
-    owner = [np.searchsorted(nodes, conn)]                             # (E, k) point index per element slot
-    n_pts = len(nodes)
-    centre_par = local[:etype.n_corners()].mean(axis=0)
-    has_centre = np.any(np.all(np.isclose(local, centre_par), axis=1))
-    if points == "nodes+centroids" and not has_centre:
-        el.append(np.arange(nE))
-        par.append(np.broadcast_to(centre_par, (nE, local.shape[1])))
-        node_id.append(np.full(nE, -1))
-        owner.append(n_pts + np.arange(nE)[:, None])
-        per_element += 1
-        n_pts += nE
-    elif points == "nodes+midpoints":
-        nc = etype.n_corners()
-        a, b = np.arange(nc), (np.arange(nc) + 1) % nc
-        pairs = np.sort(np.stack([conn[:, a], conn[:, b]], axis=2), axis=2).reshape(-1, 2)   # (E nc, 2)
-        edges, first_edge, inverse = np.unique(pairs, axis=0, return_index=True, return_inverse=True)
-        ee, kk = first_edge // nc, first_edge % nc
-        mid = 0.5 * (local[a][kk] + local[b][kk])
-        # an edge that already carries a mid-side node (SNQ) is left out
-        dup = np.any(np.all(np.isclose(mid[:, None], local[None]), axis=2), axis=1)
-        keep = ~dup
-        new_index = np.full(len(edges), -1)
-        new_index[keep] = n_pts + np.arange(keep.sum())
-        el.append(ee[keep])
-        par.append(mid[keep])
-        node_id.append(np.full(keep.sum(), -1))
-        slots = new_index[inverse.ravel()].reshape(nE, nc)
-        owner.append(slots)
-        per_element += (slots >= 0).sum(axis=1)
-        n_pts += int(keep.sum())
-    el, par, node_id = np.concatenate(el), np.concatenate(par), np.concatenate(node_id)
-    # tributary areas: each element's reference area split equally over its points on a face
-    owners = np.concatenate(owner, axis=1)
-    share = np.broadcast_to((_element_areas(mesh) / per_element)[:, None], owners.shape)
-    valid = owners >= 0
-    area = np.bincount(owners[valid], weights=share[valid], minlength=n_pts)
-    return _on_sides(kernels, el, par, node_id, area, side)
-
-
-def _rule_points(mesh, etype):
-    """(element, parametric point, node -1, area) of the "quadrature" set: every element's points of
-    an area rule exact to degree 4 (triangles: Dunavant's 6 points; quads: Gauss 3 x 3), each with
-    its weight's share of the element's area, so that a uniform pressure's load sum_p A_p S(p)^T is
-    the consistent one, int S^T dA, of elements up to quartic: the load that moves a flat plate as
-    a rigid body (nodes with equal shares load the nodal positions only, and a flat impact bends it)."""
-    from exudyn_ancf_tri.core.quadrature import gauss_legendre, triangle_rule
-    if etype.cell == "triangle":
-        bary, w = triangle_rule(4)
-        local, share = np.c_[bary, np.zeros(len(w))], 2.0 * w
-    else:
-        x, w = gauss_legendre(3)
-        u, wu = (x + 1) / 2, w / 2
-        local = np.array([[a, b, 0.0] for b in u for a in u])
-        share = np.outer(wu, wu).ravel()
-    nE, nq = mesh.connectivity.shape[0], len(share)
-    return (np.repeat(np.arange(nE), nq), np.tile(local, (nE, 1)), np.full(nE * nq, -1),
-            (_element_areas(mesh)[:, None] * share[None]).ravel())
-
-
-def _on_sides(kernels, el, par, node_id, area, side) -> ContactPoints:
-    """The points (el, par (P, nvars), node_id, area) on each face of ``side``, with their W."""
-    mesh = kernels.mesh
-    chis = SIDES[side]
-    el_all = np.tile(el, len(chis))
-    par_all = np.tile(par, (len(chis), 1))
-    chi_all = np.repeat(np.asarray(chis), len(el))
-    par_all[:, -1] = chi_all
-    mp = kernels.material_points(el_all, par_all)
-    W = position_operator(mesh, mp.elements, mp.N)
-    return ContactPoints(el_all, par_all, np.tile(node_id, len(chis)), chi_all, np.tile(area, len(chis)), W)
-
-
-def _element_areas(mesh) -> np.ndarray:
-    """Reference (straight) area of every element (E,) [m^2]."""
-    v = mesh.corner_vertices()
-    normal = np.cross(v[:, 1] - v[:, 0], v[:, -1] - v[:, 0])
-    return np.linalg.norm(normal, axis=1) * (0.5 if mesh.element.cell == "triangle" else 1.0)
-
-
-def position_operator(mesh, elements, N) -> sp.csr_matrix:
-    """W (3P, n) with x_p = sum_a N_pa r_a (the element's nodal vectors): rows 3p + i."""
-    P, A = N.shape
-    cols = mesh.element_dofs[elements].reshape(P, A, 3)
-    rows = np.broadcast_to(3 * np.arange(P)[:, None, None] + np.arange(3), (P, A, 3))
-    vals = np.broadcast_to(N[:, :, None], (P, A, 3))
-    W = sp.coo_matrix((vals.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * P, mesh.n_coordinates)).tocsr()
-    W.sum_duplicates()
-    W.eliminate_zeros()
-    return W
+    def point_velocities(self, x) -> np.ndarray:
+        """Velocities (P, 3) [m/s] of the frame's material points at x (P, 3)."""
+        return self.velocity + np.cross(self.angular_velocity, x - self.position)
 
 
 def law_modulus(law) -> float | None:
@@ -378,9 +256,26 @@ class PenaltyContact:
         return (self.W @ np.asarray(v, float)).reshape(-1, 3)
 
     # ------------------------------------------------------------ per point
+    #: None: the obstacles are fixed in space; else a :class:`Pose` of the frame they are given in
+    #: (a rigid body's, set by the caller before each evaluation: multibody.contact)
+    pose = None
+
+    def _local(self, x) -> np.ndarray:
+        """Points x (P, 3) in the obstacles' frame."""
+        return x if self.pose is None else (x - self.pose.position) @ self.pose.rotation
+
+    def _evaluate(self, o, x):
+        """(g, n, H) of obstacle o at the points x (P, 3), in global axes."""
+        if self.pose is None:
+            return o.evaluate(x)
+        R = self.pose.rotation
+        g, n, H = o.evaluate(self._local(x))
+        H = np.broadcast_to(H, (len(x), 3, 3))
+        return g, n @ R.T, np.einsum("ij,pjk,lk->pil", R, H, R)
+
     def gaps(self, q) -> np.ndarray:
         """Signed distance (P, n_obstacles) [m] of every point to every obstacle."""
-        x = self.positions(q)
+        x = self._local(self.positions(q))
         return np.stack([o.distance(x) for o in self.obstacles], axis=1)
 
     def point_forces(self, q, v=None, jacobian: bool = False):
@@ -388,6 +283,8 @@ class PenaltyContact:
         (P, 3, 3)), summed over the obstacles; v: coordinate velocities (None: 0)."""
         x = self.positions(q)
         xv = np.zeros_like(x) if v is None else self.velocities(v)
+        if self.pose is not None:                    # the velocity relative to the moving obstacles
+            xv = xv - self.pose.point_velocities(x)
         f = np.zeros_like(x)
         if jacobian:
             A, B = np.zeros((len(x), 3, 3)), np.zeros((len(x), 3, 3))
@@ -396,13 +293,13 @@ class PenaltyContact:
         if self.compiled:
             from exudyn_ancf_tri.kernels.compiled_contact import penalty_into
             for o in self.obstacles:
-                g, n, H = o.evaluate(x)
+                g, n, H = self._evaluate(o, x)
                 penalty_into(np.ascontiguousarray(g, float), np.ascontiguousarray(n, float),
                              np.ascontiguousarray(np.broadcast_to(H, (len(x), 3, 3)), float), xv, self.k, self.d,
                              self.mu, self.delta0, self.v_eps, self.delta_d, self.cap, jacobian, f, A, B)
-            return (f, A, B) if jacobian else f
+            return (f, *self._moving(A, B)) if jacobian else f
         for o in self.obstacles:                     # a few obstacles; every point at once
-            g, n, H = o.evaluate(x)
+            g, n, H = self._evaluate(o, x)
             out = penalty_forces(g, n, H, xv, self.k, self.d, self.mu, self.delta0, self.v_eps, jacobian, self.delta_d,
                                  self.cap)
             if jacobian:
@@ -411,11 +308,20 @@ class PenaltyContact:
                 B += out[2]
             else:
                 f += out
-        return (f, A, B) if jacobian else f
+        return (f, *self._moving(A, B)) if jacobian else f
+
+    def _moving(self, A, B):
+        """(df/dx, df/dv) with the obstacles' frame turning at omega: the relative velocity
+        v - (v_o + omega x (x - p)) adds -df/dv [omega]x to df/dx."""
+        if self.pose is None or not np.any(self.pose.angular_velocity):
+            return A, B
+        w = self.pose.angular_velocity
+        Wx = np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+        return A - B @ Wx, B
 
     def energy(self, q) -> float:
         """Elastic penalty energy [J] (sum over points and obstacles)."""
-        x = self.positions(q)
+        x = self._local(self.positions(q))
         return float(sum(penalty_energy(o.distance(x), self.k, self.delta0).sum() for o in self.obstacles))
 
     # ------------------------------------------------------------ generalized

@@ -30,6 +30,7 @@ from exudyn_ancf_tri.kernels import contact as kc
 from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
 from exudyn_ancf_tri.multibody.node_objects import add_node_object, node_coordinates, nodes_of_coordinates
 from exudyn_ancf_tri.multibody.registry import register_contact
+from exudyn_ancf_tri.multibody.rigid_obstacles import add_reaction_loads, check_rigid_body, rigid_pose
 
 
 #: check_start lets through depths below START_TOLERANCE h (round-off of a touching point)
@@ -41,7 +42,7 @@ STEPS_PER_CONTACT_PERIOD = 40
 def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | None = None,
                 damping: float | None = None, points: str = "nodes", side: str = "both",
                 onset: float | None = None, damping_depth: float | None = None, friction_velocity: float = kc.FRICTION_VELOCITY,
-                name: str | None = None) -> "Contact":
+                rigid_body: int | None = None, name: str | None = None) -> "Contact":
     """Penalty contact of ``body`` (a PlateBody) with one obstacle or a list of them
     (:class:`~exudyn_ancf_tri.kernels.contact_surfaces.Plane`, ``Sphere``, ``Cylinder``, ``Box``).
 
@@ -58,7 +59,11 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
     (default), "bottom", "top" or "mid" (chi = -1 / +1 / 0). onset: depth of the C1 quadratic
     onset delta0 [m], default 1e-5 h; damping_depth: the depth delta_d [m] over which the damping
     ramps in, default 1e-5 h (the damping force is also capped at the elastic force, so that it does
-    not jump in at first touch; :mod:`~exudyn_ancf_tri.kernels.contact`). Returns a :class:`Contact`;
+    not jump in at first touch; :mod:`~exudyn_ancf_tri.kernels.contact`). rigid_body: None (the
+    obstacles are fixed in space) or the object number of an Exudyn rigid body that carries them,
+    given in its body frame: they move with it and the reaction acts on it
+    (:mod:`~exudyn_ancf_tri.multibody.rigid_obstacles`; the start is then not checked for
+    penetration, the body's pose being known only after ``Assemble``). Returns a :class:`Contact`;
     the model's solves then use a Newton tolerance of its own
     (:mod:`~exudyn_ancf_tri.multibody.contact_tolerance`)."""
     name = _name(body, name)
@@ -91,9 +96,14 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
     law = kc.PenaltyContact(cp, items, defaults["stiffness"], c, mu, delta0, v_eps, columns=coords,
                             reference=body.q_ref, delta_d=delta_d)
     contact = Contact(body, name, law, coords)
-    contact.check_start()
+    if rigid_body is None:
+        contact.check_start()
+    else:
+        contact.rigid_body = check_rigid_body(body.mbs, rigid_body, name)
     contact.object_number = add_node_object(body.mbs, name, nodes, len(coords), contact.force_callback,
                                             contact.jacobian_callback)
+    if rigid_body is not None:
+        contact.reaction_loads = add_reaction_loads(contact)
     register_contact(body.mbs, contact)
     return contact
 
@@ -110,6 +120,7 @@ class Contact:
     def __init__(self, body, name: str, law: kc.PenaltyContact, coordinates: np.ndarray):
         self.body, self.name, self.law, self.coordinates = body, name, law, coordinates
         self.bodies = [body]
+        self.rigid_body = None                                 # the Exudyn rigid body carrying the obstacles
         self.object_number = -1
         self.n_force = self.n_jacobian = 0
         area = law.points.area
@@ -129,6 +140,7 @@ class Contact:
     # ------------------------------------------------------------ Exudyn callbacks
     def force_callback(self, mbs, t, itemNumber, q, q_t):
         self.n_force += 1
+        self._set_pose(exu.ConfigurationType.Current)
         f = self.law.force(np.asarray(q, float), np.asarray(q_t, float))
         if not np.isfinite(f.sum()):
             raise FloatingPointError(f"{self.name}: non-finite contact force at t = {t:.6g} s")
@@ -136,13 +148,24 @@ class Contact:
 
     def jacobian_callback(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.n_jacobian += 1
+        self._set_pose(exu.ConfigurationType.Current)
         return self.law.jacobian(np.asarray(q, float), np.asarray(q_t, float), fODE2, fODE2_t)
 
     # ------------------------------------------------------------ state
+    def _set_pose(self, configuration):
+        """The law's obstacle frame: the rigid body's pose in ``configuration`` (None: fixed)."""
+        if self.rigid_body is not None:
+            self.law.pose = rigid_pose(self.body.mbs, self.rigid_body, configuration)
+
     def _state(self, configuration):
+        self._set_pose(configuration)
         u = self.body.coordinates(configuration) - self.body.q_ref
         v = self.body.velocities(configuration)
         return u[self.coordinates], v[self.coordinates]
+
+    def point_positions(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
+        """Positions (P, 3) [m] of the contact points (order: ``law.points``)."""
+        return self.law.positions(self._state(configuration)[0])
 
     def point_forces(self, configuration=exu.ConfigurationType.Current) -> np.ndarray:
         """Contact force on every contact point (P, 3) [N] (order: ``law.points``)."""
