@@ -19,7 +19,8 @@ per step; ms / Newton iteration: ms / step over f; contact ms: time in the conta
 jacobian per step (measured around them here).
 Writes the "contact_costs" section of benchmarks/RESULTS.md with the machine and the load.
 
-    python benchmarks/contact_costs.py [--sizes 128 512] [--steps 200] [--repeat 3] [--no-write]
+    python benchmarks/contact_costs.py [--sizes 128 512] [--steps 200] [--repeat 3] [--spectral-radius 1]
+                                       [--section contact_costs] [--no-write]
 """
 from __future__ import annotations
 
@@ -43,7 +44,7 @@ L, H, H_STEP = 0.4, 0.01, 1e-4
 ROWS = ("free", "contact, far", "contact, landing", "contact, resting")
 
 
-def build(row: str, triangles: int, steps: int):
+def build(row: str, triangles: int, steps: int, rho: float = 1.0):
     """(mbs, settings, body, contact or None, timer [s]) of one row's model."""
     import exudyn as exu
     from exudyn_ancf_tri import Plane, PlaneStressCorrectedSVK, add_contact, add_plate, default_settings, plate
@@ -69,21 +70,21 @@ def build(row: str, triangles: int, steps: int):
                     timer[0] += time.perf_counter() - t0
             setattr(law, attr, timed)
     mbs.Assemble()
-    return mbs, default_settings(steps * H_STEP, H_STEP, solution_file=False), body, contact, timer
+    return mbs, default_settings(steps * H_STEP, H_STEP, solution_file=False, spectral_radius=rho), body, contact, timer
 
 
-def measure(sizes, steps: int, repeat: int) -> list[dict]:
+def measure(sizes, steps: int, repeat: int, rho: float = 1.0) -> list[dict]:
     import numba
     numba.set_num_threads(1)
     from exudyn_ancf_tri import solve_dynamic
     best = {}
     for triangles in sizes:
         for row in ROWS:                                          # warm-up: compile, first calls
-            mbs, settings, *_ = build(row, triangles, 5)
+            mbs, settings, *_ = build(row, triangles, 5, rho)
             solve_dynamic(mbs, settings, progress=False)
         for _ in range(repeat):
             for row in ROWS:
-                mbs, settings, body, contact, timer = build(row, triangles, steps)
+                mbs, settings, body, contact, timer = build(row, triangles, steps, rho)
                 t0 = time.perf_counter()
                 solve_dynamic(mbs, settings, progress=False)
                 wall = (time.perf_counter() - t0) / steps
@@ -97,12 +98,14 @@ def measure(sizes, steps: int, repeat: int) -> list[dict]:
     return [best[row, t] for t in sizes for row in ROWS]
 
 
-def table(rows, steps: int, repeat: int) -> str:
+def table(rows, steps: int, repeat: int, rho: float = 1.0) -> str:
     load = os.getloadavg()
-    out = [f"Per-step cost of contact (`python benchmarks/contact_costs.py --steps {steps} --repeat {repeat}`), "
+    out = [f"Per-step cost of contact (`python benchmarks/contact_costs.py --steps {steps} --repeat {repeat}"
+           f"{'' if rho == 1.0 else f' --spectral-radius {rho:g}'}`), "
            f"fastest of {repeat} interleaved runs after a warm-up, one thread. Machine: {machine()}; load average "
            f"{load[0]:.1f} (1 min) at the end.",
-           f"FNMC plate {L} x {L} x {H} m, E 1e8, rho 1000, gravity, GeneralizedAlpha default_settings, h = {H_STEP} s; "
+           f"FNMC plate {L} x {L} x {H} m, E 1e8, rho 1000, gravity, GeneralizedAlpha default_settings (spectral radius "
+           f"{rho:g}), h = {H_STEP} s; "
            "ground Plane, default penalty stiffness and damping, friction 0.3, points on both faces at the nodes.",
            "", "| triangles | row | ms / step | x free | f / J | ms / Newton iteration | x free | contact ms / step | "
                "points (active at the end) |",
@@ -125,12 +128,15 @@ def main(argv=None):
     ap.add_argument("--sizes", type=int, nargs="+", default=sorted(SIZES), choices=sorted(SIZES))
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--spectral-radius", type=float, default=1.0, help="GeneralizedAlpha rho_inf of every row")
+    ap.add_argument("--section", default="contact_costs", help="the RESULTS.md section written")
     ap.add_argument("--no-write", action="store_true")
     args = ap.parse_args(argv)
-    text = table(measure(args.sizes, args.steps, args.repeat), args.steps, args.repeat)
+    rho = args.spectral_radius
+    text = table(measure(args.sizes, args.steps, args.repeat, rho), args.steps, args.repeat, rho)
     print(text)
     if not args.no_write:
-        write_section("contact_costs", text)
+        write_section(args.section, text)
 
 
 if __name__ == "__main__":
