@@ -177,6 +177,35 @@ def _model(h=0.005, z=None, **contact):
     return SC, mbs, mesh, body, add_contact(body, Plane([0, 0, 0], [0, 0, 1]), **contact)
 
 
+def test_plate_callbacks_carry_the_contact_force_and_its_jacobian():
+    """The contact rides in the plate's own callbacks (body.force_hooks): the plate's force callback
+    is its force without the contact plus the contact's, and the plate's jacobian callback equals
+    finite differences of it (fODE2 -df/dq + fODE2_t -df/dq_t) with points pushed in and sliding."""
+    SC, mbs, mesh, body, c = _model(friction=0.3, stiffness=1e7)
+    assert body.force_hooks == [c] and c.object_number == body.object_number
+    n = len(body.active)
+    rng = np.random.default_rng(9)
+    q = 1e-6 * rng.standard_normal(n)
+    q[2::3] -= 1e-5                                            # z components pushed into the ground
+    qt = 0.05 * rng.standard_normal(n)
+    f = lambda q_, qt_: body._force(mbs, 0.0, body.object_number, list(q_), list(qt_))      # noqa: E731
+    body.force_hooks.clear()
+    bare = f(q, qt)
+    body.force_hooks.append(c)
+    u = body.full_displacement(q)
+    Qc = c.law.force(u[c.coordinates], body.full_velocity(qt)[c.coordinates])
+    assert np.abs(Qc).max() > 0
+    np.testing.assert_allclose(f(q, qt) - bare, Qc, rtol=0, atol=1e-9 * np.abs(Qc).max())
+    a, b = 2.77e-7, 5.53e-4
+    J = body.jacobian_matrix(q, qt, a, b)
+    eps, dq = 1e-9, rng.standard_normal(n)
+    fd = -a * (f(q + eps * dq, qt) - f(q - eps * dq, qt)) / (2 * eps) \
+        - b * (f(q, qt + eps * dq) - f(q, qt - eps * dq)) / (2 * eps)
+    assert np.linalg.norm(J @ dq - fd) < 1e-5 * np.linalg.norm(fd)
+    body.force_hooks.clear()                                   # the plate alone misses the contact's part
+    assert np.linalg.norm(body.jacobian_matrix(q, qt, a, b) @ dq - fd) > 1e-3 * np.linalg.norm(fd)
+
+
 def test_jacobian_callback_follows_exudyns_convention():
     SC, mbs, mesh, body, c = _model(friction=0.3, stiffness=1e7)
     m = len(c.coordinates)
@@ -251,8 +280,8 @@ def test_bad_inputs_raise_clear_errors():
         Plane([0, 0, 0], [0, 0, 0])
     with pytest.raises(ValueError, match="rotation"):
         Box([0, 0, 0], [1, 1, 1], rotation=np.diag([1.0, 1.0, -1.0]))
-    n_objects = mbs.systemData.NumberOfObjects()
-    assert n_objects == 2                                        # the plate and the first contact only
+    assert mbs.systemData.NumberOfObjects() == 1                 # the plate: contacts ride in its callbacks
+    assert len(body.force_hooks) == 1                            # the first contact only: the refused ones left none
 
 
 def test_default_parameters_are_documented_values():

@@ -617,4 +617,9 @@ MUTANTS = [
            [("            xv = xv - self.pose.point_velocities(x)\n", "            xv = xv + 0.0 * self.pose.point_velocities(x)\n")],
            "the moving obstacle's velocity left out of the relative velocity",
            ["tests/test_rigid_obstacles.py"]),
+    Mutant("contact-hook-jacobian-dropped", P + "multibody/callbacks.py",
+           [("                J = J + hook.active_jacobian(u, vf, fODE2, fODE2_t)\n",
+             "                J = J + 0.0 * hook.active_jacobian(u, vf, fODE2, fODE2_t)\n")],
+           "the contacts left out of the plate's jacobian (the force stays)",
+           ["tests/test_contact.py::test_plate_callbacks_carry_the_contact_force_and_its_jacobian"]),
 ]

@@ -7,7 +7,8 @@ Exudyn's ``ObjectGenericODE2`` of a :class:`~exudyn_ancf_tri.multibody.body.Plat
 
 with ``q``, ``q_t`` the displacements [m, -] and velocities of the body's active coordinates
 (Python lists, measured from the reference). The force is elastic + gravity + damping, one
-vectorized kernel call; the jacobian is the analytic sparse fODE2 (-df/dq) + fODE2_t (-df/dq_t)
+vectorized kernel call, plus the body's contacts (``force_hooks``: each ``add_force`` /
+``active_jacobian``, :class:`~exudyn_ancf_tri.multibody.contact.Contact`); the jacobian is the analytic sparse fODE2 (-df/dq) + fODE2_t (-df/dq_t)
 (Exudyn's factors: EXUDYN_NOTES.md), so that GeneralizedAlpha, SolveStatic and
 ComputeODE2Eigenvalues run without numerical differentiation.
 
@@ -93,6 +94,14 @@ class PlateCallbacks:
         except ElementInversionError as e:
             raise ElementInversionError(f"at t = {t:.6g} s: {e}", e.element, e.point, e.det) from None
         f += self.gravity_force
+        if self.force_hooks:                                  # contacts (add_contact): in this call, no object of their own
+            va = b["va"]
+            va[:] = q_t
+            vf = va if self.all_active else b["v"]
+            if not self.all_active:
+                vf[self.active] = va
+            for hook in self.force_hooks:
+                hook.add_force(t, u, vf, f)
         if not np.isfinite(f.sum()):                          # NaN/inf anywhere makes the sum so
             bad = np.flatnonzero(~np.isfinite(f))
             where = f"at mesh coordinate {int(bad[0])}" if bad.size else "(its sum overflows)"
@@ -178,6 +187,11 @@ class PlateCallbacks:
         else:
             K = self.kernels.tangent_stiffness(u=self.full_displacement(q))
         J = self._combined(K, D, factor, fODE2_t)
+        if self.force_hooks:                                  # contacts' fODE2 K_c + fODE2_t D_c, on the active coordinates
+            u = self.full_displacement(q)
+            vf = self.full_velocity(np.asarray(q_t, float))
+            for hook in self.force_hooks:
+                J = J + hook.active_jacobian(u, vf, fODE2, fODE2_t)
         self.times.jacobian += time.perf_counter() - t0
         self.times.n_jacobian += 1
         return J

@@ -1,13 +1,15 @@
-"""Contact of a plate body with rigid obstacles fixed in space, as a penalty force in Exudyn.
+"""Contact of a plate body with rigid obstacles (fixed in space or carried by a rigid body), as a
+penalty force in Exudyn.
 
-:func:`add_contact` adds one ``ObjectGenericODE2`` over the plate's (non-pinned) nodes, with an
-all-zero mass matrix, a ``forceUserFunction`` returning the penalty contact force Q = W^T f of
-the contact points and a ``jacobianUserFunction`` returning ``fODE2 * K + fODE2_t * D`` with the
-analytic K = -dQ/dq, D = -dQ/dq_t (:mod:`exudyn_ancf_tri.kernels.contact`: points, law,
-defaults; :mod:`exudyn_ancf_tri.kernels.contact_surfaces`: Plane, Sphere, Cylinder, Box).
-It returns a :class:`Contact` with the ObjectIndex and queries at the current state
-(per-point forces, total force, penetration, number of active points) and a sensor of the
-total contact force.
+:func:`add_contact` adds the penalty contact force Q = W^T f of the contact points to the plate's
+own ``forceUserFunction`` and ``fODE2 * K + fODE2_t * D`` with the analytic K = -dQ/dq,
+D = -dQ/dq_t to its ``jacobianUserFunction`` (``PlateBody.force_hooks``;
+:mod:`exudyn_ancf_tri.kernels.contact`: law, defaults; :mod:`~exudyn_ancf_tri.kernels.contact_points`;
+:mod:`exudyn_ancf_tri.kernels.contact_surfaces`: Plane, Sphere, Cylinder, Box). An Exudyn object of its
+own over the plate's nodes (the first design) cost 1.2-1.4x a step with no point touching: Exudyn
+hands every object its coordinates as lists. It returns a :class:`Contact` with queries at the
+current state (per-point forces, total force, penetration, number of active points) and a sensor
+of the total contact force.
 
 Example::
 
@@ -25,10 +27,11 @@ from __future__ import annotations
 
 import exudyn as exu
 import numpy as np
+import scipy.sparse as sp
 
 from exudyn_ancf_tri.kernels import contact as kc
 from exudyn_ancf_tri.kernels.contact_surfaces import obstacle_list
-from exudyn_ancf_tri.multibody.node_objects import add_node_object, node_coordinates, nodes_of_coordinates
+from exudyn_ancf_tri.multibody.node_objects import node_coordinates, nodes_of_coordinates
 from exudyn_ancf_tri.multibody.registry import register_contact
 from exudyn_ancf_tri.multibody.rigid_obstacles import add_reaction_loads, check_rigid_body, rigid_pose
 
@@ -90,7 +93,7 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
         cp = kc.contact_points(body.kernels, points, side)
     except ValueError as exc:
         raise ValueError(f"{name}: {exc}") from None
-    nodes, coords = object_coordinates(body, cp.W)
+    _, coords = object_coordinates(body, cp.W)
     if not len(coords):
         raise ValueError(f"{name}: every contact point sits on pinned nodes; nothing can move")
     law = kc.PenaltyContact(cp, items, defaults["stiffness"], c, mu, delta0, v_eps, columns=coords,
@@ -100,8 +103,11 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
         contact.check_start()
     else:
         contact.rigid_body = check_rigid_body(body.mbs, rigid_body, name)
-    contact.object_number = add_node_object(body.mbs, name, nodes, len(coords), contact.force_callback,
-                                            contact.jacobian_callback)
+    # the contact rides in the plate's own force and jacobian callbacks (PlateBody.force_hooks): an
+    # ObjectGenericODE2 of its own over the plate's nodes cost 1.2-1.4x a step with no point touching
+    # (Exudyn hands every object its coordinates as lists), benchmarks/contact_costs.py
+    contact.object_number = body.object_number
+    body.force_hooks.append(contact)
     if rigid_body is not None:
         contact.reaction_loads = add_reaction_loads(contact)
     register_contact(body.mbs, contact)
@@ -111,7 +117,9 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
 class Contact:
     """A penalty contact of a plate with rigid obstacles (made by :func:`add_contact`).
 
-    ``object_number``: its ObjectGenericODE2; ``law``: the kernels'
+    ``object_number``: the plate's ObjectGenericODE2, whose force and jacobian callbacks evaluate the
+    contact (:meth:`add_force`, :meth:`active_jacobian`; ``force_callback`` / ``jacobian_callback``
+    give the same on the contact's own coordinates); ``law``: the kernels'
     :class:`~exudyn_ancf_tri.kernels.contact.PenaltyContact` (``law.points``: the contact
     points, ``law.k`` / ``law.d``: their springs [N/m] and dampers [N s/m]); ``stiffness``,
     ``damping``: the areal values used. Queries read the body's current state (or the
@@ -145,6 +153,33 @@ class Contact:
         if not np.isfinite(f.sum()):
             raise FloatingPointError(f"{self.name}: non-finite contact force at t = {t:.6g} s")
         return memoryview(f)
+
+    def add_force(self, t, u, v, f) -> None:
+        """Add the generalized contact force to the plate's force f (n,) [N] at its mesh
+        displacement u (n,) and coordinate velocities v (n,) (the plate's force callback)."""
+        self.n_force += 1
+        self._set_pose(exu.ConfigurationType.Current)
+        Q = self.law.force(u[self.coordinates], v[self.coordinates])
+        if not np.isfinite(Q.sum()):
+            raise FloatingPointError(f"{self.name}: non-finite contact force at t = {t:.6g} s")
+        f[self.coordinates] += Q
+
+    def active_jacobian(self, u, v, fODE2: float, fODE2_t: float):
+        """fODE2 K + fODE2_t D of the contact on the plate's active coordinates (csr) at its mesh
+        displacement u and velocities v (the plate's jacobian callback)."""
+        self.n_jacobian += 1
+        self._set_pose(exu.ConfigurationType.Current)
+        Jc = self.law.jacobian(u[self.coordinates], v[self.coordinates], fODE2, fODE2_t)
+        P = getattr(self, "_to_active", None)
+        if P is None:                                          # contact coordinates -> active ones, once
+            body = self.body
+            pos = np.full(body.mesh.n_coordinates, -1)
+            pos[body.active] = np.arange(len(body.active))
+            rows = pos[self.coordinates]
+            keep = np.flatnonzero(rows >= 0)
+            P = self._to_active = sp.csr_matrix((np.ones(len(keep)), (rows[keep], keep)),
+                                                shape=(len(body.active), len(self.coordinates)))
+        return (P @ Jc @ P.T).tocsr()
 
     def jacobian_callback(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.n_jacobian += 1
