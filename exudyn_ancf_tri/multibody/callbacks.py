@@ -96,7 +96,8 @@ class PlateCallbacks:
         f += self.gravity_force
         if self.force_hooks:                                  # contacts (add_contact): in this call, no object of their own
             va = b["va"]
-            va[:] = q_t
+            if not damped:                                    # a damped call has copied them already
+                va[:] = q_t
             vf = va if self.all_active else b["v"]
             if not self.all_active:
                 vf[self.active] = va
@@ -176,8 +177,9 @@ class PlateCallbacks:
         D = None                                              # -df/dq_t of the Kelvin-Voigt stress
         v = np.asarray(q_t, float) if self.viscosity else None
         factor = fODE2                                        # what _combined scales K by
+        u = self.full_displacement(q)
         if self.viscosity and (v.any() or fODE2_t):
-            u, vf = self.full_displacement(q), self.full_velocity(v)
+            vf = self.full_velocity(v)
             if hasattr(self.kernels, "viscoelastic_jacobian"):    # fODE2 K + fODE2_t D in one pass
                 K = self.kernels.viscoelastic_jacobian(u=u, v=vf, eta=self.viscosity, a=fODE2, b=fODE2_t,
                                                        rate_tol=JACOBIAN_RATE_TOL)    # Newton's matrix
@@ -185,10 +187,9 @@ class PlateCallbacks:
             else:
                 _, K, D = self.kernels.viscoelastic_force_and_tangents(u=u, v=vf, eta=self.viscosity)
         else:
-            K = self.kernels.tangent_stiffness(u=self.full_displacement(q))
+            K = self.kernels.tangent_stiffness(u=u)
         J = self._combined(K, D, factor, fODE2_t)
         if self.force_hooks:                                  # contacts' fODE2 K_c + fODE2_t D_c, on the active coordinates
-            u = self.full_displacement(q)
             vf = self.full_velocity(np.asarray(q_t, float))
             for hook in self.force_hooks:
                 J = J + hook.active_jacobian(u, vf, fODE2, fODE2_t)
