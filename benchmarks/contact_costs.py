@@ -11,7 +11,10 @@ Rows, each the same plate and start:
 * ``contact, landing``: the ground at z = 0 (default stiffness and damping, friction 0.3, points on
   both faces at the nodes): the plate lands within the run (1 mm fall: 14 ms) and lies on it;
 * ``contact, resting``: the plate's bottom face starts on the ground, at rest (every bottom point
-  touches through the run).
+  touches through the run): it sinks into its contact springs (1e-4 h) and settles within the run;
+* ``contact, settled``: the same start, timed over the ``--steps`` steps after ``--settle`` steps
+  (default 400, 40 ms) of one run: the plate at rest on the ground, with the jacobian renewal rule
+  (:mod:`~exudyn_ancf_tri.multibody.jacobian_renewal`) as it stands by then.
 
 ms / step: wall time of ``solve_dynamic`` / steps, the fastest of ``--repeat`` interleaved runs after a
 warm-up run of each; x: over ``free`` of the same size; f / J: the plate's force / jacobian callbacks
@@ -20,7 +23,7 @@ jacobian per step (measured around them here).
 Writes the "contact_costs" section of benchmarks/RESULTS.md with the machine and the load.
 
     python benchmarks/contact_costs.py [--sizes 128 512] [--steps 200] [--repeat 3] [--spectral-radius 1]
-                                       [--section contact_costs] [--no-write]
+                                       [--settle 400] [--section contact_costs] [--no-write]
 """
 from __future__ import annotations
 
@@ -41,7 +44,7 @@ except ImportError:
 
 SIZES = {128: 4, 512: 8}
 L, H, H_STEP = 0.4, 0.01, 1e-4
-ROWS = ("free", "contact, far", "contact, landing", "contact, resting")
+ROWS = ("free", "contact, far", "contact, landing", "contact, resting", "contact, settled")
 
 
 def build(row: str, triangles: int, steps: int, rho: float = 1.0):
@@ -49,7 +52,7 @@ def build(row: str, triangles: int, steps: int, rho: float = 1.0):
     import exudyn as exu
     from exudyn_ancf_tri import Plane, PlaneStressCorrectedSVK, add_contact, add_plate, default_settings, plate
     nm = SIZES[triangles]
-    z = 0.5 * H + (0.0 if row == "contact, resting" else 1e-3)            # mid-surface height
+    z = 0.5 * H + (0.0 if row in ("contact, resting", "contact, settled") else 1e-3)   # mid-surface height
     mesh = plate("FNMC", L, L, H, nm=nm, ny=nm, pattern="symmetric", origin=(0.0, 0.0, z))
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, PlaneStressCorrectedSVK(1e8, 0.3, 1000.0), gravity=[0, 0, -9.81],
@@ -73,23 +76,40 @@ def build(row: str, triangles: int, steps: int, rho: float = 1.0):
     return mbs, default_settings(steps * H_STEP, H_STEP, solution_file=False, spectral_radius=rho), body, contact, timer
 
 
-def measure(sizes, steps: int, repeat: int, rho: float = 1.0) -> list[dict]:
+def window(mbs, body, timer, start: float) -> dict:
+    """Records (perf_counter, force / jacobian calls, contact time) when the run reaches t = ``start``
+    [s], by a PreStepUserFunction (solve_dynamic chains its own progress lines after it)."""
+    mark = {}
+
+    def pre_step(mbs_, t):
+        if not mark and t >= start - 0.5 * H_STEP:
+            mark.update(t0=time.perf_counter(), f=body.times.n_force, J=body.times.n_jacobian, c=timer[0])
+        return True
+    mbs.SetPreStepUserFunction(pre_step)
+    return mark
+
+
+def measure(sizes, steps: int, repeat: int, rho: float = 1.0, settle: int = 400) -> list[dict]:
     import numba
     numba.set_num_threads(1)
     from exudyn_ancf_tri import solve_dynamic
     best = {}
     for triangles in sizes:
-        for row in ROWS:                                          # warm-up: compile, first calls
+        for row in ROWS[:-1]:                                     # warm-up: compile, first calls
             mbs, settings, *_ = build(row, triangles, 5, rho)
             solve_dynamic(mbs, settings, progress=False)
         for _ in range(repeat):
             for row in ROWS:
-                mbs, settings, body, contact, timer = build(row, triangles, steps, rho)
+                first = settle if row == "contact, settled" else 0
+                mbs, settings, body, contact, timer = build(row, triangles, first + steps, rho)
+                mark = window(mbs, body, timer, first * H_STEP) if first else {}
                 t0 = time.perf_counter()
                 solve_dynamic(mbs, settings, progress=False)
-                wall = (time.perf_counter() - t0) / steps
-                r = dict(row=row, triangles=triangles, ms=1e3 * wall, f=body.times.n_force / steps,
-                         J=body.times.n_jacobian / steps, contact_ms=1e3 * timer[0] / steps,
+                end = time.perf_counter()
+                t0, f0, J0, c0 = (mark["t0"], mark["f"], mark["J"], mark["c"]) if first else (t0, 0, 0, 0.0)
+                r = dict(row=row, triangles=triangles, ms=1e3 * (end - t0) / steps,
+                         f=(body.times.n_force - f0) / steps, J=(body.times.n_jacobian - J0) / steps,
+                         contact_ms=1e3 * (timer[0] - c0) / steps,
                          active=contact.n_active() if contact is not None else 0,
                          points=len(contact.law.points) if contact is not None else 0)
                 if (row, triangles) not in best or r["ms"] < best[row, triangles]["ms"]:
@@ -98,15 +118,16 @@ def measure(sizes, steps: int, repeat: int, rho: float = 1.0) -> list[dict]:
     return [best[row, t] for t in sizes for row in ROWS]
 
 
-def table(rows, steps: int, repeat: int, rho: float = 1.0) -> str:
+def table(rows, steps: int, repeat: int, rho: float = 1.0, settle: int = 400) -> str:
     load = os.getloadavg()
     out = [f"Per-step cost of contact (`python benchmarks/contact_costs.py --steps {steps} --repeat {repeat}"
-           f"{'' if rho == 1.0 else f' --spectral-radius {rho:g}'}`), "
+           f"{'' if rho == 1.0 else f' --spectral-radius {rho:g}'}{'' if settle == 400 else f' --settle {settle}'}`), "
            f"fastest of {repeat} interleaved runs after a warm-up, one thread. Machine: {machine()}; load average "
            f"{load[0]:.1f} (1 min) at the end.",
            f"FNMC plate {L} x {L} x {H} m, E 1e8, rho 1000, gravity, GeneralizedAlpha default_settings (spectral radius "
            f"{rho:g}), h = {H_STEP} s; "
-           "ground Plane, default penalty stiffness and damping, friction 0.3, points on both faces at the nodes.",
+           "ground Plane, default penalty stiffness and damping, friction 0.3, points on both faces at the nodes; "
+           f"'settled': steps {settle} to {settle + steps} of one run from the resting start.",
            "", "| triangles | row | ms / step | x free | f / J | ms / Newton iteration | x free | contact ms / step | "
                "points (active at the end) |",
            "|---|---|---|---|---|---|---|---|---|"]
@@ -129,11 +150,13 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--spectral-radius", type=float, default=1.0, help="GeneralizedAlpha rho_inf of every row")
+    ap.add_argument("--settle", type=int, default=400, help="steps before the 'settled' row's timed ones")
     ap.add_argument("--section", default="contact_costs", help="the RESULTS.md section written")
     ap.add_argument("--no-write", action="store_true")
     args = ap.parse_args(argv)
     rho = args.spectral_radius
-    text = table(measure(args.sizes, args.steps, args.repeat, rho), args.steps, args.repeat, rho)
+    text = table(measure(args.sizes, args.steps, args.repeat, rho, args.settle), args.steps, args.repeat, rho,
+                 args.settle)
     print(text)
     if not args.no_write:
         write_section(args.section, text)

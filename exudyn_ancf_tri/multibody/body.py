@@ -94,6 +94,7 @@ class PlateBody(PlateMarkers, PlateJoints, PlateSensors, PlateDrawing, PlateCall
     _buffers: dict = field(default_factory=dict)       # force-callback work arrays, made on first call
     _scalar_mass: object = None                        # Ms (slots, slots), M = Ms x I3, for the energy sensor
     force_hooks: list = field(default_factory=list)    # contacts evaluated in this body's own callbacks
+    newton_monitor: object = None                      # told of each residual / jacobian (jacobian_renewal)
 
     # ------------------------------------------------------------ state
     @property

@@ -66,6 +66,8 @@ class PlateCallbacks:
         scales with the mesh (list -> buffer by item assignment, the kernel writes into the
         force buffer, gravity added in place, the finite check on a scalar sum)."""
         t0 = time.perf_counter()
+        if self.newton_monitor is not None:                   # solve_dynamic's jacobian renewal rule
+            self.newton_monitor.residual(t)
         b = self._buffers if "u" in self._buffers else self._make_buffers()
         damped = bool(self.viscosity) or self.damping_matrix is not None
         if self.all_active:
@@ -174,6 +176,8 @@ class PlateCallbacks:
     def _jacobian(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         """fODE2 (-df/dq) + fODE2_t (-df/dq_t) (Exudyn's convention, see EXUDYN_NOTES.md)."""
         t0 = time.perf_counter()
+        if self.newton_monitor is not None:
+            self.newton_monitor.jacobian()
         D = None                                              # -df/dq_t of the Kelvin-Voigt stress
         v = np.asarray(q_t, float) if self.viscosity else None
         factor = fODE2                                        # what _combined scales K by

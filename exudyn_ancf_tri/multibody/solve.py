@@ -27,6 +27,7 @@ from exudyn_ancf_tri.multibody.allocations import AllocationCheck
 from exudyn_ancf_tri.multibody.contact_tolerance import contact_tolerances
 from exudyn_ancf_tri.multibody.initial_accelerations import initial_accelerations as start_accelerations
 from exudyn_ancf_tri.multibody.initial_accelerations import nominal_step
+from exudyn_ancf_tri.multibody.jacobian_renewal import jacobian_renewal
 from exudyn_ancf_tri.multibody.progress import progress_lines
 from exudyn_ancf_tri.multibody.solver_checks import check_explicit_solver, check_loads, check_static_supports
 
@@ -146,7 +147,8 @@ def solve_dynamic(mbs, settings, progress=True, initial_accelerations: str = "st
     try:
         with start_accelerations(mbs, settings, initial_accelerations, solver_type,
                                  restore=not kwargs.get("updateInitialValues", False)) as start[0], \
-                progress_lines(mbs, settings, progress), contact_tolerances(mbs, settings.timeIntegration.newton):
+                progress_lines(mbs, settings, progress), contact_tolerances(mbs, settings.timeIntegration.newton), \
+                jacobian_renewal(mbs, settings, solver_type):
             allocations = AllocationCheck(mbs)        # after the start's own solve: the run's alone
             if allocations.enabled:           # Exudyn's check off for this call: ours runs below
                 xsolver.solverCheckMemoryAllocationsThreshold = float("inf")
