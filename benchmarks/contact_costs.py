@@ -12,18 +12,24 @@ Rows, each the same plate and start:
   both faces at the nodes): the plate lands within the run (1 mm fall: 14 ms) and lies on it;
 * ``contact, resting``: the plate's bottom face starts on the ground, at rest (every bottom point
   touches through the run): it sinks into its contact springs (1e-4 h) and settles within the run;
-* ``contact, settled``: the same start, timed over the ``--steps`` steps after ``--settle`` steps
+* ``free, later``: ``free`` timed over steps ``--settle`` to ``--settle`` + ``--steps`` of its run, the
+  reference of the two rows below (a whole run's time includes the solve's start: the first jacobian and
+  its factorization, about 0.7 ms a step at 512 triangles over 200 steps);
+* ``contact, settled``: the resting start, timed over the ``--steps`` steps after ``--settle`` steps
   (default 400, 40 ms) of one run: the plate at rest on the ground, with the jacobian renewal rule
-  (:mod:`~exudyn_ancf_tri.multibody.jacobian_renewal`) as it stands by then.
+  (:mod:`~exudyn_ancf_tri.multibody.jacobian_renewal`) as it stands by then;
+* ``contact, sliding``: as ``settled``, the plate set sliding at 0.5 m/s along x at the start (friction
+  0.3 slows it by 2.9 m/s^2: it slides through the run).
 
 ms / step: wall time of ``solve_dynamic`` / steps, the fastest of ``--repeat`` interleaved runs after a
-warm-up run of each; x: over ``free`` of the same size; f / J: the plate's force / jacobian callbacks
+warm-up run of each; x: over ``free`` of the same size (``free, later`` for the rows timed after
+``--settle`` steps); f / J: the plate's force / jacobian callbacks
 per step; ms / Newton iteration: ms / step over f; contact ms: time in the contact law's force and
 jacobian per step (measured around them here).
 Writes the "contact_costs" section of benchmarks/RESULTS.md with the machine and the load.
 
     python benchmarks/contact_costs.py [--sizes 128 512] [--steps 200] [--repeat 3] [--spectral-radius 1]
-                                       [--settle 400] [--section contact_costs] [--no-write]
+                                       [--settle 400] [--step 1e-4] [--section contact_costs] [--no-write]
 """
 from __future__ import annotations
 
@@ -44,7 +50,10 @@ except ImportError:
 
 SIZES = {128: 4, 512: 8}
 L, H, H_STEP = 0.4, 0.01, 1e-4
-ROWS = ("free", "contact, far", "contact, landing", "contact, resting", "contact, settled")
+ROWS = ("free", "contact, far", "contact, landing", "contact, resting", "free, later", "contact, settled",
+        "contact, sliding")
+WINDOWED = ("free, later", "contact, settled", "contact, sliding")   # timed after --settle steps of the run
+SLIDE = 0.5                                                 # m/s, the sliding row's start
 
 
 def build(row: str, triangles: int, steps: int, rho: float = 1.0):
@@ -52,13 +61,15 @@ def build(row: str, triangles: int, steps: int, rho: float = 1.0):
     import exudyn as exu
     from exudyn_ancf_tri import Plane, PlaneStressCorrectedSVK, add_contact, add_plate, default_settings, plate
     nm = SIZES[triangles]
-    z = 0.5 * H + (0.0 if row in ("contact, resting", "contact, settled") else 1e-3)   # mid-surface height
+    z = 0.5 * H + (0.0 if row in ("contact, resting",) + WINDOWED else 1e-3)   # mid-surface height
     mesh = plate("FNMC", L, L, H, nm=nm, ny=nm, pattern="symmetric", origin=(0.0, 0.0, z))
     mbs = exu.SystemContainer().AddSystem()
     body = add_plate(mbs, mesh, PlaneStressCorrectedSVK(1e8, 0.3, 1000.0), gravity=[0, 0, -9.81],
                      locking_warning=False)
+    if row == "contact, sliding":
+        body.set_rigid_body_velocity(v0=(SLIDE, 0.0, 0.0))
     contact, timer = None, [0.0]
-    if row != "free":
+    if not row.startswith("free"):
         ground = Plane([0, 0, -1.0 if row == "contact, far" else 0.0], [0, 0, 1])
         contact = add_contact(body, ground, friction=0.3)
         law = contact.law
@@ -95,12 +106,12 @@ def measure(sizes, steps: int, repeat: int, rho: float = 1.0, settle: int = 400)
     from exudyn_ancf_tri import solve_dynamic
     best = {}
     for triangles in sizes:
-        for row in ROWS[:-1]:                                     # warm-up: compile, first calls
+        for row in ROWS[:4]:                                      # warm-up: compile, first calls
             mbs, settings, *_ = build(row, triangles, 5, rho)
             solve_dynamic(mbs, settings, progress=False)
         for _ in range(repeat):
             for row in ROWS:
-                first = settle if row == "contact, settled" else 0
+                first = settle if row in WINDOWED else 0
                 mbs, settings, body, contact, timer = build(row, triangles, first + steps, rho)
                 mark = window(mbs, body, timer, first * H_STEP) if first else {}
                 t0 = time.perf_counter()
@@ -121,18 +132,21 @@ def measure(sizes, steps: int, repeat: int, rho: float = 1.0, settle: int = 400)
 def table(rows, steps: int, repeat: int, rho: float = 1.0, settle: int = 400) -> str:
     load = os.getloadavg()
     out = [f"Per-step cost of contact (`python benchmarks/contact_costs.py --steps {steps} --repeat {repeat}"
-           f"{'' if rho == 1.0 else f' --spectral-radius {rho:g}'}{'' if settle == 400 else f' --settle {settle}'}`), "
+           f"{'' if rho == 1.0 else f' --spectral-radius {rho:g}'}{'' if settle == 400 else f' --settle {settle}'}"
+           f"{'' if H_STEP == 1e-4 else f' --step {H_STEP:g}'}`), "
            f"fastest of {repeat} interleaved runs after a warm-up, one thread. Machine: {machine()}; load average "
            f"{load[0]:.1f} (1 min) at the end.",
            f"FNMC plate {L} x {L} x {H} m, E 1e8, rho 1000, gravity, GeneralizedAlpha default_settings (spectral radius "
            f"{rho:g}), h = {H_STEP} s; "
            "ground Plane, default penalty stiffness and damping, friction 0.3, points on both faces at the nodes; "
-           f"'settled': steps {settle} to {settle + steps} of one run from the resting start.",
+           f"'settled', 'sliding' ({SLIDE} m/s at the start): steps {settle} to {settle + steps} of one run from the "
+           "resting start.",
            "", "| triangles | row | ms / step | x free | f / J | ms / Newton iteration | x free | contact ms / step | "
                "points (active at the end) |",
            "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        free = next(x for x in rows if x["triangles"] == r["triangles"] and x["row"] == "free")
+        ref = "free, later" if r["row"] in WINDOWED else "free"      # the same steps of a run
+        free = next(x for x in rows if x["triangles"] == r["triangles"] and x["row"] == ref)
         it, it0 = r["ms"] / r["f"], free["ms"] / free["f"]
         out.append(f"| {r['triangles']} | {r['row']} | {r['ms']:.2f} | {r['ms'] / free['ms']:.2f} | "
                    f"{r['f']:.2f} / {r['J']:.2f} | {it:.2f} | {it / it0:.2f} | {r['contact_ms']:.2f} | "
@@ -145,16 +159,19 @@ def table(rows, steps: int, repeat: int, rho: float = 1.0, settle: int = 400) ->
 
 
 def main(argv=None):
+    global H_STEP
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=sorted(SIZES), choices=sorted(SIZES))
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--spectral-radius", type=float, default=1.0, help="GeneralizedAlpha rho_inf of every row")
     ap.add_argument("--settle", type=int, default=400, help="steps before the 'settled' row's timed ones")
+    ap.add_argument("--step", type=float, default=H_STEP, help="time step h [s] of every row")
     ap.add_argument("--section", default="contact_costs", help="the RESULTS.md section written")
     ap.add_argument("--no-write", action="store_true")
     args = ap.parse_args(argv)
     rho = args.spectral_radius
+    H_STEP = args.step
     text = table(measure(args.sizes, args.steps, args.repeat, rho, args.settle), args.steps, args.repeat, rho,
                  args.settle)
     print(text)

@@ -15,9 +15,9 @@ load-stepped statically, so it cannot start there from the flat state).
 
 Contact stiffness: the library's default (``--stiffness 0``, the default here): 1e4 rho h g0 / h =
 1.4e8 N/m^3 (the weight presses 1e-4 h in). Measured with it on 32 triangles: the run completes, none
-of the 500 steps needs Exudyn's step reduction (2331 Newton iterations) and the static solve converges.
-Before solve_dynamic's contact tolerance (multibody/contact_tolerance.py: Newton's absolute goal 1e-8 of
-the weight instead of Exudyn's 1e-10 N, under this sheet's residual round-off of 1.1-1.6e-10 N) Exudyn
+of the 500 steps needs Exudyn's step reduction (2151 Newton iterations) and the static solve converges.
+Before solve_dynamic's contact tolerance (multibody/contact_tolerance.py: Newton's absolute goal 1e-7 of
+the weight (1e-8 when this was measured) instead of Exudyn's 1e-10 N, under this sheet's residual round-off of 1.1-1.6e-10 N) Exudyn
 halved 33-37 of the steps as the sheet came to rest, and the static solve failed in some runs. The
 library's first default, E / L_e (4.2e10 N/m^3 here),
 inverted an element in the first steps with default_settings' modified Newton (32 triangles, h = 2e-3 s:

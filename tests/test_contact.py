@@ -379,19 +379,19 @@ def test_contact_period_and_energy_queries():
 
 def test_solves_with_contact_use_an_absolute_tolerance_of_the_weight():
     """With a contact in the model and Exudyn's default absolute tolerance 1e-10 N, the solve
-    wrappers use 1e-8 of the contacting plates' weight (m g) while they run and restore the
+    wrappers use 1e-7 of the contacting plates' weight (m g) while they run and restore the
     setting; a tolerance the user set is left alone; a model without contact keeps 1e-10."""
     from exudyn_ancf_tri.multibody.contact_tolerance import contact_absolute_tolerance, contact_tolerances, weight
     SC, mbs, mesh, body, c = _model(friction=0.3)
     mbs.Assemble()
     W = body.mass_properties()["mass"] * 9.81
     assert weight(body) == pytest.approx(W, rel=1e-12)
-    assert contact_absolute_tolerance(mbs) == pytest.approx(1e-8 * W, rel=1e-12)
+    assert contact_absolute_tolerance(mbs) == pytest.approx(1e-7 * W, rel=1e-12)
     s = default_settings(1e-3, 1e-4, solution_file=False)
     newton = s.timeIntegration.newton
     assert newton.absoluteTolerance == 1e-10
     with contact_tolerances(mbs, newton):
-        assert newton.absoluteTolerance == pytest.approx(1e-8 * W)
+        assert newton.absoluteTolerance == pytest.approx(1e-7 * W)
     assert newton.absoluteTolerance == 1e-10
     newton.absoluteTolerance = 3e-9                                  # the user's choice
     with contact_tolerances(mbs, newton):
@@ -400,7 +400,7 @@ def test_solves_with_contact_use_an_absolute_tolerance_of_the_weight():
     seen = []
     mbs.SetPreStepUserFunction(lambda mbs_, t: seen.append(newton.absoluteTolerance) or True)
     assert solve_dynamic(mbs, s, progress=False) and newton.absoluteTolerance == 1e-10
-    assert seen and np.allclose(seen, 1e-8 * W)                     # in force during the run
+    assert seen and np.allclose(seen, 1e-7 * W)                     # in force during the run
     bare = exu.SystemContainer().AddSystem()
     add_plate(bare, plate("FNMC", 0.2, 0.2, 0.005, nm=1), LAW, gravity=[0, 0, -9.81])
     assert contact_absolute_tolerance(bare) is None

@@ -39,7 +39,7 @@ strain + penalty energy, before and after each impact, also at steps 1e-4 ... 1e
 Measured (the default law, k_a = 1e4 rho h g / h, damping capped at the elastic force): (a) quadrature points:
 E x 1e3, 1e4 and 1e5 all +0.00 % rise, -0.04 % duration (one step); the nodes at E x 1e3: +0.96 %, +8.2 % (they
 load the nodal positions only: the impact bends the plate). (b) mu 0.2 at 0.5 s: +0.5 % against Coulomb, -0.01 %
-against the regularized ODE; mu 0.8: 5.18 mm, 0.994 of the creep bound. (c) F / weight - 1 = 3e-14, penetration
+against the regularized ODE; mu 0.8: 5.18 mm, 0.994 of the creep bound. (c) F / weight - 1 = 1.3e-13, penetration
 0.02 % of h. (d) 40 x 1: theta_c 45.6 deg against the elastica's 43.9 (one point spacing), tip within 0.15 % of
 L/2; 10 x 1 does not wrap at all. (e) recommended_step 5.02e-5 s: at most 0.51 % per impact over 0.4 s (five
 impacts); h = 1e-4 s (20 steps per contact period): 1.5 % gained at the first impact, up to 1.8 % later; 2e-5:

@@ -97,7 +97,7 @@ rectangle), a flat impact then decelerates every point alike and the E x 1000 pl
 to v_eps, which leaves a distance excess that decays as 2 mu g cos a v_eps / (a'^2 t) (a' the Coulomb
 acceleration; 0.66 % at 0.5 s): ours meets the regularized ODE to 0.01 % and Coulomb to 0.5 % at 0.5 s (1 % is
 reached from about 0.3 s on). Sticking is a creep at v_c, 10 mm/s at the default v_eps = 1e-2 m/s (0.994 of the
-bound v_c t at 0.5 s): a smaller friction_velocity lowers it in proportion. (c) The weight is carried to 3e-14
+bound v_c t at 0.5 s): a smaller friction_velocity lowers it in proportion. (c) The weight is carried to 1.3e-13
 with the deepest point 0.02 % of h in (the default stiffness: 1e-4 h from the weight; the onset, 1e-5 h, is
 passed). (d) The
 coarse sheets are stiffer in this large-deflection bending (their tips lie 26 % and 2.3 % of L/2 off the

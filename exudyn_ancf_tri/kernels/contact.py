@@ -48,7 +48,7 @@ v_eps = 1e-2 m/s (1e-3 m/s made Newton fail at an impact with sliding, h = 1e-4 
 
 Measured with these defaults (FNMC 0.4 x 0.4 x 0.01 m, 32 triangles, E 1e8, nu 0.3, rho 1000: k_a =
 9.8e7 N/m^3, c_a = 3.1e4 N s/m^3; validation/REPORT.md Sec. 18, models/plate_drop.py): at rest on a
-plane (static, in-plane motions held) the contact force equals the weight to 3e-14 and the deepest point
+plane (static, in-plane motions held) the contact force equals the weight to 1.3e-13 and the deepest point
 penetrates 0.02 % of h; dropped flat from 4.5 cm (Rayleigh beta 2e-3 s, friction 0.3, GeneralizedAlpha at
 ``Contact.recommended_step()`` = 5.02e-5 s, 0.6 s) every one of the 11952 steps converged without Exudyn's
 step reduction, 2.6 % of h deepest at impact, the centre bouncing back 7.0 mm (16 %) and resting from 0.22 s.

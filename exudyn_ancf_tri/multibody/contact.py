@@ -68,7 +68,8 @@ def add_contact(body, obstacles, *, friction: float = 0.0, stiffness: float | No
     (:mod:`~exudyn_ancf_tri.multibody.rigid_obstacles`; the start is then not checked for
     penetration, the body's pose being known only after ``Assemble``). Returns a :class:`Contact`;
     the model's solves then use a Newton tolerance of its own
-    (:mod:`~exudyn_ancf_tri.multibody.contact_tolerance`)."""
+    (:mod:`~exudyn_ancf_tri.multibody.contact_tolerance`) and, in ``solve_dynamic``, a jacobian renewal
+    rule of their own (:mod:`~exudyn_ancf_tri.multibody.jacobian_renewal`)."""
     name = _name(body, name)
     try:
         items = obstacle_list(obstacles)

@@ -136,9 +136,12 @@ def solve_dynamic(mbs, settings, progress=True, initial_accelerations: str = "st
     ``computeInitialAccelerations = False`` the run starts from zero accelerations, as Exudyn's.
     An element inversion comes with what to try: the step used, and the start in the first steps.
     With contacts in the model (``add_contact``, ``add_plate_contact``) and Exudyn's default absolute
-    tolerance 1e-10 N in ``settings``, Newton's absolute tolerance is 1e-8 of the contacting plates'
+    tolerance 1e-10 N in ``settings``, Newton's absolute tolerance is 1e-7 of the contacting plates'
     weight during the solve (:mod:`~exudyn_ancf_tri.multibody.contact_tolerance`: a plate at rest on
-    an obstacle is held by the absolute goal, and the default lay under the residual's round-off)."""
+    an obstacle is held by the absolute goal, and the default lay under the residual's round-off),
+    and with an implicit solver and modified Newton the jacobian is also renewed once a stale one has
+    cost more Newton iterations than a renewal (:mod:`~exudyn_ancf_tri.multibody.jacobian_renewal`: a
+    plate settling on an obstacle otherwise keeps the jacobian of its transient for good)."""
     check_explicit_solver(mbs, settings)
     check_loads(mbs)
     threshold = xsolver.solverCheckMemoryAllocationsThreshold
