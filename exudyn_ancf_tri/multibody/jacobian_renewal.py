@@ -19,7 +19,14 @@ the ski-rental rule: it never spends more on renewals than the iterations a stal
 cost, and a jacobian that goes on costing is renewed within that bound. The cost ratio is
 measured during the run (the wall time between residual evaluations with and without a jacobian
 in between; :data:`START_COST` until both are seen): at 512 triangles a renewal (jacobian and
-Exudyn's sparse LU) costs about 30 iterations.
+Exudyn's sparse LU) costs about 30 iterations, at 32 about 10. Where the state moves on faster than
+a jacobian pays (an impact, a plate still bouncing on its springs), a renewal that did not halve the
+waste per step of the steps after it doubles the threshold for the next one ("backoff"), and one that
+did halves it again (not below the cost itself).
+
+Measured (benchmarks/contact_costs.py, 512 triangles, h = 1e-4 s): a plate at rest on the ground
+4.0 -> 2.01 force calls a step; models/plate_drop.py 32356 -> 21745 Newton iterations over its 11952
+steps, the same printed results; tests/test_jacobian_renewal.py.
 
 :func:`jacobian_renewal` turns it on for one solve: :func:`~exudyn_ancf_tri.multibody.solve.solve_dynamic`
 does so for models with contacts and an implicit solver with modified Newton. The clock is the
