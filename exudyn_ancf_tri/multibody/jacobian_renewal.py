@@ -107,8 +107,8 @@ class JacobianRenewal:
             return
         self.waste += max(0, self._calls - 2)                 # the first residual, one iteration: no waste
         self._steps += 1
-        if self.waste < self.cost() * self.backoff:
-            return
+        if self.waste < MIN_COST * self.backoff or self.waste < self.cost() * self.backoff:
+            return                                            # (the first test spares the medians most steps)
         rate = self.waste / self._steps
         if self._ours:                                        # did the last renewal pay?
             self.backoff = self.backoff * 2.0 if rate > 0.5 * self._rate_before else max(1.0, self.backoff / 2.0)
